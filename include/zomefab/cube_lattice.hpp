@@ -1,0 +1,43 @@
+// The paper's initialization (§3.1): fill the model's free region with a lattice of Zome cubes
+// whose edges are one blue strut, keeping every cube whose balls and struts all fit, then the
+// largest connected part of them.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+
+#include "zomefab/frame.hpp"
+#include "zomefab/free_region.hpp"
+#include "zomefab/mesh.hpp"
+#include "zomefab/progress.hpp"
+#include "zomefab/status.hpp"
+
+namespace zomefab {
+
+struct CubeLatticeOptions {
+  std::string cube_part = "B0";  // the cube edge: B0 (46.3 mm), B1 (74.9 mm) or B2 (121.1 mm)
+  FreeRegionSpec free_region;
+  PartGeometry geometry;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  // Translations tried per axis within one cube: offset_steps³ candidates; the one keeping the
+  // most balls wins (ties: the first in a fixed order, so the result is deterministic).
+  int offset_steps = 4;
+};
+
+struct CubeLatticeResult {
+  Frame frame;
+  int cubes = 0;            // cubes in the kept (largest connected) part
+  int cubes_discarded = 0;  // valid cubes not connected to it
+  int candidates = 0;       // translations tried
+};
+
+// `mesh` in millimetres, outward; `surface` built from it. Error kTooSmall if no cube fits.
+Result<CubeLatticeResult> cube_lattice_frame(const TriangleMesh& mesh, const SurfaceDistance& surface,
+                                             const CubeLatticeOptions& options, const ProgressFn& progress = {});
+
+// The smallest uniform scale (millimetres per file unit) at which one cube fits, searched up
+// from `from_scale` by doubling then bisection to within 1 %. Error if none up to 1000×.
+Result<double> smallest_scale_for_one_cube(const TriangleMesh& unit_mesh, double from_scale,
+                                           const CubeLatticeOptions& options);
+
+}  // namespace zomefab

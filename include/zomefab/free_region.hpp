@@ -1,0 +1,47 @@
+// The free region: the part of the model's interior deep enough below the surface to hold Zome
+// parts, leaving room for the printed shell and a clearance. Distances come from CGAL's AABB tree
+// over the model's triangles (exact closest points), with an inside test by ray casting.
+#pragma once
+#include <Eigen/Core>
+#include <memory>
+
+#include "zomefab/frame.hpp"
+#include "zomefab/mesh.hpp"
+
+namespace zomefab {
+
+// Signed distance to a closed, outward triangle mesh: positive inside.
+class SurfaceDistance {
+ public:
+  explicit SurfaceDistance(const TriangleMesh& mesh);
+  ~SurfaceDistance();
+  SurfaceDistance(SurfaceDistance&&) noexcept;
+  SurfaceDistance& operator=(SurfaceDistance&&) noexcept;
+
+  double unsigned_distance(const Eigen::Vector3d& p) const;
+  bool inside(const Eigen::Vector3d& p) const;
+  double signed_distance(const Eigen::Vector3d& p) const;
+  Eigen::Vector3d closest_point(const Eigen::Vector3d& p) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+class FreeRegion {
+ public:
+  FreeRegion(const SurfaceDistance& surface, FreeRegionSpec spec) : surface_(&surface), spec_(spec) {}
+  // A sphere of `radius` about c lies at least depth_mm below the surface.
+  bool holds_sphere(const Eigen::Vector3d& c, double radius) const;
+  // Every point of the capsule [a,b] with `radius` lies at least depth_mm below the surface.
+  // Exact up to the distance queries: bisection with the 1-Lipschitz bound of the distance.
+  bool holds_capsule(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) const;
+  const FreeRegionSpec& spec() const { return spec_; }
+  const SurfaceDistance& surface() const { return *surface_; }
+
+ private:
+  const SurfaceDistance* surface_;
+  FreeRegionSpec spec_;
+};
+
+}  // namespace zomefab

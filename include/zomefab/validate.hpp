@@ -1,0 +1,37 @@
+// An independent check of a frame and of an output folder. It shares only the kernel's facts
+// (holes, parts) with the code that builds frames: collisions are tested pair by pair, not
+// through the spatial index, and every file is read back from disk.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "zomefab/frame.hpp"
+#include "zomefab/free_region.hpp"
+#include "zomefab/status.hpp"
+
+namespace zomefab {
+
+struct ValidationReport {
+  std::vector<std::string> problems;  // one line each; empty means valid
+  int balls = 0, struts = 0;
+  int checked_pairs = 0;  // part pairs tested for collision
+  bool ok() const { return problems.empty(); }
+};
+
+struct FrameChecks {
+  bool free_region = true;  // needs a surface
+  bool connected = true;
+  int max_listed = 50;      // problems listed per kind before "... and N more"
+};
+
+// Parts are real, in the holes their vectors say, no hole used twice, no duplicate balls,
+// no collisions, inside the free region (if `surface` is given), one connected frame.
+ValidationReport validate_frame(const Frame& frame, const SurfaceDistance* surface, const FrameChecks& checks = {});
+
+// Reads DIR/frame.json, model.stl, frame.vZome, frame.vef, bom.csv, bom.json and checks the
+// frame as above plus: the vZome and VEF files hold the same balls and struts, the parts list
+// equals the frame. An unreadable folder is an error; a readable but wrong one is a report.
+Result<ValidationReport> validate_folder(const std::filesystem::path& dir);
+
+}  // namespace zomefab

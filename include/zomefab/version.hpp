@@ -1,0 +1,4 @@
+#pragma once
+namespace zomefab {
+inline constexpr const char* kVersion = "0.1.0";
+}

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package ZomeFab needs and builds it in Release into build/.
+# Idempotent: packages already present are not fetched again, and the build is incremental.
+# Runs as root (or with sudo available) on a fresh Debian 12 machine.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+
+packages=(
+  build-essential cmake ninja-build pkg-config ccache
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libopenvdb-dev libtbb-dev libblosc-dev zlib1g-dev
+  libmaxflow-dev libeigen3-dev
+  libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libpugixml-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  prusa-slicer
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+build_dir="${ZOMEFAB_BUILD_DIR:-build}"
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+# Two cores and CGAL-heavy translation units: one job per core keeps memory and time in check.
+cmake --build "$build_dir" -j "$(nproc)"

@@ -1,0 +1,29 @@
+# The pipeline library. CGAL-heavy code is kept to a few translation units (mesh/cgal_*.cpp)
+# so that a clean build stays within CI's time on two cores.
+add_library(zomefab_core STATIC
+  zome/golden.cpp
+  zome/holes.cpp
+  zome/catalogue.cpp
+  zome/collision.cpp
+  frame/frame.cpp
+  frame/cube_lattice.cpp
+  mesh/triangle_mesh.cpp
+  mesh/mesh_check.cpp
+  mesh/cgal_io.cpp
+  mesh/cgal_distance.cpp
+  io/vzome.cpp
+  io/vef.cpp
+  io/frame_json.cpp
+  io/bom.cpp
+  io/preview.cpp
+  io/stl.cpp
+  io/output_folder.cpp
+  validate/validate.cpp
+)
+target_include_directories(zomefab_core
+  PUBLIC ${PROJECT_SOURCE_DIR}/include
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(zomefab_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
+  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb spdlog::spdlog)
+target_compile_options(zomefab_core PRIVATE -Wall -Wextra)

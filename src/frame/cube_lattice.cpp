@@ -1,0 +1,225 @@
+#include "zomefab/cube_lattice.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <optional>
+#include <vector>
+
+namespace zomefab {
+
+namespace {
+
+// A box of lattice nodes (i, j, k), with the position of node (i,j,k) = origin + L·(i,j,k)
+// along the frame's blue axes, rotated into the model.
+struct LatticeBox {
+  std::array<int, 3> lo{}, n{};
+  std::size_t index(int i, int j, int k) const {
+    return (static_cast<std::size_t>(i - lo[0]) * static_cast<std::size_t>(n[1]) + static_cast<std::size_t>(j - lo[1])) *
+               static_cast<std::size_t>(n[2]) +
+           static_cast<std::size_t>(k - lo[2]);
+  }
+  std::size_t size() const { return static_cast<std::size_t>(n[0]) * static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(n[2]); }
+  bool contains(int i, int j, int k) const {
+    return i >= lo[0] && i < lo[0] + n[0] && j >= lo[1] && j < lo[1] + n[1] && k >= lo[2] && k < lo[2] + n[2];
+  }
+};
+
+struct Candidate {
+  std::vector<std::array<int, 3>> cubes;  // lower corners of the kept cubes
+  int balls = 0;
+  int discarded = 0;
+};
+
+// The lattice nodes and cubes for one translation; returns the largest connected set of cubes.
+Candidate fill(const FreeRegion& region, const CubeLatticeOptions& opt, const Eigen::Matrix3d& rot,
+               const Eigen::Vector3d& origin, double edge_mm, const Eigen::AlignedBox3d& bbox) {
+  // Lattice range covering the model's box, in lattice coordinates.
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d corner = bbox.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
+    const Eigen::Vector3d q = rot.transpose() * (corner - origin) / edge_mm;
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  LatticeBox box;
+  for (int a = 0; a < 3; ++a) {
+    box.lo[a] = static_cast<int>(std::floor(lo[a]));
+    box.n[a] = static_cast<int>(std::ceil(hi[a])) - box.lo[a] + 1;
+  }
+  const auto node_mm = [&](int i, int j, int k) -> Eigen::Vector3d { return origin + rot * (edge_mm * Eigen::Vector3d(i, j, k)); };
+
+  // 0 unknown, 1 fits, 2 does not.
+  std::vector<std::uint8_t> node(box.size(), 0);
+  std::vector<std::array<std::uint8_t, 3>> edge(box.size(), {0, 0, 0});
+  const double ball_r = opt.geometry.ball_radius;
+  const double strut_r = opt.geometry.blue_radius;
+  const auto node_ok = [&](int i, int j, int k) {
+    std::uint8_t& s = node[box.index(i, j, k)];
+    if (s == 0) s = region.holds_sphere(node_mm(i, j, k), ball_r) ? 1 : 2;
+    return s == 1;
+  };
+  const auto edge_ok = [&](int i, int j, int k, int axis) {  // edge from (i,j,k) along +axis
+    std::uint8_t& s = edge[box.index(i, j, k)][static_cast<std::size_t>(axis)];
+    if (s == 0) {
+      std::array<int, 3> e{i, j, k};
+      ++e[static_cast<std::size_t>(axis)];
+      s = region.holds_capsule(node_mm(i, j, k), node_mm(e[0], e[1], e[2]), strut_r) ? 1 : 2;
+    }
+    return s == 1;
+  };
+  static constexpr int kCorner[8][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
+  std::vector<std::array<int, 3>> cubes;
+  for (int i = box.lo[0]; i + 1 < box.lo[0] + box.n[0]; ++i)
+    for (int j = box.lo[1]; j + 1 < box.lo[1] + box.n[1]; ++j)
+      for (int k = box.lo[2]; k + 1 < box.lo[2] + box.n[2]; ++k) {
+        bool ok = true;
+        for (const auto& c : kCorner) ok = ok && node_ok(i + c[0], j + c[1], k + c[2]);
+        if (!ok) continue;
+        // The 12 edges: from each corner with a 0 in `axis`, along +axis.
+        for (const auto& c : kCorner)
+          for (int axis = 0; axis < 3 && ok; ++axis)
+            if (c[axis] == 0) ok = edge_ok(i + c[0], j + c[1], k + c[2], axis);
+        if (ok) cubes.push_back({i, j, k});
+      }
+
+  // Connected parts of the cubes: two cubes are joined when they share a ball.
+  std::vector<int> parent(box.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto find = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    return x;
+  };
+  for (const auto& q : cubes) {
+    const int root = find(static_cast<int>(box.index(q[0], q[1], q[2])));
+    for (const auto& c : kCorner) {
+      const int r = find(static_cast<int>(box.index(q[0] + c[0], q[1] + c[1], q[2] + c[2])));
+      if (r != root) parent[static_cast<std::size_t>(r)] = root;
+    }
+  }
+  // Balls per component, counting each used node once.
+  std::vector<std::uint8_t> used(box.size(), 0);
+  std::vector<int> balls_in(box.size(), 0);
+  for (const auto& q : cubes)
+    for (const auto& c : kCorner) {
+      const std::size_t id = box.index(q[0] + c[0], q[1] + c[1], q[2] + c[2]);
+      if (!used[id]) {
+        used[id] = 1;
+        ++balls_in[static_cast<std::size_t>(find(static_cast<int>(id)))];
+      }
+    }
+  Candidate out;
+  if (cubes.empty()) return out;
+  const auto best = static_cast<int>(std::max_element(balls_in.begin(), balls_in.end()) - balls_in.begin());
+  out.balls = balls_in[static_cast<std::size_t>(best)];
+  for (const auto& q : cubes) {
+    if (find(static_cast<int>(box.index(q[0], q[1], q[2]))) == best)
+      out.cubes.push_back(q);
+    else
+      ++out.discarded;
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<CubeLatticeResult> cube_lattice_frame(const TriangleMesh& mesh, const SurfaceDistance& surface,
+                                             const CubeLatticeOptions& options, const ProgressFn& progress) {
+  const auto part = find_part(options.cube_part);
+  if (!part || part->color != Color::kBlue || part->size < 0 || part->size > 2)
+    return make_error(ErrorCode::kInvalidArgument,
+                      fmt::format("cube edge must be B0, B1 or B2 (got '{}')", options.cube_part));
+  if (options.offset_steps < 1 || options.offset_steps > 16)
+    return make_error(ErrorCode::kInvalidArgument, "offset steps must be between 1 and 16");
+  if (mesh.triangles.empty()) return make_error(ErrorCode::kInvalidMesh, "model has no triangles");
+
+  Eigen::AlignedBox3d bbox;
+  for (const auto& v : mesh.vertices) bbox.extend(v);
+  const FreeRegion region(surface, options.free_region);
+  const double edge_mm = part->length_mm;
+  const int steps = options.offset_steps;
+
+  Candidate best;
+  Eigen::Vector3d best_origin = bbox.min();
+  int tried = 0;
+  const int total = steps * steps * steps;
+  for (int a = 0; a < steps; ++a)
+    for (int b = 0; b < steps; ++b)
+      for (int c = 0; c < steps; ++c) {
+        const Eigen::Vector3d frac(a, b, c);
+        const Eigen::Vector3d origin = bbox.min() + options.rotation * (edge_mm / steps * frac);
+        Candidate cand = fill(region, options, options.rotation, origin, edge_mm, bbox);
+        ++tried;
+        if (cand.balls > best.balls) {
+          best = std::move(cand);
+          best_origin = origin;
+        }
+        report(progress, "cube lattice", static_cast<double>(tried) / total);
+      }
+  if (best.cubes.empty())
+    return make_error(ErrorCode::kTooSmall, fmt::format("no {} cube fits inside the model's free region", part->name));
+
+  // Exact frame: node (i,j,k) is i·ex + j·ey + k·ez with e the cube strut along the blue axes.
+  CubeLatticeResult out;
+  Frame& f = out.frame;
+  f.transform.rotation = options.rotation;
+  f.transform.translation = best_origin;
+  f.free_region = options.free_region;
+  f.geometry = options.geometry;
+  const std::array<GVec3, 3> e = {strut_vector(0, *part), strut_vector(1, *part), strut_vector(2, *part)};
+  std::vector<std::array<int, 3>> nodes;
+  for (const auto& q : best.cubes)
+    for (int c = 0; c < 8; ++c) nodes.push_back({q[0] + (c & 1), q[1] + ((c >> 1) & 1), q[2] + ((c >> 2) & 1)});
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  const auto node_id = [&](const std::array<int, 3>& n) {
+    return static_cast<int>(std::lower_bound(nodes.begin(), nodes.end(), n) - nodes.begin());
+  };
+  for (const auto& n : nodes) f.add_ball(Golden{n[0], 0} * e[0] + Golden{n[1], 0} * e[1] + Golden{n[2], 0} * e[2]);
+  std::vector<std::array<int, 4>> edges;  // (i, j, k, axis), each once
+  for (const auto& q : best.cubes)
+    for (int c = 0; c < 8; ++c) {
+      const std::array<int, 3> n{q[0] + (c & 1), q[1] + ((c >> 1) & 1), q[2] + ((c >> 2) & 1)};
+      for (int axis = 0; axis < 3; ++axis)
+        if (((c >> axis) & 1) == 0) edges.push_back({n[0], n[1], n[2], axis});
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  for (const auto& ed : edges) {
+    std::array<int, 3> from{ed[0], ed[1], ed[2]}, to = from;
+    ++to[static_cast<std::size_t>(ed[3])];
+    if (!f.add_strut(node_id(from), node_id(to)))
+      return make_error(ErrorCode::kInvalidFrame, "internal: a cube edge is not a Zome strut");
+  }
+  out.cubes = static_cast<int>(best.cubes.size());
+  out.cubes_discarded = best.discarded;
+  out.candidates = tried;
+  return out;
+}
+
+Result<double> smallest_scale_for_one_cube(const TriangleMesh& unit_mesh, double from_scale,
+                                           const CubeLatticeOptions& options) {
+  CubeLatticeOptions quick = options;
+  quick.offset_steps = std::min(options.offset_steps, 3);
+  const auto fits = [&](double s) {
+    const TriangleMesh m = scaled(unit_mesh, s);
+    const SurfaceDistance surface(m);
+    return cube_lattice_frame(m, surface, quick).ok();
+  };
+  double lo = from_scale, hi = from_scale * 2;
+  while (!fits(hi)) {
+    lo = hi;
+    hi *= 2;
+    if (hi > from_scale * 1000) return make_error(ErrorCode::kTooSmall, "no cube fits at any size up to 1000 times this one");
+  }
+  while (hi / lo > 1.01) {
+    const double mid = std::sqrt(lo * hi);
+    (fits(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+}  // namespace zomefab

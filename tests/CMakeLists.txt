@@ -1,0 +1,20 @@
+include(GoogleTest)
+# One test file per algorithm, built into one runner; CTest sees every test case.
+add_executable(zomefab_tests
+  test_golden.cpp
+  test_holes.cpp
+  test_catalogue.cpp
+  test_collision.cpp
+  test_mesh.cpp
+  test_cube_lattice.cpp
+  test_io_roundtrip.cpp
+  test_validate.cpp
+  test_cli.cpp
+)
+target_link_libraries(zomefab_tests PRIVATE zomefab_core GTest::gtest_main pugixml::pugixml)
+target_compile_definitions(zomefab_tests PRIVATE
+  ZOMEFAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  ZOMEFAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ZOMEFAB_BINARY="$<TARGET_FILE:zomefab>")
+add_dependencies(zomefab_tests zomefab)
+gtest_discover_tests(zomefab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,0 +1,155 @@
+// End-to-end: the zomefab binary on real and broken input, as a user runs it.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <algorithm>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out;  // stdout and stderr together
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(ZOMEFAB_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = p ? pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("zomefab-cli-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+const std::string kMeshes = ZOMEFAB_SHARED_DIR "/meshes/";
+const std::string kSpot = ZOMEFAB_SOURCE_DIR "/data/spot.obj";
+
+}  // namespace
+
+TEST(Cli, FrameThenValidateOnTheBundledModel) {
+  const fs::path d = temp_dir("spot");
+  const std::string before = slurp(kSpot);
+  const CliRun r = run("frame " + kSpot + " --height 400 -o " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("balls"), std::string::npos);
+  for (const char* f : {"frame.vZome", "frame.vef", "frame.json", "bom.csv", "bom.json", "preview.ply", "model.stl", "report.json"})
+    EXPECT_TRUE(fs::is_regular_file(d / "out" / f)) << f;
+  const CliRun v = run("validate " + (d / "out").string());
+  EXPECT_EQ(v.code, 0) << v.out;
+  EXPECT_EQ(slurp(kSpot), before) << "the input was modified";
+
+  // Same input, same options: byte-identical frame.
+  const CliRun r2 = run("frame " + kSpot + " --height 400 --quiet -o " + (d / "again").string());
+  ASSERT_EQ(r2.code, 0) << r2.out;
+  EXPECT_TRUE(r2.out.empty()) << r2.out;
+  EXPECT_EQ(slurp(d / "out" / "frame.json"), slurp(d / "again" / "frame.json"));
+  EXPECT_EQ(slurp(d / "out" / "frame.vZome"), slurp(d / "again" / "frame.vZome"));
+
+  // An existing folder is not replaced without --force, and is left as it was.
+  const CliRun r3 = run("frame " + kSpot + " --height 300 -o " + (d / "out").string());
+  EXPECT_EQ(r3.code, 2);
+  EXPECT_NE(r3.out.find("--force"), std::string::npos);
+  EXPECT_EQ(slurp(d / "out" / "frame.json"), slurp(d / "again" / "frame.json"));
+  fs::remove_all(d);
+}
+
+TEST(Cli, ValidateRejectsATamperedFolder) {
+  const fs::path d = temp_dir("tamper");
+  ASSERT_EQ(run("frame " + kSpot + " --height 400 -q -o " + (d / "out").string()).code, 0);
+  {
+    std::ofstream bom(d / "out" / "bom.csv", std::ios::app);
+    bom << "B2,blue,2,5,4.9,24.5,121.1\n";
+  }
+  const CliRun v = run("validate " + (d / "out").string());
+  EXPECT_EQ(v.code, 1) << v.out;
+  EXPECT_NE(v.out.find("bom.csv does not match"), std::string::npos) << v.out;
+  const CliRun missing = run("validate " + (d / "nothing").string());
+  EXPECT_EQ(missing.code, 2);
+  fs::remove_all(d);
+}
+
+TEST(Cli, BrokenSharedModelsAreRefusedClearly) {
+  const fs::path d = temp_dir("broken");
+  struct Case {
+    std::string file, expect;
+  };
+  for (const Case& c : {Case{"cow.obj", "non-manifold"}, Case{"stanford-bunny_original.obj", "open"},
+                        Case{"teapot_newell.obj", "open"}}) {
+    const CliRun r = run("frame " + kMeshes + c.file + " --height 400 -o " + (d / c.file).string());
+    EXPECT_EQ(r.code, 2) << c.file << ": " << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.file << ": " << r.out;
+    EXPECT_FALSE(fs::exists(d / c.file)) << "a refused run left an output folder";
+    const CliRun info = run("info " + kMeshes + c.file);
+    EXPECT_EQ(info.code, 2) << info.out;
+    EXPECT_NE(info.out.find("usable: no"), std::string::npos) << info.out;
+  }
+  fs::remove_all(d);
+}
+
+TEST(Cli, BadInputGetsAOneLineReason) {
+  const fs::path d = temp_dir("bad");
+  { std::ofstream(d / "empty.obj"); }
+  {
+    std::ofstream g(d / "garbage.stl", std::ios::binary);
+    for (int i = 0; i < 1000; ++i) g.put(static_cast<char>((i * 7919) % 251));
+  }
+  {
+    std::ofstream n(d / "nan.obj");
+    n << "v 0 0 0\nv 1 0 0\nv 0 nan 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n";
+  }
+  {
+    std::ofstream flat(d / "flat.obj");
+    flat << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 3 2\n";
+  }
+  for (const std::string f : {"missing.obj", "empty.obj", "garbage.stl", "nan.obj", "flat.obj"}) {
+    const CliRun r = run("frame " + (d / f).string() + " --height 400 -o " + (d / ("out-" + f)).string());
+    EXPECT_EQ(r.code, 2) << f << ": " << r.out;
+    EXPECT_EQ(r.out.rfind("zomefab: ", 0), 0u) << f << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << f << ": " << r.out;
+    EXPECT_FALSE(fs::exists(d / ("out-" + f)));
+  }
+  EXPECT_EQ(run("frame " + kSpot + " -o " + (d / "x").string()).code, 2);                // no size
+  EXPECT_EQ(run("frame " + kSpot + " --height -5 -o " + (d / "x").string()).code, 2);    // negative
+  EXPECT_EQ(run("frame " + kSpot + " --height 400 --cube R1 -o " + (d / "x").string()).code, 2);
+  EXPECT_EQ(run("nonsense").code, 2);
+  fs::remove_all(d);
+}
+
+TEST(Cli, TooSmallSaysTheSmallestSizeThatWorks) {
+  const fs::path d = temp_dir("small");
+  const CliRun r = run("frame " + kSpot + " --height 80 -o " + (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("smallest height"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out"));
+  fs::remove_all(d);
+}
+
+TEST(Cli, InfoReportsTheMesh) {
+  const CliRun r = run("info " + kMeshes + "horse.ply");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("triangles: 96966"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("inward"), std::string::npos) << r.out;
+}
