@@ -1,1 +1,141 @@
-// placeholder
+// Mesh intake: orientation, scaling to millimetres, the prepared model and the report text.
+#include <cctype>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "zomefab/mesh.hpp"
+
+namespace zomefab {
+namespace {
+
+std::string num(double x) { return fmt::format("{:.4g}", x); }
+
+std::string vec(const Eigen::Vector3d& p) { return fmt::format("({}, {}, {})", num(p.x()), num(p.y()), num(p.z())); }
+
+Status check_request(const ScaleRequest& request) {
+  if (request.height_mm.has_value() == request.size_mm.has_value())
+    return make_error(ErrorCode::kInvalidArgument, "give exactly one of --height or --size");
+  const double value = request.height_mm ? *request.height_mm : *request.size_mm;
+  const char* name = request.height_mm ? "--height" : "--size";
+  if (!(value > 0) || !std::isfinite(value))
+    return make_error(ErrorCode::kInvalidArgument, fmt::format("{} must be positive (got {})", name, value));
+  return {};
+}
+
+// Drops vertices no triangle uses, keeping the order of the others.
+TriangleMesh without_unreferenced(TriangleMesh mesh) {
+  std::vector<int> remap(mesh.vertices.size(), -1);
+  for (const auto& t : mesh.triangles)
+    for (int v : t) remap[v] = 0;
+  int next = 0;
+  for (std::size_t v = 0; v < remap.size(); ++v)
+    if (remap[v] == 0) {
+      remap[v] = next;
+      mesh.vertices[next++] = mesh.vertices[v];
+    }
+  mesh.vertices.resize(next);
+  for (auto& t : mesh.triangles)
+    for (int& v : t) v = remap[v];
+  return mesh;
+}
+
+}  // namespace
+
+TriangleMesh scaled(TriangleMesh mesh, double factor) {
+  for (auto& v : mesh.vertices) v *= factor;
+  return mesh;
+}
+
+TriangleMesh oriented_outward(TriangleMesh mesh, const MeshReport& report) {
+  if (report.signed_volume < 0)
+    for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+  return mesh;
+}
+
+std::optional<Axis> parse_axis(std::string_view name) {
+  if (name.size() != 1) return std::nullopt;
+  switch (std::tolower(static_cast<unsigned char>(name[0]))) {
+    case 'x': return Axis::kX;
+    case 'y': return Axis::kY;
+    case 'z': return Axis::kZ;
+    default: return std::nullopt;
+  }
+}
+
+const char* axis_name(Axis a) {
+  switch (a) {
+    case Axis::kX: return "x";
+    case Axis::kY: return "y";
+    case Axis::kZ: return "z";
+  }
+  return "?";
+}
+
+Result<double> scale_factor(const MeshReport& report, const ScaleRequest& request) {
+  if (Status s = check_request(request); !s) return s.error();
+  const Eigen::Vector3d extent = report.bbox.isEmpty() ? Eigen::Vector3d(Eigen::Vector3d::Zero()) : Eigen::Vector3d(report.bbox.sizes());
+  double from;
+  if (request.height_mm) {
+    from = extent[static_cast<int>(request.up)];
+    if (!(from > 0) || !std::isfinite(from))
+      return make_error(ErrorCode::kInvalidMesh,
+                        fmt::format("model has zero extent along {}", axis_name(request.up)));
+    return *request.height_mm / from;
+  }
+  from = extent.maxCoeff();
+  if (!(from > 0) || !std::isfinite(from)) return make_error(ErrorCode::kInvalidMesh, "model has zero extent");
+  return *request.size_mm / from;
+}
+
+Result<PreparedModel> prepare_model(const std::filesystem::path& path, const ScaleRequest& request) {
+  if (Status s = check_request(request); !s) return s.error();
+  Result<TriangleMesh> mesh = read_mesh(path);
+  if (!mesh) return mesh.error();
+  PreparedModel model;
+  model.input_report = analyze_mesh(*mesh);
+  if (Status s = check_usable(model.input_report); !s)
+    return make_error(s.error().code, path.filename().string() + ": " + s.error().message);
+  Result<double> factor = scale_factor(model.input_report, request);
+  if (!factor) return factor.error();
+  model.scale = *factor;
+  model.flipped = model.input_report.signed_volume < 0;
+  model.up = request.up;
+  model.mesh = scaled(without_unreferenced(oriented_outward(std::move(*mesh), model.input_report)), model.scale);
+  return model;
+}
+
+std::string format_report(const MeshReport& r) {
+  std::string s;
+  s += fmt::format("triangles: {}\n", r.triangles);
+  if (r.degenerate_triangles) s += fmt::format("degenerate triangles: {}\n", r.degenerate_triangles);
+  s += fmt::format("vertices: {}", r.vertices);
+  if (r.unreferenced_vertices) s += fmt::format(" (and {} unreferenced)", r.unreferenced_vertices);
+  s += "\n";
+  if (r.has_nan) s += "coordinates: NaN or infinite values present\n";
+  s += fmt::format("components: {}\n", r.components);
+  s += fmt::format("open edges: {}\n", r.open_edges);
+  s += fmt::format("non-manifold edges: {} / vertices: {}\n", r.nonmanifold_edges, r.nonmanifold_vertices);
+  const char* way = r.signed_volume > 0 ? "outward" : r.signed_volume < 0 ? "inward" : "no volume";
+  if (r.consistently_oriented())
+    s += fmt::format("orientation: consistent, {} (signed volume {})\n", way, num(r.signed_volume));
+  else
+    s += fmt::format("orientation: inconsistent, {} misoriented edges (signed volume {})\n", r.misoriented_edges,
+                     num(r.signed_volume));
+  if (r.bbox.isEmpty()) {
+    s += "bounding box: empty\n";
+  } else {
+    const Eigen::Vector3d size = r.bbox.sizes();
+    s += fmt::format("bounding box: {} x {} x {} (min {}, max {})\n", num(size.x()), num(size.y()), num(size.z()),
+                     vec(r.bbox.min()), vec(r.bbox.max()));
+  }
+  if (Status u = check_usable(r); u)
+    s += "usable: yes\n";
+  else
+    s += "usable: no: " + u.error().message + "\n";
+  return s;
+}
+
+}  // namespace zomefab
