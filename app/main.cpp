@@ -110,6 +110,7 @@ struct FrameArgs {
   double shell = FreeRegionSpec{}.shell_thickness_mm;
   double clearance = FreeRegionSpec{}.clearance_mm;
   int offset_steps = CubeLatticeOptions{}.offset_steps;
+  int rotations = 48;
   bool force = false, quiet = false;
 };
 
@@ -137,6 +138,13 @@ int run_frame(const FrameArgs& a) {
   progress.stage(fmt::format("scaled by {:.6g} (file units to mm); filling with {} cubes", model->scale, a.cube));
   const SurfaceDistance surface(model->mesh);
   auto lattice = cube_lattice_frame(model->mesh, surface, opt, progress.fn());
+  if (!lattice && lattice.error().code == ErrorCode::kTooSmall && a.rotations > 1) {
+    // No cube fits along the model's own axes: turn the frame (thin models often fit tilted).
+    progress.stage(fmt::format("no cube fits along the model's axes; trying {} orientations", a.rotations));
+    opt.rotations = spread_rotations(a.rotations);
+    opt.offset_steps = std::min(opt.offset_steps, 3);
+    lattice = cube_lattice_frame(model->mesh, surface, opt, progress.fn());
+  }
   progress.done();
   if (!lattice) {
     if (lattice.error().code != ErrorCode::kTooSmall) return fail(lattice.error());
@@ -193,9 +201,12 @@ int run_frame(const FrameArgs& a) {
                  {"flipped_to_outward", model->flipped},
                  {"size_mm", {box_mm.sizes().x(), box_mm.sizes().y(), box_mm.sizes().z()}}}},
       {"settings", {{"cube", a.cube}, {"shell_thickness_mm", a.shell}, {"clearance_mm", a.clearance},
-                    {"offset_steps", a.offset_steps}}},
+                    {"offset_steps", opt.offset_steps}, {"orientations_tried", opt.rotations.size()}}},
       {"frame", {{"balls", frame.balls.size()}, {"struts", frame.struts.size()}, {"cubes", lattice->cubes},
                  {"cubes_discarded", lattice->cubes_discarded}, {"translations_tried", lattice->candidates},
+                 {"rotation", {{frame.transform.rotation(0, 0), frame.transform.rotation(0, 1), frame.transform.rotation(0, 2)},
+                               {frame.transform.rotation(1, 0), frame.transform.rotation(1, 1), frame.transform.rotation(1, 2)},
+                               {frame.transform.rotation(2, 0), frame.transform.rotation(2, 1), frame.transform.rotation(2, 2)}}},
                  {"translation_mm", {frame.transform.translation.x(), frame.transform.translation.y(), frame.transform.translation.z()}},
                  {"parts", frame.part_counts()}}},
       {"timing_s", {{"intake", t_intake}, {"frame", t_frame}, {"total", total}}},
@@ -262,6 +273,8 @@ int main(int argc, char** argv) {
     frame->add_option("--shell", fa.shell, "Printed shell thickness in mm")->capture_default_str();
     frame->add_option("--clearance", fa.clearance, "Gap between the shell's inside and any Zome part, mm")->capture_default_str();
     frame->add_option("--offset-steps", fa.offset_steps, "Lattice translations tried per axis")->capture_default_str();
+    frame->add_option("--rotations", fa.rotations, "Frame orientations tried when none fits along the model's axes")
+        ->capture_default_str();
     frame->add_flag("--force", fa.force, "Replace the output folder if it exists");
     frame->add_flag("-q,--quiet", fa.quiet, "No progress or summary");
 

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>
+#include <vector>
 
 #include "zomefab/frame.hpp"
 #include "zomefab/free_region.hpp"
@@ -18,7 +19,10 @@ struct CubeLatticeOptions {
   std::string cube_part = "B0";  // the cube edge: B0 (46.3 mm), B1 (74.9 mm) or B2 (121.1 mm)
   FreeRegionSpec free_region;
   PartGeometry geometry;
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  // Orientations of the frame tried (every ball shares one); the one keeping the most balls
+  // wins. The command line tries the model's own axes first and a spread of others only if no
+  // cube fits that way (the search over placements proper belongs to the optimizer).
+  std::vector<Eigen::Matrix3d> rotations = {Eigen::Matrix3d::Identity()};
   // Translations tried per axis within one cube: offset_steps³ candidates; the one keeping the
   // most balls wins (ties: the first in a fixed order, so the result is deterministic).
   int offset_steps = 4;
@@ -28,15 +32,20 @@ struct CubeLatticeResult {
   Frame frame;
   int cubes = 0;            // cubes in the kept (largest connected) part
   int cubes_discarded = 0;  // valid cubes not connected to it
-  int candidates = 0;       // translations tried
+  int candidates = 0;       // placements (rotation × translation) tried
+  int rotation_index = 0;   // which of options.rotations was chosen
 };
+
+// `count` rotations spread evenly over SO(3), deterministic (a Halton sequence through
+// Shoemake's uniform quaternion map); the first is the identity.
+std::vector<Eigen::Matrix3d> spread_rotations(int count);
 
 // `mesh` in millimetres, outward; `surface` built from it. Error kTooSmall if no cube fits.
 Result<CubeLatticeResult> cube_lattice_frame(const TriangleMesh& mesh, const SurfaceDistance& surface,
                                              const CubeLatticeOptions& options, const ProgressFn& progress = {});
 
 // The smallest uniform scale (millimetres per file unit) at which one cube fits, searched up
-// from `from_scale` by doubling then bisection to within 1 %. Error if none up to 1000×.
+// from `from_scale` by doubling then bisection to within 2 %, over options.rotations. Error if none up to 1000×.
 Result<double> smallest_scale_for_one_cube(const TriangleMesh& unit_mesh, double from_scale,
                                            const CubeLatticeOptions& options);
 

@@ -35,8 +35,9 @@ struct Candidate {
 };
 
 // The lattice nodes and cubes for one translation; returns the largest connected set of cubes.
+// With `first_only`, stops at the first cube that fits (for the smallest-size search).
 Candidate fill(const FreeRegion& region, const CubeLatticeOptions& opt, const Eigen::Matrix3d& rot,
-               const Eigen::Vector3d& origin, double edge_mm, const Eigen::AlignedBox3d& bbox) {
+               const Eigen::Vector3d& origin, double edge_mm, const Eigen::AlignedBox3d& bbox, bool first_only = false) {
   // Lattice range covering the model's box, in lattice coordinates.
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
   for (int c = 0; c < 8; ++c) {
@@ -83,7 +84,10 @@ Candidate fill(const FreeRegion& region, const CubeLatticeOptions& opt, const Ei
         for (const auto& c : kCorner)
           for (int axis = 0; axis < 3 && ok; ++axis)
             if (c[axis] == 0) ok = edge_ok(i + c[0], j + c[1], k + c[2], axis);
-        if (ok) cubes.push_back({i, j, k});
+        if (ok) {
+          cubes.push_back({i, j, k});
+          if (first_only) return {cubes, 8, 0};
+        }
       }
 
   // Connected parts of the cubes: two cubes are joined when they share a ball.
@@ -142,30 +146,36 @@ Result<CubeLatticeResult> cube_lattice_frame(const TriangleMesh& mesh, const Sur
   const double edge_mm = part->length_mm;
   const int steps = options.offset_steps;
 
+  if (options.rotations.empty()) return make_error(ErrorCode::kInvalidArgument, "no frame orientation to try");
   Candidate best;
   Eigen::Vector3d best_origin = bbox.min();
+  int best_rotation = 0;
   int tried = 0;
-  const int total = steps * steps * steps;
-  for (int a = 0; a < steps; ++a)
-    for (int b = 0; b < steps; ++b)
-      for (int c = 0; c < steps; ++c) {
-        const Eigen::Vector3d frac(a, b, c);
-        const Eigen::Vector3d origin = bbox.min() + options.rotation * (edge_mm / steps * frac);
-        Candidate cand = fill(region, options, options.rotation, origin, edge_mm, bbox);
-        ++tried;
-        if (cand.balls > best.balls) {
-          best = std::move(cand);
-          best_origin = origin;
+  const int total = steps * steps * steps * static_cast<int>(options.rotations.size());
+  for (std::size_t r = 0; r < options.rotations.size(); ++r) {
+    const Eigen::Matrix3d& rot = options.rotations[r];
+    for (int a = 0; a < steps; ++a)
+      for (int b = 0; b < steps; ++b)
+        for (int c = 0; c < steps; ++c) {
+          const Eigen::Vector3d frac(a, b, c);
+          const Eigen::Vector3d origin = bbox.min() + rot * (edge_mm / steps * frac);
+          Candidate cand = fill(region, options, rot, origin, edge_mm, bbox);
+          ++tried;
+          if (cand.balls > best.balls) {
+            best = std::move(cand);
+            best_origin = origin;
+            best_rotation = static_cast<int>(r);
+          }
+          report(progress, "cube lattice", static_cast<double>(tried) / total);
         }
-        report(progress, "cube lattice", static_cast<double>(tried) / total);
-      }
+  }
   if (best.cubes.empty())
     return make_error(ErrorCode::kTooSmall, fmt::format("no {} cube fits inside the model's free region", part->name));
 
   // Exact frame: node (i,j,k) is i·ex + j·ey + k·ez with e the cube strut along the blue axes.
   CubeLatticeResult out;
   Frame& f = out.frame;
-  f.transform.rotation = options.rotation;
+  f.transform.rotation = options.rotations[static_cast<std::size_t>(best_rotation)];
   f.transform.translation = best_origin;
   f.free_region = options.free_region;
   f.geometry = options.geometry;
@@ -197,17 +207,51 @@ Result<CubeLatticeResult> cube_lattice_frame(const TriangleMesh& mesh, const Sur
   out.cubes = static_cast<int>(best.cubes.size());
   out.cubes_discarded = best.discarded;
   out.candidates = tried;
+  out.rotation_index = best_rotation;
+  return out;
+}
+
+std::vector<Eigen::Matrix3d> spread_rotations(int count) {
+  const auto halton = [](int i, int base) {
+    double f = 1, r = 0;
+    for (; i > 0; i /= base) {
+      f /= base;
+      r += f * (i % base);
+    }
+    return r;
+  };
+  std::vector<Eigen::Matrix3d> out{Eigen::Matrix3d::Identity()};
+  for (int i = 1; static_cast<int>(out.size()) < count; ++i) {
+    // Shoemake: (u1, u2, u3) uniform in the unit cube -> a uniform unit quaternion.
+    const double u1 = halton(i, 2), u2 = halton(i, 3), u3 = halton(i, 5);
+    const double two_pi = 6.283185307179586;
+    const Eigen::Quaterniond q(std::sqrt(u1) * std::cos(two_pi * u3), std::sqrt(1 - u1) * std::sin(two_pi * u2),
+                               std::sqrt(1 - u1) * std::cos(two_pi * u2), std::sqrt(u1) * std::sin(two_pi * u3));
+    out.push_back(q.normalized().toRotationMatrix());
+  }
   return out;
 }
 
 Result<double> smallest_scale_for_one_cube(const TriangleMesh& unit_mesh, double from_scale,
                                            const CubeLatticeOptions& options) {
-  CubeLatticeOptions quick = options;
-  quick.offset_steps = std::min(options.offset_steps, 3);
+  const auto part = find_part(options.cube_part);
+  if (!part) return make_error(ErrorCode::kInvalidArgument, "unknown cube part " + options.cube_part);
+  const int steps = std::min(options.offset_steps, 3);
+  // Does any placement hold one cube? Stops at the first that does.
   const auto fits = [&](double s) {
     const TriangleMesh m = scaled(unit_mesh, s);
     const SurfaceDistance surface(m);
-    return cube_lattice_frame(m, surface, quick).ok();
+    const FreeRegion region(surface, options.free_region);
+    Eigen::AlignedBox3d bbox;
+    for (const auto& v : m.vertices) bbox.extend(v);
+    for (const Eigen::Matrix3d& rot : options.rotations)
+      for (int a = 0; a < steps; ++a)
+        for (int b = 0; b < steps; ++b)
+          for (int c = 0; c < steps; ++c) {
+            const Eigen::Vector3d origin = bbox.min() + rot * (part->length_mm / steps * Eigen::Vector3d(a, b, c));
+            if (!fill(region, options, rot, origin, part->length_mm, bbox, true).cubes.empty()) return true;
+          }
+    return false;
   };
   double lo = from_scale, hi = from_scale * 2;
   while (!fits(hi)) {
@@ -215,7 +259,7 @@ Result<double> smallest_scale_for_one_cube(const TriangleMesh& unit_mesh, double
     hi *= 2;
     if (hi > from_scale * 1000) return make_error(ErrorCode::kTooSmall, "no cube fits at any size up to 1000 times this one");
   }
-  while (hi / lo > 1.01) {
+  while (hi / lo > 1.02) {
     const double mid = std::sqrt(lo * hi);
     (fits(mid) ? hi : lo) = mid;
   }

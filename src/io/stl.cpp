@@ -1,1 +1,69 @@
-// placeholder
+// Binary STL: 80-byte header, uint32 count, per triangle a unit normal, three float32 corners
+// and a uint16 attribute, all little-endian. Normals are never zero (some slicers reject them).
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+
+#include "zomefab/io.hpp"
+
+namespace zomefab {
+
+namespace {
+
+void put_u32(std::string& out, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xFFu));
+}
+
+void put_f32(std::string& out, double d) { put_u32(out, std::bit_cast<std::uint32_t>(static_cast<float>(d))); }
+
+void put_vec(std::string& out, const Eigen::Vector3d& v) {
+  put_f32(out, v.x());
+  put_f32(out, v.y());
+  put_f32(out, v.z());
+}
+
+bool valid_triangle(const TriangleMesh& mesh, const std::array<int, 3>& t) {
+  const auto n = static_cast<long long>(mesh.vertices.size());
+  for (int i : t)
+    if (i < 0 || i >= n) return false;
+  return true;
+}
+
+}  // namespace
+
+std::string stl_binary(const TriangleMesh& mesh, const std::string& header) {
+  // A binary STL whose header starts with "solid" is taken for ASCII by some readers.
+  std::string head = header;
+  if (head.rfind("solid", 0) == 0) head = "binary " + head;
+  head.resize(80, '\0');
+
+  std::uint32_t count = 0;
+  for (const auto& t : mesh.triangles)
+    if (valid_triangle(mesh, t)) ++count;  // triangles with a bad vertex index are left out
+
+  std::string out;
+  out.reserve(84 + 50 * static_cast<std::size_t>(count));
+  out += head;
+  put_u32(out, count);
+  for (const auto& t : mesh.triangles) {
+    if (!valid_triangle(mesh, t)) continue;
+    const Eigen::Vector3d& a = mesh.vertices[static_cast<std::size_t>(t[0])];
+    const Eigen::Vector3d& b = mesh.vertices[static_cast<std::size_t>(t[1])];
+    const Eigen::Vector3d& c = mesh.vertices[static_cast<std::size_t>(t[2])];
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    const double len = n.norm();
+    if (len > 0 && std::isfinite(len)) n /= len;
+    else n = Eigen::Vector3d::UnitZ();  // degenerate: any unit vector, never zero
+    put_vec(out, n);
+    put_vec(out, a);
+    put_vec(out, b);
+    put_vec(out, c);
+    out.push_back('\0');
+    out.push_back('\0');
+  }
+  return out;
+}
+
+}  // namespace zomefab

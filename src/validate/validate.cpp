@@ -250,10 +250,11 @@ Result<ValidationReport> validate_folder(const std::filesystem::path& dir) {
     try {
       const auto b = nlohmann::json::parse(*bj);
       std::map<std::string, int> got;
-      got["ball"] = b.at("balls").get<int>();
       for (const auto& part : b.at("parts")) got[part.at("part").get<std::string>()] += part.at("count").get<int>();
       std::erase_if(got, [](const auto& kv) { return kv.second == 0; });
-      if (got != want) rep.problems.push_back("bom.json does not match the frame");
+      if (got != want || b.at("balls").get<int>() != want["ball"] ||
+          b.at("struts").get<int>() != static_cast<int>(f.struts.size()))
+        rep.problems.push_back("bom.json does not match the frame");
     } catch (const std::exception& e) {
       rep.problems.push_back(fmt::format("bom.json is malformed: {}", e.what()));
     }
