@@ -227,6 +227,8 @@ Result<ValidationReport> validate_folder(const std::filesystem::path& dir) {
   // Parts list equals the frame.
   std::map<std::string, int> want = f.part_counts();
   want["ball"] = static_cast<int>(f.balls.size());
+  const int want_balls = want["ball"];
+  std::erase_if(want, [](const auto& kv) { return kv.second == 0; });
   if (const auto csv = read_text_file(dir / "bom.csv"); !csv) {
     rep.problems.push_back("bom.csv: " + csv.error().message);
   } else {
@@ -252,7 +254,7 @@ Result<ValidationReport> validate_folder(const std::filesystem::path& dir) {
       std::map<std::string, int> got;
       for (const auto& part : b.at("parts")) got[part.at("part").get<std::string>()] += part.at("count").get<int>();
       std::erase_if(got, [](const auto& kv) { return kv.second == 0; });
-      if (got != want || b.at("balls").get<int>() != want["ball"] ||
+      if (got != want || b.at("balls").get<int>() != want_balls ||
           b.at("struts").get<int>() != static_cast<int>(f.struts.size()))
         rep.problems.push_back("bom.json does not match the frame");
     } catch (const std::exception& e) {
