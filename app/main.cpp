@@ -228,8 +228,8 @@ int run_frame(const FrameArgs& a) {
     fmt::print("{}: scaled by {:.6g} to {:.0f} x {:.0f} x {:.0f} mm{}\n", a.model, model->scale, box_mm.sizes().x(),
                box_mm.sizes().y(), box_mm.sizes().z(), model->flipped ? " (faces flipped to point outward)" : "");
     std::string parts;
-    for (const auto& [name, n] : frame.part_counts()) parts += fmt::format(" {}×{}", n, name);
-    fmt::print("frame: {} balls, {} struts ({} ), {} cubes; {:.1f} s\n", frame.balls.size(), frame.struts.size(), parts,
+    for (const auto& [name, n] : frame.part_counts()) parts += fmt::format("{}{}×{}", parts.empty() ? "" : " ", n, name);
+    fmt::print("frame: {} balls, {} struts ({}), {} cubes; {:.1f} s\n", frame.balls.size(), frame.struts.size(), parts,
                lattice->cubes, total);
     for (const auto& k : bom.kits)
       if (k.kits_needed > 0) fmt::print("kits: {} {} kit(s)\n", k.kits_needed, k.kit);
