@@ -12,6 +12,7 @@
 #include <string>
 
 #include "zomefab/cube_lattice.hpp"
+#include "zomefab/pipeline.hpp"
 #include "zomefab/free_region.hpp"
 #include "zomefab/io.hpp"
 #include "zomefab/mesh.hpp"
@@ -68,22 +69,6 @@ class Progress {
   int pct_ = -1;
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-nlohmann::json report_json(const MeshReport& r) {
-  return {{"triangles", r.triangles},
-          {"vertices", r.vertices},
-          {"components", r.components},
-          {"open_edges", r.open_edges},
-          {"nonmanifold_edges", r.nonmanifold_edges},
-          {"nonmanifold_vertices", r.nonmanifold_vertices},
-          {"signed_volume", r.signed_volume},
-          {"bbox_min", {r.bbox.min().x(), r.bbox.min().y(), r.bbox.min().z()}},
-          {"bbox_max", {r.bbox.max().x(), r.bbox.max().y(), r.bbox.max().z()}}};
-}
-
 struct ScaleOptions {
   std::optional<double> height, size;
   std::string up = "y";
@@ -106,134 +91,96 @@ int run_info(const std::string& path) {
 struct FrameArgs {
   std::string model, out;
   ScaleOptions scale;
-  std::string cube = "B0";
-  double shell = FreeRegionSpec{}.shell_thickness_mm;
-  double clearance = FreeRegionSpec{}.clearance_mm;
-  int offset_steps = CubeLatticeOptions{}.offset_steps;
-  int rotations = 48;
+  FrameJobOptions job;
+  std::string inventory;
+  std::string weights;
+  std::string distance = "surface";
+  bool no_optimize = false;
+  bool no_segments = false;
   bool force = false, quiet = false;
 };
 
-int run_frame(const FrameArgs& a) {
-  const auto t0 = std::chrono::steady_clock::now();
+// "1,100,1,1" -> weights (dist, reg, val, sim).
+Status parse_weights(const std::string& text, EnergyWeights& w) {
+  std::array<double, 4> v{};
+  std::size_t n = 0, pos = 0;
+  while (n < 4 && pos <= text.size()) {
+    const auto comma = text.find(',', pos);
+    const std::string part = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    try {
+      std::size_t used = 0;
+      v[n] = std::stod(part, &used);
+      if (used != part.size() || v[n] < 0) throw std::invalid_argument(part);
+    } catch (...) {
+      return make_error(ErrorCode::kInvalidArgument, "--weights takes four numbers >= 0: dist,reg,val,sim");
+    }
+    ++n;
+    if (comma == std::string::npos) break;
+    pos = comma + 1;
+  }
+  if (n != 4 || pos > text.size()) return make_error(ErrorCode::kInvalidArgument, "--weights takes four numbers >= 0: dist,reg,val,sim");
+  w = {v[0], v[1], v[2], v[3]};
+  return {};
+}
+
+int run_frame(FrameArgs& a) {
   Progress progress(a.quiet);
   if (!a.scale.height && !a.scale.size)
     return fail(make_error(ErrorCode::kInvalidArgument, "give the size to build: --height MM or --size MM"));
-  if (a.shell <= 0 || a.clearance < 0)
+  const FreeRegionSpec& fr = a.job.lattice.free_region;
+  if (!(fr.shell_thickness_mm > 0) || !(fr.clearance_mm >= 0))
     return fail(make_error(ErrorCode::kInvalidArgument, "--shell must be > 0 and --clearance >= 0"));
   // Refuse an existing output folder before doing any work.
   std::error_code ec;
   if (fs::exists(a.out, ec) && !a.force)
     return fail(make_error(ErrorCode::kIo, fmt::format("output folder {} exists; use --force to replace it", a.out)));
-
-  progress.stage("reading " + a.model);
-  auto model = prepare_model(a.model, a.scale.request());
-  if (!model) return fail(model.error());
-  const double t_intake = seconds_since(t0);
-
-  CubeLatticeOptions opt;
-  opt.cube_part = a.cube;
-  opt.free_region = {a.shell, a.clearance};
-  opt.offset_steps = a.offset_steps;
-  progress.stage(fmt::format("scaled by {:.6g} (file units to mm); filling with {} cubes", model->scale, a.cube));
-  const SurfaceDistance surface(model->mesh);
-  auto lattice = cube_lattice_frame(model->mesh, surface, opt, progress.fn());
-  if (!lattice && lattice.error().code == ErrorCode::kTooSmall && a.rotations > 1) {
-    // No cube fits along the model's own axes: turn the frame (thin models often fit tilted).
-    progress.stage(fmt::format("no cube fits along the model's axes; trying {} orientations", a.rotations));
-    opt.rotations = spread_rotations(a.rotations);
-    opt.offset_steps = std::min(opt.offset_steps, 3);
-    lattice = cube_lattice_frame(model->mesh, surface, opt, progress.fn());
+  if (!a.weights.empty())
+    if (Status st = parse_weights(a.weights, a.job.anneal.energy.weights); !st) return fail(st.error());
+  a.job.anneal.energy.mode = a.distance == "nodes" ? DistanceMode::kBallToSurface : DistanceMode::kSurfaceToBall;
+  if (!a.inventory.empty()) {
+    auto inv = parse_inventory(a.inventory);
+    if (!inv) return fail(inv.error());
+    a.job.anneal.inventory = *inv;
   }
+  a.job.model = a.model;
+  a.job.scale = a.scale.request();
+  a.job.optimize = !a.no_optimize;
+  a.job.segments = !a.no_segments;
+
+  auto result = run_frame_job(a.job, progress.fn(), [&](std::string_view s) { progress.stage(s); });
   progress.done();
-  if (!lattice) {
-    if (lattice.error().code != ErrorCode::kTooSmall) return fail(lattice.error());
-    // Say the smallest size that works, in the user's own terms.
-    const TriangleMesh unit = scaled(model->mesh, 1.0 / model->scale);
-    auto min_scale = smallest_scale_for_one_cube(unit, model->scale, opt);
-    const auto& box = model->input_report.bbox;
-    const Eigen::Vector3d ext = box.max() - box.min();
-    std::string hint;
-    if (min_scale) {
-      hint = a.scale.height ? fmt::format("; the smallest height that holds one {} cube is about {:.0f} mm (--height {:.0f})",
-                                          a.cube, std::ceil(ext[static_cast<int>(model->up)] * *min_scale),
-                                          std::ceil(ext[static_cast<int>(model->up)] * *min_scale))
-                            : fmt::format("; the smallest size that holds one {} cube is about {:.0f} mm (--size {:.0f})",
-                                          a.cube, std::ceil(ext.maxCoeff() * *min_scale), std::ceil(ext.maxCoeff() * *min_scale));
-    }
-    return fail(make_error(ErrorCode::kTooSmall,
-                           fmt::format("model too small: {} at this size with shell {:.1f} mm + clearance {:.1f} mm{}",
-                                       lattice.error().message, a.shell, a.clearance, hint)));
-  }
-  const Frame& frame = lattice->frame;
-  const double t_frame = seconds_since(t0) - t_intake;
-
-  // Never write a frame the validator would refuse.
-  progress.stage("checking the frame");
-  const ValidationReport check = validate_frame(frame, &surface);
-  if (!check.ok()) {
-    fmt::print(stderr, "zomefab: internal error: the frame failed its own check:\n");
-    for (const auto& p : check.problems) fmt::print(stderr, "  {}\n", p);
-    return kExitInternal;
-  }
+  if (!result) return fail(result.error());
 
   progress.stage("writing " + a.out);
   auto out = StagedOutput::begin(a.out, a.force);
   if (!out) return fail(out.error());
-  const Bom bom = compute_bom(frame);
-  nlohmann::json fj = frame_to_json(frame);
-  fj["model"] = {{"source", fs::absolute(a.model).string()},
-                 {"file", "model.stl"},
-                 {"scale_mm_per_file_unit", model->scale},
-                 {"up", axis_name(model->up)},
-                 {"flipped_to_outward", model->flipped}};
-  Eigen::AlignedBox3d box_mm;
-  for (const auto& v : model->mesh.vertices) box_mm.extend(v);
-  const double total = seconds_since(t0);
-  nlohmann::json report = {
-      {"zomefab_version", kVersion},
-      {"command", "frame"},
-      {"input", {{"path", fs::absolute(a.model).string()}, {"mesh", report_json(model->input_report)}}},
-      {"scale", {{"mm_per_file_unit", model->scale},
-                 {"up", axis_name(model->up)},
-                 {"requested_height_mm", a.scale.height ? nlohmann::json(*a.scale.height) : nlohmann::json(nullptr)},
-                 {"requested_size_mm", a.scale.size ? nlohmann::json(*a.scale.size) : nlohmann::json(nullptr)},
-                 {"flipped_to_outward", model->flipped},
-                 {"size_mm", {box_mm.sizes().x(), box_mm.sizes().y(), box_mm.sizes().z()}}}},
-      {"settings", {{"cube", a.cube}, {"shell_thickness_mm", a.shell}, {"clearance_mm", a.clearance},
-                    {"offset_steps", opt.offset_steps}, {"orientations_tried", opt.rotations.size()}}},
-      {"frame", {{"balls", frame.balls.size()}, {"struts", frame.struts.size()}, {"cubes", lattice->cubes},
-                 {"cubes_discarded", lattice->cubes_discarded}, {"translations_tried", lattice->candidates},
-                 {"rotation", {{frame.transform.rotation(0, 0), frame.transform.rotation(0, 1), frame.transform.rotation(0, 2)},
-                               {frame.transform.rotation(1, 0), frame.transform.rotation(1, 1), frame.transform.rotation(1, 2)},
-                               {frame.transform.rotation(2, 0), frame.transform.rotation(2, 1), frame.transform.rotation(2, 2)}}},
-                 {"translation_mm", {frame.transform.translation.x(), frame.transform.translation.y(), frame.transform.translation.z()}},
-                 {"parts", frame.part_counts()}}},
-      {"timing_s", {{"intake", t_intake}, {"frame", t_frame}, {"total", total}}},
-  };
-  for (auto [name, text] : std::initializer_list<std::pair<const char*, std::string>>{
-           {"frame.vZome", vzome_document(frame)},
-           {"frame.vef", vef_document(frame)},
-           {"frame.json", fj.dump(1)},
-           {"bom.csv", bom_csv(bom)},
-           {"bom.json", bom_json(bom).dump(1)},
-           {"preview.ply", preview_ply(frame)},
-           {"model.stl", stl_binary(model->mesh, "zomefab model, millimetres")},
-           {"report.json", report.dump(1)}}) {
+  for (const auto& [name, text] : result->files)
     if (Status st = out->write(name, text); !st) return fail(st.error());
-  }
   if (Status st = out->commit(); !st) return fail(st.error());
 
   if (!a.quiet) {
-    fmt::print("{}: scaled by {:.6g} to {:.0f} x {:.0f} x {:.0f} mm{}\n", a.model, model->scale, box_mm.sizes().x(),
-               box_mm.sizes().y(), box_mm.sizes().z(), model->flipped ? " (faces flipped to point outward)" : "");
+    const Frame& frame = result->frame;
+    const auto& m = result->model;
+    Eigen::AlignedBox3d box;
+    for (const auto& v : m.mesh.vertices) box.extend(v);
+    fmt::print("{}: scaled by {:.6g} to {:.0f} x {:.0f} x {:.0f} mm{}\n", a.model, m.scale, box.sizes().x(), box.sizes().y(),
+               box.sizes().z(), m.flipped ? " (faces flipped to point outward)" : "");
     std::string parts;
     for (const auto& [name, n] : frame.part_counts()) parts += fmt::format("{}{}×{}", parts.empty() ? "" : " ", n, name);
-    fmt::print("frame: {} balls, {} struts ({}), {} cubes; {:.1f} s\n", frame.balls.size(), frame.struts.size(), parts,
-               lattice->cubes, total);
+    fmt::print("frame: {} balls, {} struts ({})\n", frame.balls.size(), frame.struts.size(), parts);
+    const Coverage& c0 = result->coverage_before;
+    const Coverage& c1 = result->coverage_after;
+    if (result->anneal)
+      fmt::print("optimized: energy {:.4g} -> {:.4g}; surface to nearest ball p95 {:.1f} -> {:.1f} mm; pegs reach {:.0f}% -> {:.0f}% of the surface; {} proposals in {:.2f} s\n",
+                 result->energy_before.total, result->energy_after.total, c0.p95, c1.p95, 100 * c0.peg_fraction,
+                 100 * c1.peg_fraction, result->anneal->proposals, result->anneal->seconds);
+    else
+      fmt::print("cube lattice (not optimized): surface to nearest ball p95 {:.1f} mm; pegs reach {:.0f}% of the surface\n",
+                 c0.p95, 100 * c0.peg_fraction);
+    const Bom bom = compute_bom(frame);
     for (const auto& k : bom.kits)
       if (k.kits_needed > 0) fmt::print("kits: {} {} kit(s)\n", k.kits_needed, k.kit);
-    fmt::print("wrote {}\n", a.out);
+    fmt::print("wrote {} in {:.1f} s\n", a.out, result->report["timing_s"]["total"].get<double>());
   }
   return 0;
 }
@@ -265,16 +212,32 @@ int main(int argc, char** argv) {
     info->add_option("MODEL", info_path, "Mesh file (OBJ, STL, PLY, OFF)")->required();
 
     FrameArgs fa;
-    auto* frame = app.add_subcommand("frame", "Fill a model with a Zome frame and write it to a folder");
+    auto* frame = app.add_subcommand("frame", "Fill a model with a Zome frame, optimize it and write it to a folder");
     frame->add_option("MODEL", fa.model, "Mesh file (OBJ, STL, PLY, OFF)")->required();
     fa.scale.add(frame);
     frame->add_option("-o,--output", fa.out, "Output folder (written completely or not at all)")->required();
-    frame->add_option("--cube", fa.cube, "Cube edge strut: B0, B1 or B2")->capture_default_str();
-    frame->add_option("--shell", fa.shell, "Printed shell thickness in mm")->capture_default_str();
-    frame->add_option("--clearance", fa.clearance, "Gap between the shell's inside and any Zome part, mm")->capture_default_str();
-    frame->add_option("--offset-steps", fa.offset_steps, "Lattice translations tried per axis")->capture_default_str();
-    frame->add_option("--rotations", fa.rotations, "Frame orientations tried when none fits along the model's axes")
+    auto& job = fa.job;
+    frame->add_option("--cube", job.lattice.cube_part, "Cube edge strut of the initial lattice: B0, B1 or B2")->capture_default_str();
+    frame->add_option("--shell", job.lattice.free_region.shell_thickness_mm, "Printed shell thickness in mm")->capture_default_str();
+    frame->add_option("--clearance", job.lattice.free_region.clearance_mm, "Gap between the shell's inside and any Zome part, mm")
         ->capture_default_str();
+    frame->add_option("--offset-steps", job.lattice.offset_steps, "Lattice translations tried per axis")->capture_default_str();
+    frame->add_option("--rotations", job.fallback_rotations, "Orientations tried when none fits along the model's axes (--no-optimize)")
+        ->capture_default_str();
+    frame->add_option("--placements", job.placement_rotations, "Frame orientations scored by the energy (optimized runs)")
+        ->capture_default_str();
+    frame->add_flag("--no-optimize", fa.no_optimize, "Keep the cube lattice (the paper's initialization) as it is");
+    frame->add_flag("--no-segments", fa.no_segments, "Do not give the model's SDF segments cubes of their own");
+    frame->add_option("--seed", job.anneal.seed, "Random seed of the optimizer")->capture_default_str();
+    frame->add_option("--t-end", job.anneal.t_end, "Final temperature (T starts at --t-init, x0.99 every 100 proposals)")->capture_default_str();
+    frame->add_option("--t-init", job.anneal.t_init, "Initial temperature")->capture_default_str();
+    frame->add_option("--weights", fa.weights, "Energy weights dist,reg,val,sim (default 1,100,1,1)");
+    frame->add_option("--distance", fa.distance, "Distance term: surface (each surface sample to its nearest ball) or nodes (paper Eq. 2)")
+        ->check(CLI::IsMember({"surface", "nodes"}))->capture_default_str();
+    frame->add_option("--n-target", job.anneal.energy.n_target, "Target number of parts (balls + struts); 0 = from the model")
+        ->capture_default_str();
+    frame->add_option("--samples", job.energy_samples, "Surface samples in the energy")->capture_default_str();
+    frame->add_option("--inventory", fa.inventory, "Cap the parts: a kit (basic, creator1, basic:N) or a CSV/JSON file of part counts");
     frame->add_flag("--force", fa.force, "Replace the output folder if it exists");
     frame->add_flag("-q,--quiet", fa.quiet, "No progress or summary");
 

@@ -6,6 +6,7 @@
 
 #include "zomefab/collision.hpp"
 #include "zomefab/cube_lattice.hpp"
+#include "zomefab/distance_field.hpp"
 #include "zomefab/free_region.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/zome.hpp"
@@ -101,3 +102,99 @@ BENCHMARK_CAPTURE(BM_CubeLattice, nefertiti, "nefertiti.obj")->Unit(benchmark::k
 }  // namespace
 
 BENCHMARK_MAIN();
+
+// ---- The distance field (fast path of FreeRegion) ------------------------------------------
+namespace {
+
+// nefertiti at 400 mm: the exact distance, the 1 mm field, and random queries inside the model.
+struct FieldFixture {
+  const PreparedModel& m = model("nefertiti.obj");
+  SurfaceDistance surface{m.mesh};
+  DistanceField field = [this] {
+    auto f = DistanceField::build(m.mesh, 1.0);
+    if (!f) throw std::runtime_error(f.error().message);
+    return std::move(*f);
+  }();
+  std::vector<Eigen::Vector3d> points;                                 // uniform in the bounding box
+  std::vector<Eigen::Vector3d> inside;                                 // uniform inside the model
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> b0_struts;  // B0-long, starting inside
+  FieldFixture() {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::normal_distribution<double> g(0, 1);
+    const Eigen::AlignedBox3d& box = field.mesh_box();
+    auto in_box = [&] { return Eigen::Vector3d(box.min() + (box.sizes().array() * Eigen::Array3d(u(rng), u(rng), u(rng))).matrix()); };
+    while (points.size() < 4096) points.push_back(in_box());
+    while (inside.size() < 4096) {
+      const Eigen::Vector3d p = in_box();
+      if (surface.inside(p)) inside.push_back(p);
+    }
+    for (const auto& a : inside) b0_struts.emplace_back(a, a + 46.3 * Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized());
+  }
+};
+const FieldFixture& fixture() {
+  static const FieldFixture f;
+  return f;
+}
+
+void BM_FieldBounds(benchmark::State& state) {
+  const FieldFixture& f = fixture();
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(f.field.bounds(f.points[i++ & 4095]));
+  state.counters["voxels"] = static_cast<double>(f.field.stored_voxels());
+}
+BENCHMARK(BM_FieldBounds);
+
+void sphere_bench(benchmark::State& state, bool fast) {
+  const FieldFixture& f = fixture();
+  const FreeRegion region(f.surface, FreeRegionSpec{}, fast ? &f.field : nullptr);
+  const double r = PartGeometry{}.ball_radius;
+  std::size_t i = 0, yes = 0, n = 0;
+  for (auto _ : state) {
+    const bool h = region.holds_sphere(f.inside[i++ & 4095], r);
+    benchmark::DoNotOptimize(h);
+    yes += h, ++n;
+  }
+  state.counters["held"] = static_cast<double>(yes) / static_cast<double>(std::max<std::size_t>(n, 1));
+}
+void BM_FreeRegionSphereExact(benchmark::State& state) { sphere_bench(state, false); }
+void BM_FreeRegionSphereFast(benchmark::State& state) { sphere_bench(state, true); }
+BENCHMARK(BM_FreeRegionSphereExact);
+BENCHMARK(BM_FreeRegionSphereFast);
+
+void capsule_bench(benchmark::State& state, bool fast) {
+  const FieldFixture& f = fixture();
+  const FreeRegion region(f.surface, FreeRegionSpec{}, fast ? &f.field : nullptr);
+  const double r = PartGeometry{}.blue_radius;
+  std::size_t i = 0, yes = 0, n = 0;
+  for (auto _ : state) {
+    const auto& [a, b] = f.b0_struts[i++ & 4095];
+    const bool h = region.holds_capsule(a, b, r);
+    benchmark::DoNotOptimize(h);
+    yes += h, ++n;
+  }
+  state.counters["held"] = static_cast<double>(yes) / static_cast<double>(std::max<std::size_t>(n, 1));
+}
+void BM_FreeRegionCapsuleExact(benchmark::State& state) { capsule_bench(state, false); }
+void BM_FreeRegionCapsuleFast(benchmark::State& state) { capsule_bench(state, true); }
+BENCHMARK(BM_FreeRegionCapsuleExact);
+BENCHMARK(BM_FreeRegionCapsuleFast);
+
+void BM_FieldBuild(benchmark::State& state) {
+  const PreparedModel& m = model("nefertiti.obj");
+  std::size_t voxels = 0, bytes = 0;
+  for (auto _ : state) {
+    auto f = DistanceField::build(m.mesh, 1.0);
+    if (!f) {
+      state.SkipWithError(f.error().message.c_str());
+      break;
+    }
+    voxels = f->stored_voxels();
+    bytes = f->memory_bytes();
+  }
+  state.counters["voxels"] = static_cast<double>(voxels);
+  state.counters["MB"] = static_cast<double>(bytes) / 1e6;
+}
+BENCHMARK(BM_FieldBuild)->Unit(benchmark::kSecond)->Iterations(2);
+
+}  // namespace

@@ -7,10 +7,19 @@ add_library(zomefab_core STATIC
   zome/collision.cpp
   frame/frame.cpp
   frame/cube_lattice.cpp
+  frame/surface_samples.cpp
+  frame/energy.cpp
+  frame/work_frame.cpp
+  frame/anneal.cpp
+  frame/coverage.cpp
+  frame/segment_init.cpp
   mesh/triangle_mesh.cpp
   mesh/mesh_check.cpp
   mesh/cgal_io.cpp
   mesh/cgal_distance.cpp
+  mesh/cgal_raycast.cpp
+  mesh/vdb_distance.cpp
+  mesh/cgal_segmentation.cpp
   io/vzome.cpp
   io/vef.cpp
   io/frame_json.cpp
@@ -19,11 +28,12 @@ add_library(zomefab_core STATIC
   io/stl.cpp
   io/output_folder.cpp
   validate/validate.cpp
+  pipeline/frame_job.cpp
 )
 target_include_directories(zomefab_core
   PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb spdlog::spdlog)
+  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb spdlog::spdlog OpenVDB::openvdb)
 target_compile_options(zomefab_core PRIVATE -Wall -Wextra)

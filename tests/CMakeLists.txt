@@ -10,7 +10,12 @@ add_executable(zomefab_tests
   test_io_roundtrip.cpp
   test_validate.cpp
   test_cli.cpp
+  test_anneal.cpp
+  test_segment_init.cpp
+  test_distance_field.cpp
+  test_segmentation.cpp
 )
+target_include_directories(zomefab_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_tests PRIVATE zomefab_core GTest::gtest_main pugixml::pugixml)
 target_compile_definitions(zomefab_tests PRIVATE
   ZOMEFAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"

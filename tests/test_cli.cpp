@@ -59,20 +59,20 @@ TEST(Cli, FrameThenValidateOnTheBundledModel) {
     EXPECT_TRUE(fs::is_regular_file(d / "out" / f)) << f;
   const CliRun v = run("validate " + (d / "out").string());
   EXPECT_EQ(v.code, 0) << v.out;
-  EXPECT_EQ(slurp(kSpot), before) << "the input was modified";
+  EXPECT_TRUE(slurp(kSpot) == before) << "the input was modified";
 
   // Same input, same options: byte-identical frame.
   const CliRun r2 = run("frame " + kSpot + " --height 400 --quiet -o " + (d / "again").string());
   ASSERT_EQ(r2.code, 0) << r2.out;
   EXPECT_TRUE(r2.out.empty()) << r2.out;
-  EXPECT_EQ(slurp(d / "out" / "frame.json"), slurp(d / "again" / "frame.json"));
-  EXPECT_EQ(slurp(d / "out" / "frame.vZome"), slurp(d / "again" / "frame.vZome"));
+  EXPECT_TRUE(slurp(d / "out" / "frame.json") == slurp(d / "again" / "frame.json")) << "same input, same seed, other frame";
+  EXPECT_TRUE(slurp(d / "out" / "frame.vZome") == slurp(d / "again" / "frame.vZome"));
 
   // An existing folder is not replaced without --force, and is left as it was.
   const CliRun r3 = run("frame " + kSpot + " --height 300 -o " + (d / "out").string());
   EXPECT_EQ(r3.code, 2);
   EXPECT_NE(r3.out.find("--force"), std::string::npos);
-  EXPECT_EQ(slurp(d / "out" / "frame.json"), slurp(d / "again" / "frame.json"));
+  EXPECT_TRUE(slurp(d / "out" / "frame.json") == slurp(d / "again" / "frame.json")) << "the existing folder was changed";
   fs::remove_all(d);
 }
 

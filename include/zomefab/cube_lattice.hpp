@@ -4,10 +4,13 @@
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "zomefab/frame.hpp"
+#include "zomefab/distance_field.hpp"
 #include "zomefab/free_region.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/progress.hpp"
@@ -26,6 +29,17 @@ struct CubeLatticeOptions {
   // Translations tried per axis within one cube: offset_steps³ candidates; the one keeping the
   // most balls wins (ties: the first in a fixed order, so the result is deterministic).
   int offset_steps = 4;
+  // Exact translations instead of the offset grid: lattice node (i,j,k) at base_origin_mm +
+  // R·(mm_per_unit·(offset + i·ex + j·ey + k·ez)), so frames built with different offsets from
+  // one base share one exact lattice and can be joined by real struts (segments, §3.1).
+  std::optional<Eigen::Vector3d> base_origin_mm;
+  std::vector<GVec3> exact_offsets;
+  // Keep only cubes whose centre (model mm) passes; and look only inside this box.
+  std::function<bool(const Eigen::Vector3d&)> cube_filter;
+  std::optional<Eigen::AlignedBox3d> box;
+  // A distance field of this same mesh for the fast path of the free-region tests (answers
+  // are the same); nullptr: exact queries only.
+  const DistanceField* field = nullptr;
 };
 
 struct CubeLatticeResult {
@@ -34,6 +48,7 @@ struct CubeLatticeResult {
   int cubes_discarded = 0;  // valid cubes not connected to it
   int candidates = 0;       // placements (rotation × translation) tried
   int rotation_index = 0;   // which of options.rotations was chosen
+  GVec3 exact_offset;       // which of options.exact_offsets was chosen (zero otherwise)
 };
 
 // `count` rotations spread evenly over SO(3), deterministic (a Halton sequence through

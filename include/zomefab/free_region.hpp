@@ -28,9 +28,20 @@ class SurfaceDistance {
   std::unique_ptr<Impl> impl_;
 };
 
+class DistanceField;  // distance_field.hpp
+
 class FreeRegion {
  public:
   FreeRegion(const SurfaceDistance& surface, FreeRegionSpec spec) : surface_(&surface), spec_(spec) {}
+  // With a sampled distance field of the same mesh as the fast path: its guaranteed bounds
+  // decide most queries and the exact distance is asked only when they cannot. The answers are
+  // the exact ones (holds_capsule: up to the same 0.05 mm slack). `field` may be null (exact
+  // only); it and `surface` must outlive the FreeRegion.
+  FreeRegion(const SurfaceDistance& surface, FreeRegionSpec spec, const DistanceField* field)
+      : surface_(&surface), field_(field), spec_(spec) {}
+  void set_field(const DistanceField* field) { field_ = field; }
+  const DistanceField* field() const { return field_; }
+
   // A sphere of `radius` about c lies at least depth_mm below the surface.
   bool holds_sphere(const Eigen::Vector3d& c, double radius) const;
   // Every point of the capsule [a,b] with `radius` lies at least depth_mm below the surface.
@@ -41,6 +52,7 @@ class FreeRegion {
 
  private:
   const SurfaceDistance* surface_;
+  const DistanceField* field_ = nullptr;
   FreeRegionSpec spec_;
 };
 

@@ -84,6 +84,7 @@ Candidate fill(const FreeRegion& region, const CubeLatticeOptions& opt, const Ei
         for (const auto& c : kCorner)
           for (int axis = 0; axis < 3 && ok; ++axis)
             if (c[axis] == 0) ok = edge_ok(i + c[0], j + c[1], k + c[2], axis);
+        if (ok && opt.cube_filter && !opt.cube_filter(node_mm(i, j, k) + rot * (0.5 * edge_mm * Eigen::Vector3d::Ones()))) ok = false;
         if (ok) {
           cubes.push_back({i, j, k});
           if (first_only) return {cubes, 8, 0};
@@ -142,32 +143,44 @@ Result<CubeLatticeResult> cube_lattice_frame(const TriangleMesh& mesh, const Sur
 
   Eigen::AlignedBox3d bbox;
   for (const auto& v : mesh.vertices) bbox.extend(v);
-  const FreeRegion region(surface, options.free_region);
+  if (options.box) bbox = bbox.intersection(*options.box);
+  if (bbox.isEmpty()) return make_error(ErrorCode::kTooSmall, "the box to fill is empty");
+  const FreeRegion region(surface, options.free_region, options.field);
   const double edge_mm = part->length_mm;
   const int steps = options.offset_steps;
 
   if (options.rotations.empty()) return make_error(ErrorCode::kInvalidArgument, "no frame orientation to try");
+  const bool exact = options.base_origin_mm.has_value();
+  if (exact && options.exact_offsets.empty()) return make_error(ErrorCode::kInvalidArgument, "no exact offsets to try");
+  const int per_rotation = exact ? static_cast<int>(options.exact_offsets.size()) : steps * steps * steps;
   Candidate best;
   Eigen::Vector3d best_origin = bbox.min();
   int best_rotation = 0;
+  GVec3 best_offset{};
   int tried = 0;
-  const int total = steps * steps * steps * static_cast<int>(options.rotations.size());
+  const int total = per_rotation * static_cast<int>(options.rotations.size());
   for (std::size_t r = 0; r < options.rotations.size(); ++r) {
     const Eigen::Matrix3d& rot = options.rotations[r];
-    for (int a = 0; a < steps; ++a)
-      for (int b = 0; b < steps; ++b)
-        for (int c = 0; c < steps; ++c) {
-          const Eigen::Vector3d frac(a, b, c);
-          const Eigen::Vector3d origin = bbox.min() + rot * (edge_mm / steps * frac);
-          Candidate cand = fill(region, options, rot, origin, edge_mm, bbox);
-          ++tried;
-          if (cand.balls > best.balls) {
-            best = std::move(cand);
-            best_origin = origin;
-            best_rotation = static_cast<int>(r);
-          }
-          report(progress, "cube lattice", static_cast<double>(tried) / total);
-        }
+    for (int n = 0; n < per_rotation; ++n) {
+      Eigen::Vector3d origin;
+      GVec3 offset{};
+      if (exact) {
+        offset = options.exact_offsets[static_cast<std::size_t>(n)];
+        origin = *options.base_origin_mm + rot * (kMmPerUnit * offset.to_double());
+      } else {
+        const Eigen::Vector3d frac(n / (steps * steps), (n / steps) % steps, n % steps);
+        origin = bbox.min() + rot * (edge_mm / steps * frac);
+      }
+      Candidate cand = fill(region, options, rot, origin, edge_mm, bbox);
+      ++tried;
+      if (cand.balls > best.balls) {
+        best = std::move(cand);
+        best_origin = exact ? *options.base_origin_mm : origin;
+        best_offset = offset;
+        best_rotation = static_cast<int>(r);
+      }
+      report(progress, "cube lattice", static_cast<double>(tried) / total);
+    }
   }
   if (best.cubes.empty())
     return make_error(ErrorCode::kTooSmall, fmt::format("no {} cube fits inside the model's free region", part->name));
@@ -188,7 +201,7 @@ Result<CubeLatticeResult> cube_lattice_frame(const TriangleMesh& mesh, const Sur
   const auto node_id = [&](const std::array<int, 3>& n) {
     return static_cast<int>(std::lower_bound(nodes.begin(), nodes.end(), n) - nodes.begin());
   };
-  for (const auto& n : nodes) f.add_ball(Golden{n[0], 0} * e[0] + Golden{n[1], 0} * e[1] + Golden{n[2], 0} * e[2]);
+  for (const auto& n : nodes) f.add_ball(best_offset + Golden{n[0], 0} * e[0] + Golden{n[1], 0} * e[1] + Golden{n[2], 0} * e[2]);
   std::vector<std::array<int, 4>> edges;  // (i, j, k, axis), each once
   for (const auto& q : best.cubes)
     for (int c = 0; c < 8; ++c) {
@@ -208,6 +221,7 @@ Result<CubeLatticeResult> cube_lattice_frame(const TriangleMesh& mesh, const Sur
   out.cubes_discarded = best.discarded;
   out.candidates = tried;
   out.rotation_index = best_rotation;
+  out.exact_offset = best_offset;
   return out;
 }
 
@@ -241,7 +255,10 @@ Result<double> smallest_scale_for_one_cube(const TriangleMesh& unit_mesh, double
   const auto fits = [&](double s) {
     const TriangleMesh m = scaled(unit_mesh, s);
     const SurfaceDistance surface(m);
-    const FreeRegion region(surface, options.free_region);
+    // A coarse field of this scaled mesh (never options.field: that is another mesh) makes the
+    // many free-region tests cheap; answers stay exact.
+    auto field = DistanceField::build(m, 3.0);
+    const FreeRegion region(surface, options.free_region, field ? &*field : nullptr);
     Eigen::AlignedBox3d bbox;
     for (const auto& v : m.vertices) bbox.extend(v);
     for (const Eigen::Matrix3d& rot : options.rotations)

@@ -1,0 +1,56 @@
+// Whole jobs as the command line runs them: a function from options to the files of an output
+// folder (and the figures behind them). The command line only parses, calls and writes.
+#pragma once
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "zomefab/coverage.hpp"
+#include "zomefab/cube_lattice.hpp"
+#include "zomefab/mesh.hpp"
+#include "zomefab/optimize.hpp"
+#include "zomefab/progress.hpp"
+#include "zomefab/segment_init.hpp"
+#include "zomefab/segmentation.hpp"
+#include "zomefab/status.hpp"
+
+namespace zomefab {
+
+struct FrameJobOptions {
+  std::filesystem::path model;
+  ScaleRequest scale;
+  CubeLatticeOptions lattice;       // cube part, free region (shell, clearance), translations
+  int fallback_rotations = 48;      // orientations tried when no cube fits along the model's axes
+  int placement_rotations = 24;     // orientations scored by the energy (optimized runs)
+  bool optimize = true;
+  bool segments = true;             // SDF segmentation: each large segment gets its own cubes
+  SegmentationOptions segmentation;
+  SegmentFillOptions segment_fill;
+  AnnealOptions anneal;
+  std::size_t energy_samples = 4000;   // surface samples in the energy
+  std::size_t report_samples = 20000;  // surface samples for the coverage figures
+  CoverageOptions coverage;
+  double field_voxel_mm = 2.0;  // distance-field voxel (grown for very large models); answers are
+                                // exact at any size, finer only speeds up the free-region tests
+};
+
+struct FrameJobResult {
+  PreparedModel model;
+  Frame initial, frame;
+  Coverage coverage_before, coverage_after;
+  std::optional<AnnealResult> anneal;
+  EnergyTerms energy_before, energy_after;
+  nlohmann::json report;                                  // report.json
+  std::vector<std::pair<std::string, std::string>> files;  // name -> contents, for the folder
+};
+
+// Stage messages go to `stage` (one line each), progress of long loops to `progress`.
+Result<FrameJobResult> run_frame_job(const FrameJobOptions& options, const ProgressFn& progress = {},
+                                     const std::function<void(std::string_view)>& stage = {});
+
+}  // namespace zomefab
