@@ -177,6 +177,9 @@ int run_frame(FrameArgs& a) {
     else
       fmt::print("cube lattice (not optimized): surface to nearest ball p95 {:.1f} mm; pegs reach {:.0f}% of the surface\n",
                  c0.p95, 100 * c0.peg_fraction);
+    if (!a.inventory.empty())
+      fmt::print("inventory {}: the frame uses {} of its balls{}\n", a.inventory, frame.balls.size(),
+                 a.job.anneal.inventory.balls ? fmt::format(" (of {})", *a.job.anneal.inventory.balls) : std::string());
     const Bom bom = compute_bom(frame);
     for (const auto& k : bom.kits)
       if (k.kits_needed > 0) fmt::print("kits: {} {} kit(s)\n", k.kits_needed, k.kit);
@@ -231,6 +234,8 @@ int main(int argc, char** argv) {
     frame->add_option("--seed", job.anneal.seed, "Random seed of the optimizer")->capture_default_str();
     frame->add_option("--t-end", job.anneal.t_end, "Final temperature (T starts at --t-init, x0.99 every 100 proposals)")->capture_default_str();
     frame->add_option("--t-init", job.anneal.t_init, "Initial temperature")->capture_default_str();
+    frame->add_option("--cooling-every", job.anneal.cooling_every, "Proposals between two coolings (x0.99); more = a longer, better search")
+        ->capture_default_str();
     frame->add_option("--weights", fa.weights, "Energy weights dist,reg,val,sim (default 1,100,1,1)");
     frame->add_option("--distance", fa.distance, "Distance term: surface (each surface sample to its nearest ball) or nodes (paper Eq. 2)")
         ->check(CLI::IsMember({"surface", "nodes"}))->capture_default_str();

@@ -1,5 +1,6 @@
 // The optimizer's proposal rate on real models (issue 3's target: >= 100,000 proposals per
-// second on a ~50k-triangle model). One full default schedule (68,800 proposals) per iteration.
+// second on a ~50k-triangle model). One run of the paper's schedule (T 1 → 0.001, x0.99 every 100
+// proposals: 68,800 proposals) per iteration.
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -49,7 +50,9 @@ void BM_Anneal(benchmark::State& state, const char* name, bool fast) {
   std::int64_t proposals = 0;
   std::size_t parts = 0;
   for (auto _ : state) {
-    auto r = anneal_frame(s.initial, region, s.samples, AnnealOptions{});
+    AnnealOptions opt;
+    opt.cooling_every = 100;
+    auto r = anneal_frame(s.initial, region, s.samples, opt);
     if (!r) {
       state.SkipWithError(r.error().message.c_str());
       return;

@@ -112,7 +112,7 @@ TEST(Anneal, RandomMovesOnRandomShapesKeepEveryInvariant) {
 TEST(Anneal, LowersTheEnergyAndStaysValid) {
   Scene sc(test::make_ellipsoid({0, 0, 0}, {160, 120, 100}), 800);
   AnnealOptions opt;
-  // The default schedule: 1 → 0.001, x0.99 every 100 proposals = 68,800 proposals.
+  opt.cooling_every = 100;  // the paper's schedule: 1 → 0.001, x0.99 every 100 = 68,800 proposals
   auto r = anneal_frame(sc.initial, sc.region, sc.samples, opt);
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_LT(r->after.total, r->before.total);
@@ -128,6 +128,7 @@ TEST(Anneal, LowersTheEnergyAndStaysValid) {
 TEST(Anneal, SameSeedSameFrameOtherSeedOtherFrame) {
   Scene sc(test::make_ellipsoid({0, 0, 0}, {150, 120, 100}), 500);
   AnnealOptions opt;
+  opt.cooling_every = 100;
   opt.t_end = 0.2;
   auto a = anneal_frame(sc.initial, sc.region, sc.samples, opt);
   auto b = anneal_frame(sc.initial, sc.region, sc.samples, opt);
@@ -141,6 +142,7 @@ TEST(Anneal, SameSeedSameFrameOtherSeedOtherFrame) {
 TEST(Anneal, InventoryCapsAreRespected) {
   Scene sc(test::make_ellipsoid({0, 0, 0}, {160, 120, 100}), 500);
   AnnealOptions opt;
+  opt.cooling_every = 100;
   opt.t_end = 0.05;
   auto inv = parse_inventory("basic");
   ASSERT_TRUE(inv);

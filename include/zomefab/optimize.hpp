@@ -46,8 +46,10 @@ std::vector<std::string> inventory_excess(const Frame& frame, const Inventory& i
 struct AnnealOptions {
   double t_init = 1.0;
   double cooling = 0.99;       // T ← cooling·T ...
-  int cooling_every = 100;     // ... every this many proposals
-  double t_end = 1e-3;         // stop when T < t_end (68,700 proposals with the defaults)
+  // ... every this many proposals. The paper cooled every 100 (68,800 proposals to t_end);
+  // ten times slower cooling costs ~3 s here and lowers the energy markedly (docs/design.md).
+  int cooling_every = 1000;
+  double t_end = 1e-3;         // stop when T < t_end (688,000 proposals with the defaults)
   std::uint64_t seed = 1;
   std::array<double, kMoveKinds> move_weights = {1, 1, 1, 1, 1, 1};
   CatalogueOptions parts;      // which struts moves may add
