@@ -20,6 +20,7 @@ add_library(zomefab_core STATIC
   mesh/cgal_raycast.cpp
   mesh/vdb_distance.cpp
   mesh/cgal_segmentation.cpp
+  shell/offset_shell.cpp
   io/vzome.cpp
   io/vef.cpp
   io/frame_json.cpp
@@ -29,11 +30,13 @@ add_library(zomefab_core STATIC
   io/output_folder.cpp
   validate/validate.cpp
   pipeline/frame_job.cpp
+  fab/print_orientation.cpp
+  partition/alpha_expansion.cpp
 )
 target_include_directories(zomefab_core
   PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb spdlog::spdlog OpenVDB::openvdb)
+  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb spdlog::spdlog OpenVDB::openvdb PkgConfig::MAXFLOW)
 target_compile_options(zomefab_core PRIVATE -Wall -Wextra)

@@ -12,8 +12,11 @@ add_executable(zomefab_tests
   test_cli.cpp
   test_anneal.cpp
   test_segment_init.cpp
+  test_print_orientation.cpp
   test_distance_field.cpp
   test_segmentation.cpp
+  test_shell.cpp
+  test_graph_cut.cpp
 )
 target_include_directories(zomefab_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_tests PRIVATE zomefab_core GTest::gtest_main pugixml::pugixml)

@@ -1,0 +1,176 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "zomefab/printer.hpp"
+
+namespace zomefab {
+
+const std::vector<Printer>& printers() {
+  static const std::vector<Printer> p = {
+      {"ultimaker3", {215, 215, 200}}, {"prusa-mk4", {250, 210, 220}}, {"prusa-mk3s", {250, 210, 210}},
+      {"ender3", {220, 220, 250}},     {"bambu-x1", {256, 256, 256}},
+  };
+  return p;
+}
+
+Result<Printer> parse_printer(const std::string& spec) {
+  for (const Printer& p : printers())
+    if (p.name == spec) return p;
+  const auto bad_size = [&] {
+    return make_error(ErrorCode::kInvalidArgument,
+                      fmt::format("printer '{}': give a known name ({}), custom:WxDxH in mm, or a JSON profile file", spec, [] {
+                        std::string n;
+                        for (const Printer& p : printers()) n += (n.empty() ? "" : ", ") + p.name;
+                        return n;
+                      }()));
+  };
+  if (spec.rfind("custom:", 0) == 0) {
+    double v[3];
+    char x1 = 0, x2 = 0;
+    char tail = 0;
+    if (std::sscanf(spec.c_str() + 7, "%lf%c%lf%c%lf%c", &v[0], &x1, &v[1], &x2, &v[2], &tail) != 5 || x1 != 'x' || x2 != 'x')
+      return bad_size();
+    if (!(v[0] > 0 && v[1] > 0 && v[2] > 0 && v[0] < 1e4 && v[1] < 1e4 && v[2] < 1e4))
+      return make_error(ErrorCode::kInvalidArgument, fmt::format("printer '{}': sizes must be positive mm below 10 m", spec));
+    return Printer{"custom", {v[0], v[1], v[2]}};
+  }
+  std::ifstream in(spec);
+  if (!in) return bad_size();
+  try {
+    const auto j = nlohmann::json::parse(in);
+    const auto& b = j.at("build_mm");
+    Printer p{j.value("name", std::string("custom")), {b.at(0).get<double>(), b.at(1).get<double>(), b.at(2).get<double>()}};
+    if (!(p.build_mm.minCoeff() > 0)) return make_error(ErrorCode::kInvalidArgument, fmt::format("printer file {}: sizes must be positive", spec));
+    return p;
+  } catch (const std::exception& e) {
+    return make_error(ErrorCode::kFormat, fmt::format("printer file {}: expected {{\"name\": ..., \"build_mm\": [x, y, z]}} ({})", spec, e.what()));
+  }
+}
+
+namespace {
+
+Eigen::Vector3d tri_normal_area(const TriangleMesh& m, const std::array<int, 3>& t, double& area) {
+  const Eigen::Vector3d& a = m.vertices[static_cast<std::size_t>(t[0])];
+  const Eigen::Vector3d n = (m.vertices[static_cast<std::size_t>(t[1])] - a).cross(m.vertices[static_cast<std::size_t>(t[2])] - a);
+  area = 0.5 * n.norm();
+  return area > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
+}
+
+// 2D convex hull (Andrew's monotone chain).
+std::vector<Eigen::Vector2d> hull(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  if (p.size() < 3) return p;
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  std::size_t k = 0;
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+}  // namespace
+
+double support_area(const TriangleMesh& piece, const Eigen::Vector3d& up_in, double overhang_angle_deg) {
+  const Eigen::Vector3d up = up_in.normalized();
+  double lo = std::numeric_limits<double>::infinity();
+  for (const auto& v : piece.vertices) lo = std::min(lo, v.dot(up));
+  const double limit = std::sin(overhang_angle_deg * std::numbers::pi / 180);
+  double area = 0;
+  for (const auto& t : piece.triangles) {
+    double a = 0;
+    const Eigen::Vector3d n = tri_normal_area(piece, t, a);
+    if (-n.dot(up) <= limit) continue;
+    bool on_bed = true;
+    for (int c : t) on_bed = on_bed && piece.vertices[static_cast<std::size_t>(c)].dot(up) <= lo + 0.1;
+    if (!on_bed) area += a;
+  }
+  return area;
+}
+
+PrintOrientation best_print_orientation(const TriangleMesh& piece, const Printer& printer, const OrientationOptions& o) {
+  // Candidate up directions: the axes, the largest flat faces (lying on the bed), a spread.
+  std::vector<Eigen::Vector3d> ups;
+  for (int a = 0; a < 3; ++a)
+    for (double s : {1.0, -1.0}) ups.push_back(s * Eigen::Vector3d::Unit(a));
+  std::vector<std::pair<double, Eigen::Vector3d>> faces;
+  for (const auto& t : piece.triangles) {
+    double a = 0;
+    const Eigen::Vector3d n = tri_normal_area(piece, t, a);
+    if (a > 0) faces.emplace_back(a, n);
+  }
+  std::sort(faces.begin(), faces.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  for (std::size_t i = 0; i < std::min<std::size_t>(faces.size(), 24); ++i) ups.push_back(-faces[i].second);
+  const double golden = std::numbers::pi * (3 - std::sqrt(5.0));
+  for (int i = 0; i < o.up_directions; ++i) {  // Fibonacci sphere
+    const double z = 1 - 2 * (i + 0.5) / o.up_directions, r = std::sqrt(1 - z * z);
+    ups.emplace_back(r * std::cos(golden * i), r * std::sin(golden * i), z);
+  }
+
+  const Eigen::Vector3d room = printer.build_mm - Eigen::Vector3d(2 * o.margin_mm, 2 * o.margin_mm, o.margin_mm);
+  PrintOrientation best;
+  double best_score = std::numeric_limits<double>::infinity();
+  double best_overflow = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& up : ups) {
+    const Eigen::Matrix3d R_up = Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    std::vector<Eigen::Vector2d> flat;
+    flat.reserve(piece.vertices.size());
+    double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
+    for (const auto& v : piece.vertices) {
+      const Eigen::Vector3d q = R_up * v;
+      flat.emplace_back(q.x(), q.y());
+      zmin = std::min(zmin, q.z());
+      zmax = std::max(zmax, q.z());
+    }
+    const double height = zmax - zmin;
+    const auto h = hull(std::move(flat));
+    const double support = support_area(piece, up, o.overhang_angle_deg);
+    for (int k = 0; k < o.yaw_steps; ++k) {
+      const double yaw = std::numbers::pi * k / o.yaw_steps;  // 0..180°: the swap of x and y is covered
+      const double c = std::cos(yaw), s = std::sin(yaw);
+      double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+      for (const auto& p : h) {
+        const double x = c * p.x() - s * p.y(), y = s * p.x() + c * p.y();
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      }
+      const Eigen::Vector3d ext(x1 - x0, y1 - y0, height);
+      const bool fits = ext.x() <= room.x() && ext.y() <= room.y() && ext.z() <= room.z();
+      const double overflow = std::max({ext.x() / room.x(), ext.y() / room.y(), ext.z() / room.z()});
+      const double score = support + o.height_weight * height;
+      const bool better = fits ? (!best.fits || score < best_score - 1e-9)
+                               : (!best.fits && overflow < best_overflow - 1e-12);
+      if (!better) continue;
+      best.fits = fits;
+      best_score = fits ? score : best_score;
+      best_overflow = overflow;
+      const Eigen::Matrix3d R_yaw = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      best.rotation = R_yaw * R_up;
+      best.extent_mm = ext;
+      best.support_area_mm2 = support;
+      best.translation = Eigen::Vector3d(o.margin_mm - x0, o.margin_mm - y0, -zmin);
+    }
+  }
+  return best;
+}
+
+TriangleMesh transformed(const TriangleMesh& mesh, const PrintOrientation& o) {
+  TriangleMesh out = mesh;
+  for (auto& v : out.vertices) v = o.to_printer(v);
+  return out;
+}
+
+}  // namespace zomefab

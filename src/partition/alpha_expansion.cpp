@@ -1,0 +1,485 @@
+// Alpha-expansion with Potts smoothness and label costs on Boykov-Kolmogorov max-flow.
+//
+// libmaxflow (Debian's libmaxflow-dev) ships the template sources; the shared library only holds
+// the <int,int,int>, <short,int,int>, <float,...> and <double,...> instances. This is the one
+// translation unit that includes graph.cpp (MAXFLOW_INCLUDE_TEMPLATE_IMPLEMENTATION), so that
+// any capacity type can be used and the solver's hot calls inline.
+//
+// One expansion move on label a (binary variable x_p per node: 0 = keep f_p, 1 = take a; source
+// side = 0, sink side = 1):
+//  - only nodes that allow a and do not already have it take part; every other node is fixed and
+//    its edges to participants become unary terms;
+//  - data: D_p(f_p) on x_p = 0, D_p(a) on x_p = 1;
+//  - Potts edge (p,q) between participants: f_p == f_q gives w [x_p != x_q]; f_p != f_q gives
+//    E(0,0) = E(0,1) = E(1,0) = w, E(1,1) = 0, built as w on x_q = 0 plus an arc p->q of w
+//    (Kolmogorov-Zabih 2004), i.e. w (1 - x_p x_q);
+//  - label costs (Delong et al. 2012): a label l != a whose every node takes part gets an
+//    auxiliary node y (y = 1 "l survives"): h_l on y = 0, and h_l on (x_p = 0, y = 1) for each
+//    of its nodes, which is min over y of h_l [some node keeps l]; if a is unused, an auxiliary
+//    node z (z = 1 "a is used"): h_a on z = 1 and h_a on (x_p = 1, z = 0) for every participant.
+//    A label some of whose nodes cannot take a is a constant of the move.
+// Every term is submodular, so the min cut is the optimal move. Its energy change is then
+// recomputed in double from the problem itself and the move is only kept if it lowers the energy.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <type_traits>
+
+#include "zomefab/graph_cut.hpp"
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wall"
+#pragma GCC diagnostic ignored "-Wextra"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#define MAXFLOW_INCLUDE_TEMPLATE_IMPLEMENTATION
+#include <maxflow.h>
+#undef TERMINAL
+#undef ORPHAN
+#pragma GCC diagnostic pop
+// graph.cpp's reallocate_* rebase pointers from the old block after realloc (GCC 12 flags it where
+// the templates are instantiated, at the end of this file). The solver sizes the graph for its
+// largest move up front, so no reallocation happens.
+#pragma GCC diagnostic ignored "-Wuse-after-free"
+
+namespace zomefab {
+namespace {
+
+Error invalid(const std::string& m) { return make_error(ErrorCode::kInvalidArgument, "graph cut: " + m); }
+
+Status validate(const LabelingProblem& pb) {
+  if (pb.nodes < 0 || pb.labels < 0) return invalid("negative node or label count");
+  if (static_cast<int64_t>(pb.data.size()) != pb.nodes)
+    return invalid("data has " + std::to_string(pb.data.size()) + " entries for " + std::to_string(pb.nodes) + " nodes");
+  std::vector<int> seen(static_cast<size_t>(pb.labels), -1);
+  for (int p = 0; p < pb.nodes; ++p) {
+    if (pb.data[p].empty()) return invalid("node " + std::to_string(p) + " has no allowed label");
+    for (auto [l, c] : pb.data[p]) {
+      if (l < 0 || l >= pb.labels)
+        return invalid("node " + std::to_string(p) + ": label " + std::to_string(l) + " out of range 0.." +
+                       std::to_string(pb.labels - 1));
+      if (seen[l] == p) return invalid("node " + std::to_string(p) + ": label " + std::to_string(l) + " listed twice");
+      seen[l] = p;
+      if (!std::isfinite(c)) return invalid("node " + std::to_string(p) + ": non-finite cost for label " + std::to_string(l));
+    }
+  }
+  if (pb.edge_weight.size() != pb.edges.size())
+    return invalid(std::to_string(pb.edge_weight.size()) + " edge weights for " + std::to_string(pb.edges.size()) + " edges");
+  for (size_t e = 0; e < pb.edges.size(); ++e) {
+    for (int v : pb.edges[e])
+      if (v < 0 || v >= pb.nodes) return invalid("edge " + std::to_string(e) + ": node " + std::to_string(v) + " out of range");
+    double w = pb.edge_weight[e];
+    if (!std::isfinite(w) || w < 0) return invalid("edge " + std::to_string(e) + ": weight must be finite and >= 0");
+  }
+  if (!pb.label_cost.empty()) {
+    if (static_cast<int64_t>(pb.label_cost.size()) != pb.labels)
+      return invalid(std::to_string(pb.label_cost.size()) + " label costs for " + std::to_string(pb.labels) + " labels");
+    for (int l = 0; l < pb.labels; ++l)
+      if (!std::isfinite(pb.label_cost[l]) || pb.label_cost[l] < 0)
+        return invalid("label cost " + std::to_string(l) + " must be finite and >= 0");
+  }
+  return {};
+}
+
+// Cost of label l at node p, or +inf when not allowed.
+double data_cost(const LabelingProblem& pb, int p, int l) {
+  for (auto [m, c] : pb.data[p])
+    if (m == l) return c;
+  return std::numeric_limits<double>::infinity();
+}
+
+struct Energy {
+  double data = 0, smooth = 0, label = 0;
+  double total() const { return data + smooth + label; }
+};
+
+// Precondition: pb valid, label.size() == nodes, labels in range.
+Energy energy_of(const LabelingProblem& pb, const std::vector<int>& label) {
+  Energy e;
+  for (int p = 0; p < pb.nodes; ++p) e.data += data_cost(pb, p, label[p]);
+  for (size_t i = 0; i < pb.edges.size(); ++i)
+    if (label[pb.edges[i][0]] != label[pb.edges[i][1]]) e.smooth += pb.edge_weight[i];
+  if (!pb.label_cost.empty()) {
+    std::vector<char> used(static_cast<size_t>(pb.labels), 0);
+    for (int l : label) used[l] = 1;
+    for (int l = 0; l < pb.labels; ++l)
+      if (used[l]) e.label += pb.label_cost[l];
+  }
+  return e;
+}
+
+// The problem in compressed form plus the current labeling.
+class Solver {
+ public:
+  Solver(const LabelingProblem& pb, std::vector<int> initial) : pb_(pb), n_(pb.nodes), k_(pb.labels) {
+    // Per label: the nodes allowing it and their cost (in node order).
+    lab_off_.assign(k_ + 1, 0);
+    node_off_.assign(n_ + 1, 0);
+    for (int p = 0; p < n_; ++p) {
+      node_off_[p + 1] = node_off_[p] + static_cast<int>(pb.data[p].size());
+      for (auto [l, c] : pb.data[p]) ++lab_off_[l + 1];
+    }
+    for (int l = 0; l < k_; ++l) lab_off_[l + 1] += lab_off_[l];
+    lab_node_.resize(lab_off_[k_]);
+    lab_cost_.resize(lab_off_[k_]);
+    node_label_.resize(node_off_[n_]);
+    {
+      std::vector<int> fill(lab_off_.begin(), lab_off_.end() - 1);
+      for (int p = 0; p < n_; ++p) {
+        int j = node_off_[p];
+        for (auto [l, c] : pb.data[p]) {
+          lab_node_[fill[l]] = p;
+          lab_cost_[fill[l]++] = c;
+          node_label_[j++] = l;
+        }
+      }
+    }
+    // Adjacency without self-loops and zero weights.
+    adj_off_.assign(n_ + 1, 0);
+    for (size_t e = 0; e < pb.edges.size(); ++e) {
+      auto [a, b] = pb.edges[e];
+      if (a == b || pb.edge_weight[e] == 0) continue;
+      ++adj_off_[a + 1];
+      ++adj_off_[b + 1];
+    }
+    for (int p = 0; p < n_; ++p) adj_off_[p + 1] += adj_off_[p];
+    adj_node_.resize(adj_off_[n_]);
+    adj_w_.resize(adj_off_[n_]);
+    {
+      std::vector<int> fill(adj_off_.begin(), adj_off_.end() - 1);
+      for (size_t e = 0; e < pb.edges.size(); ++e) {
+        auto [a, b] = pb.edges[e];
+        double w = pb.edge_weight[e];
+        if (a == b || w == 0) continue;
+        adj_node_[fill[a]] = b;
+        adj_w_[fill[a]++] = w;
+        adj_node_[fill[b]] = a;
+        adj_w_[fill[b]++] = w;
+      }
+    }
+    has_label_cost_ = false;
+    h_.assign(k_, 0.0);
+    if (!pb.label_cost.empty()) {
+      h_ = pb.label_cost;
+      has_label_cost_ = std::any_of(h_.begin(), h_.end(), [](double v) { return v > 0; });
+    }
+
+    label_ = std::move(initial);
+    cur_cost_.resize(n_);
+    count_.assign(k_, 0);
+    for (int p = 0; p < n_; ++p) {
+      cur_cost_[p] = data_cost(pb, p, label_[p]);
+      ++count_[label_[p]];
+    }
+    energy_ = energy_of(pb, label_).total();
+
+    local_.assign(n_, -1);
+    moving_.assign(n_, 0);
+    cnt_in_.assign(k_, 0);
+    aux_.assign(k_, -1);
+    dirty_.assign(k_, 1);
+    // Largest move graph: every node allowing the label, each with its arcs and two auxiliary arcs.
+    for (int l = 0; l < k_; ++l) {
+      int64_t nodes = lab_off_[l + 1] - lab_off_[l], arcs = 2 * nodes;
+      for (int i = lab_off_[l]; i < lab_off_[l + 1]; ++i) {
+        int p = lab_node_[i];
+        arcs += adj_off_[p + 1] - adj_off_[p];
+      }
+      max_nodes_ = std::max<int64_t>(max_nodes_, nodes + k_ + 1);
+      max_arcs_ = std::max<int64_t>(max_arcs_, arcs);
+    }
+  }
+
+  double energy() const { return energy_; }
+  const std::vector<int>& label() const { return label_; }
+
+  // Runs cycles; returns (cycles run, moves kept) and fills the per-cycle energies.
+  template <class Cap>
+  void run(int max_cycles, double scale, LabelingResult& out) {
+    using G = maxflow::Graph<Cap, Cap, Cap>;
+    G g(static_cast<int>(std::min<int64_t>(max_nodes_, 1 << 30)), static_cast<int>(std::min<int64_t>(max_arcs_, 1 << 29)));
+    out.cycle_energy.push_back(energy_);
+    for (int cycle = 0; cycle < max_cycles; ++cycle) {
+      bool improved = false;
+      for (int a = 0; a < k_; ++a) {
+        if (!dirty_[a]) continue;
+        if (expand<Cap>(g, a, scale)) {
+          improved = true;
+          ++out.moves;
+        }
+      }
+      ++out.iterations;
+      out.cycle_energy.push_back(energy_);
+      if (!improved) break;
+    }
+  }
+
+ private:
+  template <class Cap>
+  static Cap cap(double v, double scale) {
+    if constexpr (std::is_floating_point_v<Cap>) {
+      (void)scale;
+      return static_cast<Cap>(v);
+    } else {
+      return static_cast<Cap>(std::llround(v * scale));
+    }
+  }
+
+  // One expansion move on label a; true if it was kept (the energy went down).
+  template <class Cap>
+  bool expand(maxflow::Graph<Cap, Cap, Cap>& g, int a, double scale) {
+    using G = maxflow::Graph<Cap, Cap, Cap>;
+    dirty_[a] = 0;
+    part_.clear();
+    alpha_cost_.clear();
+    for (int i = lab_off_[a]; i < lab_off_[a + 1]; ++i) {
+      int p = lab_node_[i];
+      if (label_[p] == a) continue;
+      local_[p] = static_cast<int>(part_.size());
+      part_.push_back(p);
+      alpha_cost_.push_back(lab_cost_[i]);
+    }
+    const int m = static_cast<int>(part_.size());
+    if (m == 0) return false;
+
+    g.reset();
+    g.add_node(m);
+    e0_.assign(m, 0.0);
+    e1_.assign(m, 0.0);
+    for (int i = 0; i < m; ++i) {
+      const int p = part_[i], fp = label_[p];
+      e0_[i] += cur_cost_[p];
+      e1_[i] += alpha_cost_[i];
+      for (int t = adj_off_[p]; t < adj_off_[p + 1]; ++t) {
+        const int q = adj_node_[t], fq = label_[q];
+        const double w = adj_w_[t];
+        const int j = local_[q];
+        if (j >= 0) {
+          if (j < i) continue;  // each edge once
+          if (fp == fq) {
+            const Cap c = cap<Cap>(w, scale);
+            g.add_edge(i, j, c, c);
+          } else {
+            e0_[j] += w;  // w (1 - x_p x_q) = w [x_q = 0] + w [x_p = 0, x_q = 1]
+            g.add_edge(i, j, cap<Cap>(w, scale), Cap(0));
+          }
+        } else {
+          if (fp != fq) e0_[i] += w;
+          if (a != fq) e1_[i] += w;
+        }
+      }
+    }
+    for (int i = 0; i < m; ++i) {
+      // add_tweights(i, source cap = cost of x = 1, sink cap = cost of x = 0), as a difference.
+      const double d = e1_[i] - e0_[i];
+      if (d > 0)
+        g.add_tweights(i, cap<Cap>(d, scale), Cap(0));
+      else if (d < 0)
+        g.add_tweights(i, Cap(0), cap<Cap>(-d, scale));
+    }
+    if (has_label_cost_) {
+      touched_.clear();
+      for (int i = 0; i < m; ++i) {
+        const int l = label_[part_[i]];
+        if (cnt_in_[l]++ == 0) touched_.push_back(l);
+      }
+      for (int l : touched_) {
+        if (h_[l] > 0 && cnt_in_[l] == count_[l]) {
+          const int y = g.add_node();
+          aux_[l] = y;
+          g.add_tweights(y, Cap(0), cap<Cap>(h_[l], scale));
+        }
+      }
+      for (int i = 0; i < m; ++i) {
+        const int l = label_[part_[i]];
+        if (aux_[l] >= 0) g.add_edge(i, aux_[l], cap<Cap>(h_[l], scale), Cap(0));
+      }
+      if (count_[a] == 0 && h_[a] > 0) {
+        const Cap c = cap<Cap>(h_[a], scale);
+        const int z = g.add_node();
+        g.add_tweights(z, c, Cap(0));
+        for (int i = 0; i < m; ++i) g.add_edge(z, i, c, Cap(0));
+      }
+      for (int l : touched_) {
+        cnt_in_[l] = 0;
+        aux_[l] = -1;
+      }
+    }
+    g.maxflow();
+
+    changed_.clear();
+    for (int i = 0; i < m; ++i)
+      if (g.what_segment(i, G::SOURCE) == G::SINK) changed_.push_back(i);
+    bool kept = false;
+    if (!changed_.empty()) {
+      // The move's real energy change, in double from the problem.
+      for (int i : changed_) moving_[part_[i]] = 1;
+      double delta = 0, mag = 0;
+      for (int i : changed_) {
+        const int p = part_[i], fp = label_[p];
+        const double dd = alpha_cost_[i] - cur_cost_[p];
+        delta += dd;
+        mag += std::abs(alpha_cost_[i]) + std::abs(cur_cost_[p]);
+        for (int t = adj_off_[p]; t < adj_off_[p + 1]; ++t) {
+          const int q = adj_node_[t], fq = label_[q];
+          const double w = adj_w_[t];
+          double before, after;
+          if (moving_[q]) {
+            if (q < p) continue;
+            before = fp != fq ? w : 0.0;
+            after = 0.0;
+          } else {
+            before = fp != fq ? w : 0.0;
+            after = a != fq ? w : 0.0;
+          }
+          delta += after - before;
+          mag += w;
+        }
+      }
+      if (has_label_cost_) {
+        touched_.clear();
+        for (int i : changed_) {
+          const int l = label_[part_[i]];
+          if (cnt_in_[l]++ == 0) touched_.push_back(l);
+        }
+        for (int l : touched_) {
+          if (cnt_in_[l] == count_[l]) {
+            delta -= h_[l];
+            mag += h_[l];
+          }
+          cnt_in_[l] = 0;
+        }
+        if (count_[a] == 0) {
+          delta += h_[a];
+          mag += h_[a];
+        }
+      }
+      kept = delta < -1e-12 * mag;
+      for (int i : changed_) moving_[part_[i]] = 0;
+      if (kept) {
+        for (int i : changed_) {
+          const int p = part_[i];
+          --count_[label_[p]];
+          ++count_[a];
+          label_[p] = a;
+          cur_cost_[p] = alpha_cost_[i];
+        }
+        energy_ += delta;
+        mark_dirty();
+        dirty_[a] = 0;  // a second expansion on a right after an optimal one cannot gain
+      }
+    }
+    for (int p : part_) local_[p] = -1;
+    return kept;
+  }
+
+  // After a kept move: the labels whose move graph the change may have altered. Without label
+  // costs that is every label allowed at a changed node or at one of its neighbours; with label
+  // costs the move depends on global label counts, so every label.
+  void mark_dirty() {
+    if (has_label_cost_) {
+      std::fill(dirty_.begin(), dirty_.end(), 1);
+      return;
+    }
+    for (int i : changed_) {
+      const int p = part_[i];
+      for (int j = node_off_[p]; j < node_off_[p + 1]; ++j) dirty_[node_label_[j]] = 1;
+      for (int t = adj_off_[p]; t < adj_off_[p + 1]; ++t) {
+        const int q = adj_node_[t];
+        for (int j = node_off_[q]; j < node_off_[q + 1]; ++j) dirty_[node_label_[j]] = 1;
+      }
+    }
+  }
+
+  const LabelingProblem& pb_;
+  int n_, k_;
+  std::vector<int> lab_off_, lab_node_;
+  std::vector<double> lab_cost_;
+  std::vector<int> node_off_, node_label_;
+  std::vector<int> adj_off_, adj_node_;
+  std::vector<double> adj_w_;
+  std::vector<double> h_;
+  bool has_label_cost_ = false;
+  int64_t max_nodes_ = 16, max_arcs_ = 16;
+
+  std::vector<int> label_;
+  std::vector<double> cur_cost_;
+  std::vector<int> count_;
+  double energy_ = 0;
+
+  // Scratch.
+  std::vector<int> local_, part_, changed_, touched_, cnt_in_, aux_;
+  std::vector<char> moving_, dirty_;
+  std::vector<double> alpha_cost_, e0_, e1_;
+};
+
+}  // namespace
+
+double labeling_energy(const LabelingProblem& problem, const std::vector<int>& label) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (static_cast<int64_t>(label.size()) != problem.nodes || static_cast<int64_t>(problem.data.size()) != problem.nodes) return inf;
+  for (int p = 0; p < problem.nodes; ++p)
+    if (label[p] < 0 || label[p] >= problem.labels || !std::isfinite(data_cost(problem, p, label[p]))) return inf;
+  return energy_of(problem, label).total();
+}
+
+Result<LabelingResult> alpha_expansion(const LabelingProblem& problem, const LabelingOptions& options) {
+  if (Status s = validate(problem); !s) return s.error();
+  if (options.max_cycles < 0) return invalid("max_cycles must be >= 0");
+  if (!std::isfinite(options.integer_scale) || options.integer_scale < 0) return invalid("integer_scale must be finite and >= 0");
+
+  std::vector<int> initial;
+  if (options.initial.empty()) {
+    initial.resize(problem.nodes);
+    for (int p = 0; p < problem.nodes; ++p) {
+      int best = -1;
+      double bc = 0;
+      for (auto [l, c] : problem.data[p])
+        if (best < 0 || c < bc || (c == bc && l < best)) {
+          best = l;
+          bc = c;
+        }
+      initial[p] = best;
+    }
+  } else {
+    if (static_cast<int64_t>(options.initial.size()) != problem.nodes)
+      return invalid("initial labeling has " + std::to_string(options.initial.size()) + " entries for " +
+                     std::to_string(problem.nodes) + " nodes");
+    for (int p = 0; p < problem.nodes; ++p) {
+      int l = options.initial[p];
+      if (l < 0 || l >= problem.labels || !std::isfinite(data_cost(problem, p, l)))
+        return invalid("initial label " + std::to_string(l) + " is not allowed at node " + std::to_string(p));
+    }
+    initial = options.initial;
+  }
+  if (options.integer_scale > 0) {
+    // Every capacity and every flow must fit an int64 with room: bound the total cost.
+    double total = 0;
+    for (const auto& d : problem.data)
+      for (auto [l, c] : d) total += std::abs(c);
+    for (double w : problem.edge_weight) total += 2 * w;
+    for (double h : problem.label_cost) total += h * (1.0 + problem.nodes);
+    if (total * options.integer_scale > 1e18) return invalid("integer_scale too large for these costs (int64 overflow)");
+  }
+
+  LabelingResult out;
+  Solver solver(problem, std::move(initial));
+  if (options.integer_scale > 0)
+    solver.run<long long>(options.max_cycles, options.integer_scale, out);
+  else
+    solver.run<double>(options.max_cycles, 0.0, out);
+
+  out.label = solver.label();
+  Energy e = energy_of(problem, out.label);
+  out.data_energy = e.data;
+  out.smooth_energy = e.smooth;
+  out.label_energy = e.label;
+  out.energy = e.total();
+  std::vector<char> used(static_cast<size_t>(problem.labels), 0);
+  for (int l : out.label) out.labels_used += used[l] ? 0 : 1, used[l] = 1;
+  return out;
+}
+
+}  // namespace zomefab

@@ -1,0 +1,67 @@
+#include <gtest/gtest.h>
+
+#include "shapes.hpp"
+#include "zomefab/printer.hpp"
+
+using namespace zomefab;
+
+TEST(PrintOrientation, PrinterProfiles) {
+  auto u = parse_printer("ultimaker3");
+  ASSERT_TRUE(u);
+  EXPECT_EQ(u->build_mm, Eigen::Vector3d(215, 215, 200));
+  EXPECT_EQ(parse_printer("prusa-mk4")->build_mm, Eigen::Vector3d(250, 210, 220));
+  EXPECT_EQ(parse_printer("ender3")->build_mm, Eigen::Vector3d(220, 220, 250));
+  EXPECT_EQ(parse_printer("bambu-x1")->build_mm, Eigen::Vector3d(256, 256, 256));
+  auto c = parse_printer("custom:300x200x150");
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->build_mm, Eigen::Vector3d(300, 200, 150));
+  EXPECT_FALSE(parse_printer("custom:300x200"));
+  EXPECT_FALSE(parse_printer("custom:-3x200x100"));
+  EXPECT_FALSE(parse_printer("nosuchprinter"));
+}
+
+TEST(PrintOrientation, SupportAreaOfABox) {
+  const TriangleMesh box = test::make_box({0, 0, 0}, {40, 30, 20});
+  // Standing on a face: the bottom lies on the bed, nothing overhangs.
+  EXPECT_NEAR(support_area(box, Eigen::Vector3d::UnitZ()), 0.0, 1e-9);
+  // Tilted 30° about x: the bottom now faces down at 30° off vertical-down, off the bed except an edge.
+  const Eigen::Vector3d tilted = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitZ();
+  EXPECT_GT(support_area(box, tilted), 0.0);
+}
+
+TEST(PrintOrientation, APlateLiesFlat) {
+  // Lying flat a plate needs no support and is lowest; on its edge it would be 150 mm tall.
+  const TriangleMesh plate = test::make_box({0, 0, 0}, {150, 120, 10});
+  auto p = best_print_orientation(plate, *parse_printer("ultimaker3"));
+  EXPECT_TRUE(p.fits);
+  EXPECT_NEAR(p.support_area_mm2, 0.0, 1e-6);
+  EXPECT_NEAR(p.extent_mm.z(), 10.0, 1e-6);  // lying flat: lowest
+}
+
+TEST(PrintOrientation, ALongBarFitsOnlyDiagonally) {
+  // 240 × 50 × 50 on a 215 × 215 × 200 bed (2 mm margins: 211 × 211 × 198): too long along
+  // either bed axis and too tall standing, but at 45° it takes (240 + 50)/√2 = 205 mm each way.
+  const Printer um3 = *parse_printer("ultimaker3");
+  const TriangleMesh bar = test::make_box({0, 0, 0}, {240, 50, 50});
+  auto p = best_print_orientation(bar, um3);
+  EXPECT_TRUE(p.fits);
+  EXPECT_LE(p.extent_mm.x(), 211.0 + 1e-9);
+  EXPECT_LE(p.extent_mm.y(), 211.0 + 1e-9);
+  const TriangleMesh too_long = test::make_box({0, 0, 0}, {320, 50, 50});
+  EXPECT_FALSE(best_print_orientation(too_long, um3).fits);
+}
+
+TEST(PrintOrientation, TransformPutsThePieceOnTheBed) {
+  const TriangleMesh e = test::make_ellipsoid({500, -20, 30}, {60, 40, 30});
+  const Printer p = *parse_printer("prusa-mk4");
+  const PrintOrientation o = best_print_orientation(e, p);
+  ASSERT_TRUE(o.fits);
+  const TriangleMesh m = transformed(e, o);
+  Eigen::AlignedBox3d box;
+  for (const auto& v : m.vertices) box.extend(v);
+  EXPECT_NEAR(box.min().z(), 0.0, 1e-9);
+  EXPECT_GE(box.min().x(), 2.0 - 1e-9);
+  EXPECT_LE(box.max().x(), p.build_mm.x() - 2.0 + 1e-9);
+  EXPECT_LE(box.max().y(), p.build_mm.y() - 2.0 + 1e-9);
+  EXPECT_NEAR((o.rotation.transpose() * o.rotation - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-9);
+}
