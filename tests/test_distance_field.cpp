@@ -309,7 +309,7 @@ TEST(DistanceFieldFreeRegion, CapsulesMatchTheExactAnswers) {
 
 TEST(DistanceFieldFreeRegion, SpotCapsulesAndSpheresMatchTheExactAnswers) {
   const std::filesystem::path path = ZOMEFAB_SHARED_DIR "/meshes/spot.obj";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
+  ASSERT_TRUE(std::filesystem::exists(path)) << path << " not found: the shared meshes are missing";
   auto m = prepare_model(path, ScaleRequest{400.0, std::nullopt, Axis::kY});
   ASSERT_TRUE(m.ok()) << m.error().message;
   const Fixture spot(std::move(m->mesh), 2.0);  // 2 mm voxels: a quicker build, wider bounds

@@ -317,7 +317,7 @@ class SegmentationShared : public ::testing::TestWithParam<SharedModel> {};
 TEST_P(SegmentationShared, ValidDeterministicAndTimed) {
   const SharedModel& model = GetParam();
   const std::filesystem::path path = std::filesystem::path(ZOMEFAB_SHARED_DIR) / "meshes" / model.file;
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " not found";
+  ASSERT_TRUE(std::filesystem::exists(path)) << path << " not found: the shared meshes are missing";
   auto read = read_mesh(path);
   ASSERT_TRUE(read.ok()) << read.error().message;
   const MeshReport report = analyze_mesh(*read);

@@ -132,7 +132,7 @@ TEST(Shell, VoxelGuardNamesAVoxelThatFits) {
 
 TEST(Shell, SpotAt400mm) {
   const std::filesystem::path path = ZOMEFAB_SHARED_DIR "/meshes/spot.obj";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "no shared meshes";
+  ASSERT_TRUE(std::filesystem::exists(path)) << "the shared meshes are missing: " << path;
   auto m = prepare_model(path, ScaleRequest{400.0, std::nullopt, Axis::kY});
   ASSERT_TRUE(m.ok()) << m.error().message;
   auto s = make_shell(m->mesh);
@@ -142,4 +142,5 @@ TEST(Shell, SpotAt400mm) {
   EXPECT_LT(s->shell_volume_mm3, 0.2 * s->outer_volume_mm3);
 }
 
-// Measurement driver (not run by default): one model per process, so /usr/bin/time gives its peak.
+}  // namespace
+}  // namespace zomefab
