@@ -39,6 +39,7 @@
 #include <sstream>
 #include <string>
 
+#include "mesh/vdb_closest.hpp"
 #include "zomefab/distance_field.hpp"
 
 namespace zomefab {
@@ -147,7 +148,7 @@ struct PseudoNormalMesh {
   }
 };
 
-using Int32Tree = openvdb::FloatTree::ValueConverter<openvdb::Int32>::Type;
+using detail::Int32Tree;
 
 // OpenVDB grows the band from the surface by giving each new voxel the closest of its
 // neighbours' closest triangles, within a Manhattan limit; near the medial axis the true closest
@@ -162,65 +163,10 @@ int correct_values(openvdb::FloatTree& dist, Int32Tree& index, const PseudoNorma
   std::vector<FloatLeaf*> dleaves;
   dist.getNodes(dleaves);
   std::vector<IndexLeaf*> ileaves(dleaves.size());
-  std::unordered_map<openvdb::Coord, std::size_t> leaf_of;
-  for (std::size_t i = 0; i < dleaves.size(); ++i) {
-    ileaves[i] = index.probeLeaf(dleaves[i]->origin());
-    leaf_of.emplace(dleaves[i]->origin(), i);
-  }
+  for (std::size_t i = 0; i < dleaves.size(); ++i) ileaves[i] = index.probeLeaf(dleaves[i]->origin());
   const auto ntri = static_cast<openvdb::Int32>(mesh.t.size());
-  std::vector<char> todo(dleaves.size(), 1);
-  std::vector<std::vector<std::pair<openvdb::Index, openvdb::Int32>>> updates(dleaves.size());
-  int sweeps = 0;
-  for (; sweeps < 200; ++sweeps) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dleaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
-      openvdb::tree::ValueAccessor<const Int32Tree, false> acc(index);
-      std::vector<openvdb::Int32> cand;
-      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-        updates[i].clear();
-        if (!todo[i] || !ileaves[i]) continue;
-        for (auto it = dleaves[i]->cbeginValueOn(); it; ++it) {
-          const openvdb::Coord ijk = it.getCoord();
-          const openvdb::Index off = it.pos();
-          const Eigen::Vector3d p(ijk.x(), ijk.y(), ijk.z());
-          openvdb::Int32 best = ileaves[i]->getValue(off);
-          double best_d2 = (best >= 0 && best < ntri) ? mesh.closest(p, static_cast<std::size_t>(best)) : std::numeric_limits<double>::infinity();
-          const openvdb::Int32 start = best;
-          cand.clear();
-          for (int dx = -1; dx <= 1; ++dx)
-            for (int dy = -1; dy <= 1; ++dy)
-              for (int dz = -1; dz <= 1; ++dz) {
-                openvdb::Int32 k;
-                if (!acc.probeValue(ijk.offsetBy(dx, dy, dz), k) || k < 0 || k >= ntri || k == start) continue;
-                if (std::find(cand.begin(), cand.end(), k) != cand.end()) continue;
-                cand.push_back(k);
-                const double d2 = mesh.closest(p, static_cast<std::size_t>(k));
-                if (d2 < best_d2 * (1 - 1e-12)) best_d2 = d2, best = k;
-              }
-          if (best != start) updates[i].emplace_back(off, best);
-        }
-      }
-    });
-    std::vector<char> changed(dleaves.size(), 0);
-    bool any = false;
-    for (std::size_t i = 0; i < dleaves.size(); ++i) {
-      if (updates[i].empty()) continue;
-      changed[i] = 1;
-      any = true;
-      for (const auto& [off, k] : updates[i]) ileaves[i]->setValueOnly(off, k);
-    }
-    if (!any) break;
-    std::fill(todo.begin(), todo.end(), 0);
-    for (std::size_t i = 0; i < dleaves.size(); ++i) {
-      if (!changed[i]) continue;
-      const openvdb::Coord o = dleaves[i]->origin();
-      for (int dx = -8; dx <= 8; dx += 8)
-        for (int dy = -8; dy <= 8; dy += 8)
-          for (int dz = -8; dz <= 8; dz += 8) {
-            auto f = leaf_of.find(o.offsetBy(dx, dy, dz));
-            if (f != leaf_of.end()) todo[f->second] = 1;
-          }
-    }
-  }
+  const int sweeps = detail::propagate_closest_triangles(
+      dist, index, ntri, [&](const Eigen::Vector3d& p, std::size_t k) { return mesh.closest(p, k); });
   // OpenVDB trims exterior voxels whose (over-estimated) value is beyond the band; some are
   // truly within it. Grow the band again from its outer layer with the same exact propagation,
   // so that "not stored" means "at least the band outside" (the bound relies on it).

@@ -37,13 +37,14 @@
 #include <vector>
 
 #include "zomefab/free_region.hpp"
+#include "mesh/vdb_closest.hpp"
 #include "zomefab/shell.hpp"
 
 namespace zomefab {
 
 namespace {
 
-using Int32Tree = openvdb::FloatTree::ValueConverter<openvdb::Int32>::Type;
+using detail::Int32Tree;
 
 std::string fmt(double x, int precision = 3) {
   std::ostringstream s;
@@ -96,64 +97,10 @@ int repair(openvdb::FloatTree& dist, Int32Tree& index, const IndexMesh& mesh, do
   std::vector<FloatLeaf*> dleaves;
   dist.getNodes(dleaves);
   std::vector<IndexLeaf*> ileaves(dleaves.size());
-  std::unordered_map<openvdb::Coord, std::size_t> leaf_of;
-  for (std::size_t i = 0; i < dleaves.size(); ++i) {
-    ileaves[i] = index.probeLeaf(dleaves[i]->origin());
-    leaf_of.emplace(dleaves[i]->origin(), i);
-  }
+  for (std::size_t i = 0; i < dleaves.size(); ++i) ileaves[i] = index.probeLeaf(dleaves[i]->origin());
   const auto ntri = static_cast<openvdb::Int32>(mesh.t->size());
-  std::vector<char> todo(dleaves.size(), 1);
-  std::vector<std::vector<std::pair<openvdb::Index, openvdb::Int32>>> updates(dleaves.size());
-  int sweeps = 0;
-  for (; sweeps < 200; ++sweeps) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dleaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
-      openvdb::tree::ValueAccessor<const Int32Tree, false> acc(index);
-      std::vector<openvdb::Int32> cand;
-      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-        updates[i].clear();
-        if (!todo[i] || !ileaves[i]) continue;
-        for (auto it = dleaves[i]->cbeginValueOn(); it; ++it) {
-          const openvdb::Coord ijk = it.getCoord();
-          const Eigen::Vector3d p(ijk.x(), ijk.y(), ijk.z());
-          const openvdb::Int32 start = ileaves[i]->getValue(it.pos());
-          openvdb::Int32 best = start;
-          double best_d2 = (best >= 0 && best < ntri) ? mesh.dist2(p, static_cast<std::size_t>(best)) : std::numeric_limits<double>::infinity();
-          cand.clear();
-          for (int dx = -1; dx <= 1; ++dx)
-            for (int dy = -1; dy <= 1; ++dy)
-              for (int dz = -1; dz <= 1; ++dz) {
-                openvdb::Int32 k;
-                if (!acc.probeValue(ijk.offsetBy(dx, dy, dz), k) || k < 0 || k >= ntri || k == start) continue;
-                if (std::find(cand.begin(), cand.end(), k) != cand.end()) continue;
-                cand.push_back(k);
-                const double d2 = mesh.dist2(p, static_cast<std::size_t>(k));
-                if (d2 < best_d2 * (1 - 1e-12)) best_d2 = d2, best = k;
-              }
-          if (best != start) updates[i].emplace_back(it.pos(), best);
-        }
-      }
-    });
-    std::vector<char> changed(dleaves.size(), 0);
-    bool any = false;
-    for (std::size_t i = 0; i < dleaves.size(); ++i) {
-      if (updates[i].empty()) continue;
-      changed[i] = 1;
-      any = true;
-      for (const auto& [off, k] : updates[i]) ileaves[i]->setValueOnly(off, k);
-    }
-    if (!any) break;
-    std::fill(todo.begin(), todo.end(), 0);
-    for (std::size_t i = 0; i < dleaves.size(); ++i) {
-      if (!changed[i]) continue;
-      const openvdb::Coord o = dleaves[i]->origin();
-      for (int dx = -8; dx <= 8; dx += 8)
-        for (int dy = -8; dy <= 8; dy += 8)
-          for (int dz = -8; dz <= 8; dz += 8) {
-            auto f = leaf_of.find(o.offsetBy(dx, dy, dz));
-            if (f != leaf_of.end()) todo[f->second] = 1;
-          }
-    }
-  }
+  const int sweeps = detail::propagate_closest_triangles(
+      dist, index, ntri, [&](const Eigen::Vector3d& p, std::size_t k) { return mesh.dist2(p, k); });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dleaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
       if (!ileaves[i]) continue;

@@ -1,0 +1,94 @@
+// Shared by the two OpenVDB translation units (the distance field and the shell): OpenVDB's
+// meshToVolume hands each voxel its neighbours' closest triangles and sometimes misses the true
+// one, so the stored distances can be too large. This sweeps closest-triangle indices between
+// the 26 neighbours of every stored voxel until nothing improves (parallel over leaves, only
+// where something changed last sweep). Private to the library.
+#pragma once
+#include <openvdb/openvdb.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <limits>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+namespace zomefab::detail {
+
+using Int32Tree = openvdb::FloatTree::ValueConverter<openvdb::Int32>::Type;
+
+// dist2(p, k): squared distance from index-space point p to triangle k (k < ntri).
+// Returns the number of sweeps made (at most max_sweeps).
+template <class Dist2>
+int propagate_closest_triangles(openvdb::FloatTree& dist, Int32Tree& index, openvdb::Int32 ntri, const Dist2& dist2,
+                                int max_sweeps = 200) {
+  using FloatLeaf = openvdb::FloatTree::LeafNodeType;
+  using IndexLeaf = Int32Tree::LeafNodeType;
+  std::vector<FloatLeaf*> dleaves;
+  dist.getNodes(dleaves);
+  std::vector<IndexLeaf*> ileaves(dleaves.size());
+  std::unordered_map<openvdb::Coord, std::size_t> leaf_of;
+  for (std::size_t i = 0; i < dleaves.size(); ++i) {
+    ileaves[i] = index.probeLeaf(dleaves[i]->origin());
+    leaf_of.emplace(dleaves[i]->origin(), i);
+  }
+  std::vector<char> todo(dleaves.size(), 1);
+  std::vector<std::vector<std::pair<openvdb::Index, openvdb::Int32>>> updates(dleaves.size());
+  int sweeps = 0;
+  for (; sweeps < max_sweeps; ++sweeps) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dleaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
+      openvdb::tree::ValueAccessor<const Int32Tree, false> acc(index);
+      std::vector<openvdb::Int32> cand;
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        updates[i].clear();
+        if (!todo[i] || !ileaves[i]) continue;
+        for (auto it = dleaves[i]->cbeginValueOn(); it; ++it) {
+          const openvdb::Coord ijk = it.getCoord();
+          const openvdb::Index off = it.pos();
+          const Eigen::Vector3d p(ijk.x(), ijk.y(), ijk.z());
+          const openvdb::Int32 start = ileaves[i]->getValue(off);
+          openvdb::Int32 best = start;
+          double best_d2 = (best >= 0 && best < ntri) ? dist2(p, static_cast<std::size_t>(best)) : std::numeric_limits<double>::infinity();
+          cand.clear();
+          for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+              for (int dz = -1; dz <= 1; ++dz) {
+                openvdb::Int32 k;
+                if (!acc.probeValue(ijk.offsetBy(dx, dy, dz), k) || k < 0 || k >= ntri || k == start) continue;
+                if (std::find(cand.begin(), cand.end(), k) != cand.end()) continue;
+                cand.push_back(k);
+                const double d2 = dist2(p, static_cast<std::size_t>(k));
+                if (d2 < best_d2 * (1 - 1e-12)) best_d2 = d2, best = k;
+              }
+          if (best != start) updates[i].emplace_back(off, best);
+        }
+      }
+    });
+    std::vector<char> changed(dleaves.size(), 0);
+    bool any = false;
+    for (std::size_t i = 0; i < dleaves.size(); ++i) {
+      if (updates[i].empty()) continue;
+      changed[i] = 1;
+      any = true;
+      for (const auto& [off, k] : updates[i]) ileaves[i]->setValueOnly(off, k);
+    }
+    if (!any) break;
+    // Next sweep: the leaves that changed and their neighbours.
+    std::fill(todo.begin(), todo.end(), 0);
+    for (std::size_t i = 0; i < dleaves.size(); ++i) {
+      if (!changed[i]) continue;
+      const openvdb::Coord o = dleaves[i]->origin();
+      for (int dx = -8; dx <= 8; dx += 8)
+        for (int dy = -8; dy <= 8; dy += 8)
+          for (int dz = -8; dz <= 8; dz += 8) {
+            auto f = leaf_of.find(o.offsetBy(dx, dy, dz));
+            if (f != leaf_of.end()) todo[f->second] = 1;
+          }
+    }
+  }
+  return sweeps;
+}
+
+}  // namespace zomefab::detail
