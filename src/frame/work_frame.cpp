@@ -136,6 +136,12 @@ WorkFrame::WorkFrame(const Frame& initial, const FreeRegion& region, const Surfa
 // ---------------------------------------------------------------------------------------------
 // Energy pieces
 
+// Paper Eq. 4, one ball: (valence - 6)² / 6.
+static double valence_term(std::size_t valence) {
+  const double v = static_cast<double>(valence);
+  return (v - 6) * (v - 6) / 6;
+}
+
 double WorkFrame::ball_reg(const BallRec& b) const {
   if (b.struts.size() < 2) return 0;
   double best = std::numbers::pi;
@@ -161,8 +167,7 @@ double WorkFrame::node_cost(const Eigen::Vector3d& mm) const {
 void WorkFrame::refresh_ball_terms(int id) {
   BallRec& b = balls_[static_cast<std::size_t>(id)];
   const double reg = ball_reg(b);
-  const double v = static_cast<double>(b.struts.size());
-  const double val = (v - 6) * (v - 6) / 6;
+  const double val = valence_term(b.struts.size());
   sums_.reg += reg - b.reg;
   sums_.val += val - b.val;
   b.reg = reg;
@@ -385,8 +390,8 @@ void WorkFrame::rollback() {
         ++part_counts_[static_cast<std::size_t>(r.part)];
         ba.reg = ball_reg(ba);
         bb.reg = ball_reg(bb);
-        ba.val = (static_cast<double>(ba.struts.size()) - 6) * (static_cast<double>(ba.struts.size()) - 6) / 6;
-        bb.val = (static_cast<double>(bb.struts.size()) - 6) * (static_cast<double>(bb.struts.size()) - 6) / 6;
+        ba.val = valence_term(ba.struts.size());
+        bb.val = valence_term(bb.struts.size());
         break;
       }
       case OpKind::kAddBall: {  // the newest ball, with no struts left
@@ -411,7 +416,7 @@ void WorkFrame::rollback() {
         index_.insert(op.id, {b.mm, b.mm, geometry_.ball_radius, op.id, op.id});
         b.node = node_cost(b.mm);
         b.reg = ball_reg(b);
-        b.val = (static_cast<double>(b.struts.size()) - 6) * (static_cast<double>(b.struts.size()) - 6) / 6;
+        b.val = valence_term(b.struts.size());
         break;
       }
     }
@@ -677,8 +682,7 @@ std::vector<std::string> WorkFrame::check_invariants() const {
     if (std::abs(b.reg - ball_reg(b)) > 1e-12) out.push_back(fmt::format("ball {} regularity out of date", id));
     s.balls += 1;
     s.reg += ball_reg(b);
-    const double v = static_cast<double>(b.struts.size());
-    s.val += (v - 6) * (v - 6) / 6;
+    s.val += valence_term(b.struts.size());
     s.node += node_cost(b.mm);
     if (!index_.contains(id)) out.push_back(fmt::format("ball {} missing from the collision index", id));
   }
