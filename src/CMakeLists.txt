@@ -32,6 +32,7 @@ add_library(zomefab_core STATIC
   pipeline/frame_job.cpp
   fab/print_orientation.cpp
   partition/alpha_expansion.cpp
+  partition/surface_partition.cpp
 )
 target_include_directories(zomefab_core
   PUBLIC ${PROJECT_SOURCE_DIR}/include
