@@ -18,7 +18,11 @@ struct PartitionOptions {
   // weight = edge length × (crease_floor + (1 + cos dihedral)/2); flat edges cost 1 + floor.
   double smooth_weight = 2.0;
   double crease_floor = 0.05;
-  double label_cost = 200.0;        // per piece used: fewer pieces
+  double label_cost = 2000.0;       // per piece used: fewer pieces
+  // The expansions start from a spread of landings at least this far apart (farthest-point
+  // order), each triangle on its nearest: label costs alone cannot remove labels from a start
+  // that uses them all (see docs/design.md). 0: start from every triangle's cheapest label.
+  double start_spacing_mm = 120.0;
 };
 
 struct SurfacePartition {

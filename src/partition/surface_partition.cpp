@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -35,12 +36,42 @@ Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::
   // label's landing point; weighted by the triangle's area so that it does not depend on the
   // tessellation. Each triangle may take its nearest few labels only.
   const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(o.candidates_per_triangle), landings.size());
+  // The start: landings spread by farthest-point order, at least start_spacing_mm apart.
+  std::vector<int> start;
+  if (o.start_spacing_mm > 0) {
+    std::vector<double> gap(landings.size(), std::numeric_limits<double>::infinity());
+    int next = 0;
+    while (next >= 0) {
+      start.push_back(next);
+      int far = -1;
+      double far_d = o.start_spacing_mm;
+      for (std::size_t l = 0; l < landings.size(); ++l) {
+        gap[l] = std::min(gap[l], (landings[l].point - landings[static_cast<std::size_t>(next)].point).norm());
+        if (gap[l] >= far_d) far_d = gap[l], far = static_cast<int>(l);
+      }
+      next = far;
+    }
+  }
+  const auto cost = [&](std::size_t t, std::size_t l) {
+    return o.data_weight * area[t] * std::log(std::max(1.0, (landings[l].point - centroid[t]).norm()));
+  };
   std::vector<std::pair<double, int>> near(landings.size());
+  LabelingOptions lo;
   for (std::size_t t = 0; t < nt; ++t) {
     for (std::size_t l = 0; l < landings.size(); ++l) near[l] = {(landings[l].point - centroid[t]).squaredNorm(), static_cast<int>(l)};
     std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
-    for (std::size_t i = 0; i < k; ++i)
-      p.data[t].emplace_back(near[i].second, o.data_weight * area[t] * std::log(std::max(1.0, std::sqrt(near[i].first))));
+    for (std::size_t i = 0; i < k; ++i) p.data[t].emplace_back(near[i].second, cost(t, static_cast<std::size_t>(near[i].second)));
+    if (!start.empty()) {
+      // The nearest start label is always a candidate, and the initial label.
+      int best = start.front();
+      for (int l : start)
+        if ((landings[static_cast<std::size_t>(l)].point - centroid[t]).squaredNorm() <
+            (landings[static_cast<std::size_t>(best)].point - centroid[t]).squaredNorm())
+          best = l;
+      if (std::none_of(p.data[t].begin(), p.data[t].end(), [&](const auto& c) { return c.first == best; }))
+        p.data[t].emplace_back(best, cost(t, static_cast<std::size_t>(best)));
+      lo.initial.push_back(best);
+    }
   }
   // Seams: per mm of edge, cheapest across sharp creases (the dihedral's cosine near -1).
   std::map<std::pair<int, int>, int> first;
@@ -58,7 +89,7 @@ Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::
     }
   if (o.label_cost > 0) p.label_cost.assign(landings.size(), o.label_cost);
 
-  auto r = alpha_expansion(p);
+  auto r = alpha_expansion(p, lo);
   if (!r) return r.error();
   SurfacePartition out;
   out.triangle_label = r->label;
