@@ -24,38 +24,9 @@ namespace {
 
 // ---- Generated closed, outward meshes ------------------------------------------------------
 
-// An icosahedron subdivided `levels` times, projected onto the sphere of `radius` about `centre`.
+// An icosphere of `radius` about `centre` (the shared generator, outward).
 TriangleMesh make_icosphere(double radius, int levels, const Eigen::Vector3d& centre = Eigen::Vector3d::Zero()) {
-  const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  for (auto& p : v) p.normalize();
-  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                                       {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                                       {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      v.push_back((v[static_cast<std::size_t>(a)] + v[static_cast<std::size_t>(b)]).normalized());
-      return mid[key] = static_cast<int>(v.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> g;
-    for (const auto& tri : f) {
-      const int ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]), ca = midpoint(tri[2], tri[0]);
-      g.push_back({tri[0], ab, ca});
-      g.push_back({tri[1], bc, ab});
-      g.push_back({tri[2], ca, bc});
-      g.push_back({ab, bc, ca});
-    }
-    f = std::move(g);
-  }
-  TriangleMesh m;
-  for (const auto& p : v) m.vertices.push_back(centre + radius * p);
-  m.triangles = f;
-  return oriented_outward(std::move(m), analyze_mesh(m));
+  return test::make_ellipsoid(centre, Eigen::Vector3d::Constant(radius), levels);
 }
 
 // A torus about the z axis (not convex: its distance is not concave along a segment).
