@@ -20,7 +20,9 @@ add_library(zomefab_core STATIC
   mesh/cgal_raycast.cpp
   mesh/vdb_distance.cpp
   mesh/cgal_segmentation.cpp
+  mesh/cgal_intersect.cpp
   shell/offset_shell.cpp
+  shell/cut_pieces.cpp
   io/vzome.cpp
   io/vef.cpp
   io/frame_json.cpp
@@ -28,6 +30,7 @@ add_library(zomefab_core STATIC
   io/preview.cpp
   io/stl.cpp
   io/output_folder.cpp
+  io/pieces_io.cpp
   validate/validate.cpp
   pipeline/frame_job.cpp
   fab/print_orientation.cpp
@@ -39,5 +42,5 @@ target_include_directories(zomefab_core
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb spdlog::spdlog OpenVDB::openvdb PkgConfig::MAXFLOW)
+  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb spdlog::spdlog OpenVDB::openvdb PkgConfig::MAXFLOW PkgConfig::LIBZIP)
 target_compile_options(zomefab_core PRIVATE -Wall -Wextra)

@@ -16,11 +16,13 @@ add_executable(zomefab_tests
   test_distance_field.cpp
   test_segmentation.cpp
   test_shell.cpp
+  test_pieces.cpp
   test_graph_cut.cpp
   test_partition.cpp
+  test_pieces_io.cpp
 )
 target_include_directories(zomefab_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(zomefab_tests PRIVATE zomefab_core GTest::gtest_main pugixml::pugixml)
+target_link_libraries(zomefab_tests PRIVATE zomefab_core GTest::gtest_main pugixml::pugixml PkgConfig::LIBZIP)
 target_compile_definitions(zomefab_tests PRIVATE
   ZOMEFAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   ZOMEFAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -16,6 +16,11 @@ struct ValidationReport {
   std::vector<std::string> problems;  // one line each; empty means valid
   int balls = 0, struts = 0;
   int checked_pairs = 0;  // part pairs tested for collision
+  // Printed pieces (when the folder has pieces.json).
+  int pieces = 0;
+  int checked_piece_pairs = 0;   // piece pairs whose boxes overlap, tested solid against solid
+  int checked_frame_parts = 0;   // (piece, ball or strut) pairs whose boxes overlap, tested
+  double pieces_seconds = 0;     // time the pieces' checks took
   bool ok() const { return problems.empty(); }
 };
 
@@ -31,7 +36,11 @@ ValidationReport validate_frame(const Frame& frame, const SurfaceDistance* surfa
 
 // Reads DIR/frame.json, model.stl, frame.vZome, frame.vef, bom.csv, bom.json and checks the
 // frame as above plus: the vZome and VEF files hold the same balls and struts, the parts list
-// equals the frame. An unreadable folder is an error; a readable but wrong one is a report.
+// equals the frame. When DIR has pieces.json (docs/outputs.md, "Pieces"), also every piece: its
+// STL exists, reads, is one closed, manifold, outward solid of the listed volume (0.5 %) inside
+// the printer's build volume; the volumes add up to the shell's (1 %); no two pieces overlap as
+// assembled, and no piece comes nearer a ball centre than the ball radius or a strut axis than
+// the strut radius. An unreadable folder is an error; a readable but wrong one is a report.
 Result<ValidationReport> validate_folder(const std::filesystem::path& dir);
 
 }  // namespace zomefab

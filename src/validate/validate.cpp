@@ -2,15 +2,21 @@
 
 #include <fmt/format.h>
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <unordered_map>
 
 #include "zomefab/collision.hpp"
 #include "zomefab/io.hpp"
+#include "mesh/cgal_intersect.hpp"
 #include "zomefab/mesh.hpp"
 
 namespace zomefab {
@@ -185,6 +191,260 @@ std::map<std::string, int> read_bom_csv(const std::string& text, std::string& er
 
 }  // namespace
 
+namespace {
+
+// One piece of pieces.json as read back from its STL.
+struct PieceUnderTest {
+  std::string name, file;
+  double listed_volume = 0;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  bool orientation_ok = false;
+  bool read = false;   // the STL was read and the orientation is a rotation: it can be placed
+  bool solid = false;  // closed, manifold, oriented, outward: the solid tests are meaningful
+  double volume = 0;
+  TriangleMesh assembled;  // brought back into model millimetres
+  Eigen::AlignedBox3d box;
+  std::vector<std::pair<std::string, std::string>> problems;  // (kind, text)
+};
+
+Eigen::Vector3d json_vec3(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+
+std::string fmt_vec(const Eigen::Vector3d& v) { return fmt::format("({:.2f}, {:.2f}, {:.2f})", v.x(), v.y(), v.z()); }
+
+// Reads and checks one piece's STL alone: the mesh, its volume, the build volume.
+void check_piece_file(const std::filesystem::path& dir, const Eigen::Vector3d& build, const std::string& printer,
+                      PieceUnderTest& p) {
+  const auto add = [&](const char* kind, std::string text) { p.problems.emplace_back(kind, p.name + ": " + std::move(text)); };
+  const std::filesystem::path rel(p.file);
+  // The folder is checked, not the disk: a file outside it is not the folder's.
+  const bool escapes = rel.is_absolute() || std::any_of(rel.begin(), rel.end(), [](const auto& c) { return c == ".."; });
+  std::error_code ec;
+  if (p.file.empty() || escapes) return add("piece files", fmt::format("file '{}' is not a path inside the folder", p.file));
+  if (!std::filesystem::is_regular_file(dir / rel, ec)) return add("piece files", fmt::format("{} is missing", p.file));
+  // read_mesh silences std::cout/std::cerr by swapping their buffers while CGAL reads, which is
+  // not safe from two threads at once: reading is serialized, the analysis is not.
+  static std::mutex read_lock;
+  auto mesh = [&] {
+    const std::lock_guard<std::mutex> lock(read_lock);
+    return read_mesh(dir / rel);
+  }();
+  if (!mesh) return add("piece files", fmt::format("{} cannot be read: {}", p.file, mesh.error().message));
+  const MeshReport r = analyze_mesh(*mesh);
+  const auto edge = [](const std::vector<std::array<int, 2>>& ex) {
+    return ex.empty() ? std::string() : fmt::format(", e.g. vertices {}-{}", ex.front()[0], ex.front()[1]);
+  };
+  bool solid = true;
+  if (r.triangles == 0) {
+    add("piece meshes", fmt::format("{} has no triangles", p.file));
+    return;
+  }
+  if (!r.closed()) {
+    add("piece meshes", fmt::format("{} is not closed: {} edges used by one triangle (a hole){}", p.file, r.open_edges,
+                                    edge(r.open_edge_examples)));
+    solid = false;
+  }
+  if (!r.manifold()) {
+    add("piece meshes", fmt::format("{} is not manifold: {} edges, {} vertices{}", p.file, r.nonmanifold_edges,
+                                    r.nonmanifold_vertices, edge(r.nonmanifold_edge_examples)));
+    solid = false;
+  }
+  if (!r.consistently_oriented()) {
+    add("piece meshes", fmt::format("{} is not consistently oriented: {} edges used twice in the same direction", p.file,
+                                    r.misoriented_edges));
+    solid = false;
+  }
+  if (!(r.signed_volume > 0)) {
+    add("piece meshes", fmt::format("{} is wound inward or has no volume ({:.1f} mm³)", p.file, r.signed_volume));
+    solid = false;
+  }
+  if (r.components != 1) add("piece meshes", fmt::format("{} has {} components, not one", p.file, r.components));
+  p.volume = r.signed_volume;
+  if (!(p.listed_volume > 0))
+    add("piece volumes", fmt::format("pieces.json lists volume_mm3 {} (not a positive volume)", p.listed_volume));
+  else if (std::abs(r.signed_volume - p.listed_volume) > 0.005 * p.listed_volume)
+    add("piece volumes", fmt::format("{} holds {:.1f} mm³ but pieces.json says {:.1f} mm³ ({:+.2f} %, 0.5 % allowed)", p.file,
+                                     r.signed_volume, p.listed_volume, 100 * (r.signed_volume / p.listed_volume - 1)));
+  // The STL is in print orientation: it must lie in [0, W] x [0, D] x [0, H].
+  constexpr double kTol = 1e-3;
+  if ((r.bbox.min().array() < -kTol).any() || (r.bbox.max().array() > build.array() + kTol).any())
+    add("build volume", fmt::format("{} does not fit the build volume of {} ({:.0f} x {:.0f} x {:.0f} mm): it spans {} to {} mm",
+                                    p.file, printer, build.x(), build.y(), build.z(), fmt_vec(r.bbox.min()),
+                                    fmt_vec(r.bbox.max())));
+  if (!p.orientation_ok) return;
+  // printer = R * assembled + t, so assembled = Rᵀ (printer - t).
+  p.assembled = std::move(*mesh);
+  for (auto& v : p.assembled.vertices) {
+    v = p.rotation.transpose() * (v - p.translation);
+    p.box.extend(v);
+  }
+  p.read = true;
+  p.solid = solid;
+}
+
+// Whether the segment [a, b] comes nearer the piece's surface than r. Distances are exact (CGAL
+// AABB tree); between samples 0.5 mm apart the distance is bounded below by the 1-Lipschitz bound
+// (d0 + d1 - h) / 2, and intervals that bound cannot clear are bisected down to 0.01 mm: so an
+// intrusion deeper than 0.01 mm is never missed. The nearest distance found goes to `nearest`.
+bool segment_nearer(const SurfaceDistance& sd, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, double& nearest) {
+  const double len = (b - a).norm();
+  const int n = std::max(1, static_cast<int>(std::ceil(len / 0.5)));
+  struct Span {
+    double t0, t1, d0, d1;
+  };
+  std::vector<Span> stack;
+  const auto at = [&](double t) { return sd.unsigned_distance(a + t * (b - a)); };
+  double prev = at(0);
+  nearest = prev;
+  if (prev < r) return true;
+  for (int i = 1; i <= n; ++i) {
+    const double t = static_cast<double>(i) / n, d = at(t);
+    nearest = std::min(nearest, d);
+    if (d < r) return true;
+    stack.push_back({static_cast<double>(i - 1) / n, t, prev, d});
+    prev = d;
+  }
+  while (!stack.empty()) {
+    const Span s = stack.back();
+    stack.pop_back();
+    const double h = (s.t1 - s.t0) * len;
+    if ((s.d0 + s.d1 - h) / 2 >= r || h < 0.01) continue;
+    const double tm = (s.t0 + s.t1) / 2, dm = at(tm);
+    nearest = std::min(nearest, dm);
+    if (dm < r) return true;
+    stack.push_back({s.t0, tm, s.d0, dm});
+    stack.push_back({tm, s.t1, dm, s.d1});
+  }
+  return false;
+}
+
+// Balls and struts against one piece (as assembled). Balls: the centre must be outside the
+// piece and at least the ball radius from its surface. Struts: the axis (ball centre to ball
+// centre) at least the strut radius from the surface; with both ends outside, that also keeps
+// the axis out of the piece (to enter it the axis would cross the surface).
+void check_piece_frame(const Frame& f, PieceUnderTest& p, int& tested) {
+  const SurfaceDistance sd(p.assembled);
+  for (int i = 0; i < static_cast<int>(f.balls.size()); ++i) {
+    const PartShape s = ball_shape(f, i);
+    if (p.box.exteriorDistance(s.a) > s.radius) continue;
+    ++tested;
+    const double d = sd.unsigned_distance(s.a);
+    const bool inside = sd.inside(s.a);
+    if (inside || d < s.radius)
+      p.problems.emplace_back("frame overlaps",
+                              fmt::format("{} overlaps ball {} at {} mm: its centre is {} {:.2f} mm from the piece's surface, "
+                                          "the ball's radius is {:.2f} mm",
+                                          p.name, i, fmt_vec(s.a), inside ? "inside the piece," : "outside the piece,", d, s.radius));
+  }
+  const int nb = static_cast<int>(f.balls.size());
+  for (int k = 0; k < static_cast<int>(f.struts.size()); ++k) {
+    const Strut& st = f.struts[static_cast<std::size_t>(k)];
+    if (st.ball_a < 0 || st.ball_a >= nb || st.ball_b < 0 || st.ball_b >= nb) continue;  // reported by validate_frame
+    const PartShape s = strut_shape(f, k);
+    Eigen::AlignedBox3d sb(s.a.cwiseMin(s.b), s.a.cwiseMax(s.b));
+    sb.min().array() -= s.radius;
+    sb.max().array() += s.radius;
+    if (!sb.intersects(p.box)) continue;
+    ++tested;
+    double nearest = 0;
+    if (segment_nearer(sd, s.a, s.b, s.radius, nearest))
+      p.problems.emplace_back("frame overlaps",
+                              fmt::format("{} overlaps strut {} ({}, balls {}-{}): its axis comes {:.2f} mm near the piece, "
+                                          "the strut's radius is {:.2f} mm",
+                                          p.name, k, st.part_name(), st.ball_a, st.ball_b, nearest, s.radius));
+  }
+}
+
+// The pieces of DIR/pieces.json, checked file by file, pair by pair and against the frame.
+void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationReport& rep) {
+  const auto start = std::chrono::steady_clock::now();
+  Problems problems(rep.problems, 50);
+  const auto text = read_text_file(dir / "pieces.json");
+  if (!text) return problems.add("pieces.json", "pieces.json: " + text.error().message);
+  std::vector<PieceUnderTest> pieces;
+  Eigen::Vector3d build;
+  std::string printer;
+  double shell_volume = 0;
+  try {
+    const auto j = nlohmann::json::parse(*text);
+    if (j.value("format", std::string()) != "zomefab-pieces")
+      return problems.add("pieces.json", "pieces.json: \"format\" is not \"zomefab-pieces\"");
+    printer = j.at("printer").value("name", std::string("printer"));
+    build = json_vec3(j.at("printer").at("build_mm"));
+    shell_volume = j.at("summary").at("shell_volume_mm3").get<double>();
+    for (const auto& jp : j.at("pieces")) {
+      PieceUnderTest p;
+      p.name = jp.at("name").get<std::string>();
+      p.file = jp.at("file").get<std::string>();
+      p.listed_volume = jp.at("volume_mm3").get<double>();
+      const auto& o = jp.at("orientation");
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) p.rotation(r, c) = o.at("rotation").at(r).at(c).get<double>();
+      p.translation = json_vec3(o.at("translation_mm"));
+      pieces.push_back(std::move(p));
+    }
+  } catch (const std::exception& e) {
+    return problems.add("pieces.json", fmt::format("pieces.json is malformed: {}", e.what()));
+  }
+  rep.pieces = static_cast<int>(pieces.size());
+  if (pieces.empty()) problems.add("pieces.json", "pieces.json lists no pieces");
+  for (PieceUnderTest& p : pieces) {
+    const double err = (p.rotation.transpose() * p.rotation - Eigen::Matrix3d::Identity()).norm();
+    p.orientation_ok = err < 1e-6 && p.rotation.determinant() > 0 && p.translation.allFinite();
+    if (!p.orientation_ok)
+      problems.add("piece orientations", fmt::format("{}: the orientation in pieces.json is not a rotation (|RᵀR - I| = {:.2g}, det {:.3f})",
+                                                    p.name, err, p.rotation.determinant()));
+  }
+  {
+    std::set<std::string> names, files;
+    for (const PieceUnderTest& p : pieces) {
+      if (!names.insert(p.name).second) problems.add("pieces.json", fmt::format("pieces.json lists {} twice", p.name));
+      if (!files.insert(p.file).second) problems.add("pieces.json", fmt::format("pieces.json lists the file {} twice", p.file));
+    }
+  }
+
+  // Each file alone (reading and analysing dominate: one task per piece).
+  tbb::parallel_for(std::size_t{0}, pieces.size(), [&](std::size_t i) { check_piece_file(dir, build, printer, pieces[i]); });
+
+  // The volumes add up (the measured ones where the file was read, else the listed ones).
+  double total = 0;
+  for (const PieceUnderTest& p : pieces) total += p.read || p.volume != 0 ? p.volume : p.listed_volume;
+  if (!(shell_volume > 0))
+    problems.add("piece volumes", "pieces.json: summary.shell_volume_mm3 is not a positive volume");
+  else if (std::abs(total - shell_volume) > 0.01 * shell_volume)
+    problems.add("piece volumes", fmt::format("the pieces' volumes add up to {:.1f} mm³ but the shell is {:.1f} mm³ ({:+.2f} %, 1 % allowed)",
+                                              total, shell_volume, 100 * (total / shell_volume - 1)));
+
+  // Pairs of pieces as assembled, pruned by their boxes; each surviving pair is an exact test.
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  for (std::size_t i = 0; i < pieces.size(); ++i)
+    for (std::size_t j = i + 1; j < pieces.size(); ++j)
+      if (pieces[i].read && pieces[j].read && pieces[i].box.intersects(pieces[j].box)) pairs.emplace_back(i, j);
+  std::vector<char> overlap(pairs.size(), 0);
+  tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t k) {
+    overlap[k] = solids_intersect(pieces[pairs[k].first].assembled, pieces[pairs[k].second].assembled) ? 1 : 0;
+  });
+  rep.checked_piece_pairs = static_cast<int>(pairs.size());
+
+  // Against the frame, one task per piece (each builds its own distance tree).
+  std::vector<int> tested(pieces.size(), 0);
+  tbb::parallel_for(std::size_t{0}, pieces.size(), [&](std::size_t i) {
+    if (pieces[i].read) check_piece_frame(f, pieces[i], tested[i]);
+  });
+  for (int t : tested) rep.checked_frame_parts += t;
+
+  for (const PieceUnderTest& p : pieces)
+    for (const auto& [kind, msg] : p.problems) problems.add(kind, msg);
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    if (overlap[k])
+      problems.add("piece overlaps", fmt::format("pieces {} and {} overlap as assembled (their surfaces cross, touch, or one holds the other)",
+                                                 pieces[pairs[k].first].name, pieces[pairs[k].second].name));
+  problems.finish();
+  rep.pieces_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
 Result<ValidationReport> validate_folder(const std::filesystem::path& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -263,6 +523,7 @@ Result<ValidationReport> validate_folder(const std::filesystem::path& dir) {
   }
   for (const char* name : {"preview.ply", "report.json"})
     if (!fs::is_regular_file(dir / name, ec)) rep.problems.push_back(fmt::format("{} is missing", name));
+  if (fs::exists(dir / "pieces.json", ec)) check_pieces(dir, f, rep);
   return rep;
 }
 

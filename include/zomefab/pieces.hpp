@@ -1,0 +1,52 @@
+// The printed shell cut into pieces (paper §5.1): each label of a surface partition becomes one
+// closed 2-manifold solid, from the model's surface through the shell's thickness, with a kerf
+// between neighbours. Volumetric (OpenVDB): the shell is {x : -t <= d(x) <= 0} for the model's
+// signed distance d, and piece i is the part of it nearer to the triangles labelled i than to
+// any other label's, by at least the kerf (a bisector, so neighbours cannot overlap and the cut
+// runs straight through the thickness). src/shell/cut_pieces.cpp is its only translation unit.
+#pragma once
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "zomefab/mesh.hpp"
+#include "zomefab/status.hpp"
+
+namespace zomefab {
+
+struct PieceCutOptions {
+  double thickness_mm = 2.5;  // the shell's; > 0
+  double voxel_mm = 0.5;      // > 0, at most thickness / 2; 0 = the finest of 0.5 mm that fits max_voxels
+  double kerf_mm = 0.2;       // gap between neighbouring pieces, >= 0 and < thickness
+  // Refuse (or, with voxel_mm = 0, coarsen) when the stored band would exceed this many voxels.
+  double max_voxels = 7e7;
+};
+
+struct CutPiece {
+  int label = -1;          // the partition label it was cut for
+  TriangleMesh mesh;       // closed, outward, model millimetres (as assembled)
+  double volume_mm3 = 0;
+  double outer_area_mm2 = 0;  // of the label's triangles of the model surface
+  std::size_t components = 0;  // edge-connected components of `mesh` (1 expected)
+  bool closed_manifold = false;
+};
+
+struct CutResult {
+  std::vector<CutPiece> pieces;  // one per label that has triangles, in label order
+  double shell_volume_mm3 = 0;   // the uncut shell, meshed from the same field
+  double voxel_mm = 0;           // used
+  std::size_t stored_voxels = 0;
+  // Two-sided distance between the pieces' outer faces and the input surface, mm (sampled:
+  // every piece vertex within 0.5 voxel of the surface to the input; input vertices and
+  // triangle centroids to the pieces).
+  double outer_hausdorff_mm = 0;
+};
+
+// `outer_mm` closed and outward; `triangle_label[t]` in [0, labels) for each triangle.
+Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int>& triangle_label, int labels,
+                             const PieceCutOptions& options = {});
+
+// The voxel cut_pieces would use for voxel_mm = 0 (0.5 mm, coarser for large models).
+double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& options);
+
+}  // namespace zomefab

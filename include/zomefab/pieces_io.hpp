@@ -1,0 +1,54 @@
+// The files the printed pieces go into (docs/outputs.md, "Pieces"): one binary STL per piece in
+// its print orientation, pieces.json describing every piece and how it sits in the model and on
+// the printer, and a 3MF of all pieces as assembled for viewing. Writers are pure functions that
+// return bytes; the caller writes them through StagedOutput (io.hpp).
+#pragma once
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "zomefab/coverage.hpp"
+#include "zomefab/mesh.hpp"
+#include "zomefab/printer.hpp"
+
+namespace zomefab {
+
+struct PrintedPiece {
+  std::string name;  // "piece_01", ... (two digits, three if there are more than 99 pieces)
+  int label = -1;    // the partition label the piece was cut for
+  // Where its peg goes: ball, hole, landing point and normal on the outer surface, reach.
+  PegLanding landing{-1, -1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
+  TriangleMesh assembled;   // closed, outward, model millimetres, as assembled
+  PrintOrientation print;   // assembled -> printer frame (printer.hpp)
+  double volume_mm3 = 0;    // 0: computed from `assembled`
+  double outer_area_mm2 = 0;  // of the model surface the piece carries
+};
+
+struct PiecesSummary {
+  Printer printer;
+  double thickness_mm = 0, kerf_mm = 0, voxel_mm = 0;
+  double model_volume_mm3 = 0, shell_volume_mm3 = 0, outer_hausdorff_mm = 0;
+};
+
+// "piece_01" for index 0 of `count` pieces ("piece_001" when count > 99).
+std::string piece_name(int index, int count);
+// "pieces/<name>.stl": where pieces_json says the STL of a piece is, relative to the folder.
+std::string piece_file(const PrintedPiece& piece);
+
+// Binary STL (io.hpp stl_binary, real normals) of the piece in its print orientation.
+std::string piece_stl(const PrintedPiece& piece);
+
+// pieces.json: format, printer, summary, and per piece: name, file, label, ball, hole, landing
+// point / normal / reach, volume, outer area, surface area, triangles, bounding box (assembled,
+// mm), extent in the printer frame, orientation (rotation 3x3 row-major + translation,
+// assembled -> printer frame), support area, fits. Every field is in docs/outputs.md.
+nlohmann::json pieces_json(const std::vector<PrintedPiece>& pieces, const PiecesSummary& summary);
+
+// A 3MF (zip: [Content_Types].xml, _rels/.rels, 3D/3dmodel.model, unit millimeter) with every
+// piece as its own object with its own colour, placed as assembled (for viewing). The model file
+// is deflated; entry times are fixed so the same pieces give the same bytes. Empty only when
+// libzip fails (out of memory).
+std::string assembled_3mf(const std::vector<PrintedPiece>& pieces);
+
+}  // namespace zomefab

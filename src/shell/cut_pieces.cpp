@@ -1,0 +1,408 @@
+// The shell cut into pieces along the partition's labels (pieces.hpp). One of the two shell
+// translation units with OpenVDB.
+//
+// With d the model's exact signed distance (shell/shell_band.hpp), the shell is s <= 0 for
+// s = max(d, -t - d). Every band voxel knows its closest triangle (label L1, closest point q).
+// Piece L1 gets max(s, r) at the voxel with a cut field r < 0 inside, and the label across the
+// nearest cut (L2) gets max(s, kerf - r): the two values sum to the kerf at every voxel, and so
+// along every voxel edge the mesher interpolates, so neighbours cannot overlap and keep about a
+// kerf between them. The cut field:
+//  - near a seam of the surface labelling (within thickness + kerf + 4 voxels of q): minus the
+//    distance from q to the nearest seam edge of L1's patch, + kerf/2: the cut is the seam swept
+//    along the surface normal, through the thickness, as a maker would cut it;
+//  - else, where a voxel is near the surface of another label (the two sides of a part thinner
+//    than twice the shell), the bisector (d1 - d2)/2 + kerf/2 of the two surfaces, d2 the
+//    distance to the nearest triangle of another label (propagated between neighbours as the
+//    closest triangles are);
+//  - else -t (interior of the piece: s decides).
+// (The bisector alone is not a distance near a seam: at depth z its kerf level set lies
+// sqrt(kerf^2 + 2 kerf z) from the seam, a 1 mm gap for a 0.2 mm kerf; measured in the tests.)
+#include "zomefab/pieces.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <new>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "shell/shell_band.hpp"
+#include "zomefab/free_region.hpp"
+
+namespace zomefab {
+
+namespace {
+
+using detail::fmt_mm;
+using detail::Int32Tree;
+using FloatLeaf = openvdb::FloatTree::LeafNodeType;
+using IndexLeaf = Int32Tree::LeafNodeType;
+
+double piece_band_estimate(double area, double t, double h) { return area / (h * h) * detail::band_layers(t, h); }
+
+// For every band voxel, the closest triangle whose label differs from that of its closest
+// triangle, while d2 - d1 <= limit (index units); -1 elsewhere. Jacobi sweeps (deterministic).
+int propagate_other_label(const openvdb::FloatTree& dist, const Int32Tree& closest, Int32Tree& other, const detail::IndexMesh& mesh,
+                          const std::vector<int>& label, double limit) {
+  std::vector<const FloatLeaf*> dleaves;
+  dist.getNodes(dleaves);
+  std::vector<const IndexLeaf*> cleaves(dleaves.size());
+  std::vector<IndexLeaf*> oleaves(dleaves.size());
+  std::unordered_map<openvdb::Coord, std::size_t> leaf_of;
+  for (std::size_t i = 0; i < dleaves.size(); ++i) {
+    cleaves[i] = closest.probeConstLeaf(dleaves[i]->origin());
+    oleaves[i] = other.probeLeaf(dleaves[i]->origin());
+    leaf_of.emplace(dleaves[i]->origin(), i);
+  }
+  const auto ntri = static_cast<openvdb::Int32>(mesh.t->size());
+  std::vector<char> todo(dleaves.size(), 1);
+  std::vector<std::vector<std::pair<openvdb::Index, openvdb::Int32>>> updates(dleaves.size());
+  int sweeps = 0;
+  for (; sweeps < 400; ++sweeps) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dleaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
+      openvdb::tree::ValueAccessor<const Int32Tree, false> cacc(closest), oacc(other);
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        updates[i].clear();
+        if (!todo[i] || !cleaves[i] || !oleaves[i]) continue;
+        for (auto it = dleaves[i]->cbeginValueOn(); it; ++it) {
+          const openvdb::Index off = it.pos();
+          const openvdb::Int32 k1 = cleaves[i]->getValue(off);
+          if (k1 < 0 || k1 >= ntri) continue;
+          const int l1 = label[static_cast<std::size_t>(k1)];
+          const openvdb::Coord ijk = it.getCoord();
+          const Eigen::Vector3d p(ijk.x(), ijk.y(), ijk.z());
+          const double d1 = std::sqrt(mesh.dist2(p, static_cast<std::size_t>(k1)));
+          const openvdb::Int32 start = oleaves[i]->getValue(off);
+          openvdb::Int32 best = start;
+          double best_d2 = start >= 0 ? mesh.dist2(p, static_cast<std::size_t>(start)) : std::numeric_limits<double>::infinity();
+          for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+              for (int dz = -1; dz <= 1; ++dz) {
+                const openvdb::Coord n = ijk.offsetBy(dx, dy, dz);
+                for (int which = 0; which < 2; ++which) {
+                  openvdb::Int32 k;
+                  if (!(which == 0 ? cacc.probeValue(n, k) : oacc.probeValue(n, k))) continue;
+                  if (k < 0 || k >= ntri || k == best || label[static_cast<std::size_t>(k)] == l1) continue;
+                  const double q = mesh.dist2(p, static_cast<std::size_t>(k));
+                  if (q < best_d2 * (1 - 1e-12)) best_d2 = q, best = k;
+                }
+              }
+          if (best != start && std::sqrt(best_d2) - d1 <= limit) updates[i].emplace_back(off, best);
+        }
+      }
+    });
+    std::vector<char> changed(dleaves.size(), 0);
+    bool any = false;
+    for (std::size_t i = 0; i < dleaves.size(); ++i) {
+      if (updates[i].empty()) continue;
+      changed[i] = 1;
+      any = true;
+      for (const auto& [off, k] : updates[i]) oleaves[i]->setValueOnly(off, k);
+    }
+    if (!any) break;
+    std::fill(todo.begin(), todo.end(), 0);
+    for (std::size_t i = 0; i < dleaves.size(); ++i) {
+      if (!changed[i]) continue;
+      const openvdb::Coord o = dleaves[i]->origin();
+      for (int dx = -8; dx <= 8; dx += 8)
+        for (int dy = -8; dy <= 8; dy += 8)
+          for (int dz = -8; dz <= 8; dz += 8) {
+            auto f = leaf_of.find(o.offsetBy(dx, dy, dz));
+            if (f != leaf_of.end()) todo[f->second] = 1;
+          }
+    }
+  }
+  return sweeps;
+}
+
+// Seam edges of the labelled surface (index space) in a hash grid: the nearest seam edge
+// bounding a given label, within `reach`.
+class SeamIndex {
+ public:
+  SeamIndex(const TriangleMesh& mesh, const detail::IndexMesh& index_mesh, const std::vector<int>& label, double reach)
+      : reach_(reach), cell_(std::max(1.0, reach)) {
+    std::map<std::pair<int, int>, int> first;  // edge -> first triangle (ordered: deterministic)
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+      for (int e = 0; e < 3; ++e) {
+        const int u = mesh.triangles[f][static_cast<std::size_t>(e)], w = mesh.triangles[f][static_cast<std::size_t>((e + 1) % 3)];
+        const auto [it, fresh] = first.emplace(std::minmax(u, w), static_cast<int>(f));
+        if (fresh) continue;
+        const int a = label[static_cast<std::size_t>(it->second)], b = label[f];
+        if (a == b) continue;
+        edges_.push_back({index_mesh.v[static_cast<std::size_t>(u)], index_mesh.v[static_cast<std::size_t>(w)], a, b});
+      }
+    for (std::size_t i = 0; i < edges_.size(); ++i) {
+      Eigen::AlignedBox3d box;
+      box.extend(edges_[i].a);
+      box.extend(edges_[i].b);
+      const Eigen::Vector3i lo = cell(box.min()), hi = cell(box.max());
+      for (int x = lo.x(); x <= hi.x(); ++x)
+        for (int y = lo.y(); y <= hi.y(); ++y)
+          for (int z = lo.z(); z <= hi.z(); ++z) grid_[key({x, y, z})].push_back(static_cast<int>(i));
+    }
+  }
+  struct Hit {
+    int label = -1;  // the label across the seam; -1: none within reach
+    double distance = 0;
+  };
+  Hit nearest(const Eigen::Vector3d& q, int own) const {
+    Hit best;
+    double best_d2 = reach_ * reach_;
+    const Eigen::Vector3i c = cell(q);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = grid_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (it == grid_.end()) continue;
+          for (int i : it->second) {
+            const Edge& e = edges_[static_cast<std::size_t>(i)];
+            if (e.la != own && e.lb != own) continue;
+            const Eigen::Vector3d ab = e.b - e.a;
+            const double len2 = ab.squaredNorm();
+            const double s = len2 > 0 ? std::clamp((q - e.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+            const double d2 = (q - (e.a + s * ab)).squaredNorm();
+            if (d2 < best_d2) best_d2 = d2, best = {e.la == own ? e.lb : e.la, std::sqrt(d2)};
+          }
+        }
+    return best;
+  }
+
+ private:
+  struct Edge {
+    Eigen::Vector3d a, b;
+    int la, lb;
+  };
+  Eigen::Vector3i cell(const Eigen::Vector3d& p) const {
+    return {static_cast<int>(std::floor(p.x() / cell_)), static_cast<int>(std::floor(p.y() / cell_)), static_cast<int>(std::floor(p.z() / cell_))};
+  }
+  static std::uint64_t key(const Eigen::Vector3i& c) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.x()) & 0x1fffff) << 42) |
+           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.y()) & 0x1fffff) << 21) | (static_cast<std::uint32_t>(c.z()) & 0x1fffff);
+  }
+  double reach_, cell_;
+  std::vector<Edge> edges_;
+  std::unordered_map<std::uint64_t, std::vector<int>> grid_;
+};
+
+}  // namespace
+
+double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& options) {
+  const double t = options.thickness_mm;
+  const double area = detail::surface_area(outer_mm);
+  double h = std::min(0.5, t / 2);
+  while (piece_band_estimate(area, t, h) > options.max_voxels && h < t / 2) h = std::min(t / 2, h * 1.05);
+  return h;
+}
+
+Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int>& triangle_label, int labels,
+                             const PieceCutOptions& options) {
+  const double t = options.thickness_mm, kerf = options.kerf_mm;
+  if (!std::isfinite(t) || t <= 0)
+    return make_error(ErrorCode::kInvalidArgument, "pieces: the thickness must be a positive number of millimetres (got " + fmt_mm(t) + ")");
+  if (!std::isfinite(kerf) || kerf < 0 || kerf >= t)
+    return make_error(ErrorCode::kInvalidArgument, "pieces: the kerf must be at least 0 and less than the thickness (got " + fmt_mm(kerf) + " mm)");
+  if (outer_mm.triangles.empty()) return make_error(ErrorCode::kInvalidMesh, "pieces: the mesh has no triangles");
+  if (triangle_label.size() != outer_mm.triangles.size())
+    return make_error(ErrorCode::kInvalidArgument, "pieces: " + std::to_string(triangle_label.size()) + " labels for " +
+                                                       std::to_string(outer_mm.triangles.size()) + " triangles");
+  if (labels < 1) return make_error(ErrorCode::kInvalidArgument, "pieces: no labels");
+  for (int l : triangle_label)
+    if (l < 0 || l >= labels) return make_error(ErrorCode::kInvalidArgument, "pieces: a triangle label is outside [0, " + std::to_string(labels) + ")");
+  for (const auto& v : outer_mm.vertices)
+    if (!v.allFinite()) return make_error(ErrorCode::kInvalidMesh, "pieces: the mesh has a non-finite coordinate");
+  double h = options.voxel_mm;
+  if (h == 0) h = auto_piece_voxel_mm(outer_mm, options);
+  if (!std::isfinite(h) || h <= 0)
+    return make_error(ErrorCode::kInvalidArgument, "pieces: the voxel size must be a positive number of millimetres (got " + fmt_mm(h) + ")");
+  if (h > t / 2 + 1e-12)
+    return make_error(ErrorCode::kInvalidArgument, "pieces: the voxel size (" + fmt_mm(h) + " mm) must be at most half the thickness (" + fmt_mm(t / 2) + " mm)");
+  const double area = detail::surface_area(outer_mm);
+  if (!(piece_band_estimate(area, t, h) <= options.max_voxels))
+    return make_error(ErrorCode::kInvalidArgument, "pieces: about " + fmt_mm(piece_band_estimate(area, t, h)) + " voxels of " + fmt_mm(h) +
+                                                       " mm exceed the limit of " + fmt_mm(options.max_voxels) + "; use larger voxels (or --voxel 0 to choose)");
+
+  CutResult out;
+  out.voxel_mm = h;
+  try {
+    detail::DistanceBand band = detail::make_distance_band(outer_mm, h, std::ceil(t / h) + 3, 2);
+    if (!band.dist) return make_error(ErrorCode::kInvalidMesh, "pieces: the mesh gave an empty volume (not closed at " + fmt_mm(h) + " mm voxels?)");
+    out.stored_voxels = static_cast<std::size_t>(band.dist->tree().activeVoxelCount());
+    const openvdb::FloatTree& dist = band.dist->tree();
+    const Int32Tree& closest = band.closest->tree();
+    Int32Tree other(closest);
+    for (auto it = other.beginValueOn(); it; ++it) it.setValue(-1);
+    const double limit = (t + kerf) / h + 4;  // index units
+    propagate_other_label(dist, closest, other, band.mesh, triangle_label, limit + 4);
+
+    const auto ntri = static_cast<openvdb::Int32>(outer_mm.triangles.size());
+    const SeamIndex seams(outer_mm, band.mesh, triangle_label, limit);
+
+    // Per voxel: its own label's value and (near a cut) the value of the label across it.
+    struct Value {
+      openvdb::Coord ijk;
+      int l1, l2;
+      float v1, v2;
+    };
+    std::vector<const FloatLeaf*> leaves;
+    dist.getNodes(leaves);
+    std::vector<std::vector<Value>> values(leaves.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
+      openvdb::tree::ValueAccessor<const Int32Tree, false> cacc(closest), oacc(other);
+      for (std::size_t li = range.begin(); li != range.end(); ++li) {
+        for (auto it = leaves[li]->cbeginValueOn(); it; ++it) {
+          const openvdb::Coord ijk = it.getCoord();
+          const openvdb::Int32 k1 = cacc.getValue(ijk);
+          if (k1 < 0 || k1 >= ntri) continue;
+          const double d = *it;
+          const double s = std::max(d, -t - d);
+          const int l1 = triangle_label[static_cast<std::size_t>(k1)];
+          const openvdb::Int32 k2 = oacc.getValue(ijk);
+          const Eigen::Vector3d p(ijk.x(), ijk.y(), ijk.z());
+          // r1: the bisector-type field of the own label (< 0 inside), r2 = kerf - r1 that of
+          // the label across; interior voxels (no other label near) are r1 = -t.
+          double r1 = -t, r2 = 0;
+          int l2 = -1;
+          const Eigen::Vector3d q = band.mesh.closest(p, static_cast<std::size_t>(k1));
+          const auto seam = seams.nearest(q, l1);
+          if (seam.label >= 0) {
+            // Near a seam of the surface: the cut is the seam swept along the surface normal
+            // (its points have their closest surface point on the seam); distance to it ~ the
+            // closest point's distance to the seam.
+            r1 = -seam.distance * h + kerf / 2;
+            l2 = seam.label;
+          } else if (k2 >= 0 && k2 < ntri) {
+            // Elsewhere (the two sides of a part thinner than twice the shell): the bisector of
+            // the two labels' surfaces, whose gradient is ~2 there.
+            const double d1 = std::sqrt(band.mesh.dist2(p, static_cast<std::size_t>(k1)));
+            const double d2 = std::sqrt(band.mesh.dist2(p, static_cast<std::size_t>(k2)));
+            if (d2 - d1 <= limit) {
+              r1 = (d1 - d2) * h / 2 + kerf / 2;
+              l2 = triangle_label[static_cast<std::size_t>(k2)];
+            }
+          }
+          if (l2 >= 0) r2 = kerf - r1;
+          values[li].push_back({ijk, l1, l2, static_cast<float>(std::min(3 * h, std::max(s, r1))),
+                                static_cast<float>(std::min(3 * h, std::max(s, r2)))});
+        }
+      }
+    });
+    // Piece fields. Background (inactive) +3h: outside every piece.
+    const auto bg = static_cast<float>(3 * h);
+    std::vector<openvdb::FloatGrid::Ptr> grids(static_cast<std::size_t>(labels));
+    std::vector<openvdb::FloatGrid::Accessor> acc;
+    acc.reserve(grids.size());
+    for (auto& g : grids) {
+      g = openvdb::FloatGrid::create(bg);
+      g->setTransform(band.dist->transform().copy());
+      acc.push_back(g->getAccessor());
+    }
+    for (auto& leaf_values : values) {
+      for (const Value& v : leaf_values) {
+        acc[static_cast<std::size_t>(v.l1)].setValue(v.ijk, v.v1);
+        if (v.l2 >= 0) acc[static_cast<std::size_t>(v.l2)].setValue(v.ijk, v.v2);
+      }
+      leaf_values = {};
+    }
+    acc.clear();
+    other.clear();
+
+    std::vector<double> patch_area(static_cast<std::size_t>(labels), 0.0);
+    std::vector<char> used(static_cast<std::size_t>(labels), 0);
+    for (std::size_t f = 0; f < outer_mm.triangles.size(); ++f) {
+      const auto& tri = outer_mm.triangles[f];
+      const Eigen::Vector3d& a = outer_mm.vertices[static_cast<std::size_t>(tri[0])];
+      patch_area[static_cast<std::size_t>(triangle_label[f])] +=
+          0.5 * (outer_mm.vertices[static_cast<std::size_t>(tri[1])] - a).cross(outer_mm.vertices[static_cast<std::size_t>(tri[2])] - a).norm();
+      used[static_cast<std::size_t>(triangle_label[f])] = 1;
+    }
+    for (int l = 0; l < labels; ++l) {
+      if (!used[static_cast<std::size_t>(l)]) continue;
+      CutPiece piece;
+      piece.label = l;
+      piece.outer_area_mm2 = patch_area[static_cast<std::size_t>(l)];
+      piece.mesh = detail::mesh_level_set(*grids[static_cast<std::size_t>(l)], 0.0, 0.0);
+      grids[static_cast<std::size_t>(l)] = nullptr;
+      const MeshReport report = analyze_mesh(piece.mesh);
+      piece.components = report.components;
+      piece.closed_manifold = report.closed() && report.manifold() && report.consistently_oriented() && report.degenerate_triangles == 0;
+      piece.volume_mm3 = report.signed_volume;
+      out.pieces.push_back(std::move(piece));
+    }
+
+    // The uncut shell from the same field, for the volume check.
+    {
+      openvdb::FloatGrid::Ptr shell = band.dist->deepCopy();
+      for (auto it = shell->tree().beginValueAll(); it; ++it) {
+        const float d = *it;
+        it.setValue(std::max(d, static_cast<float>(-t) - d));
+      }
+      // The background (outside) and inside tiles are both outside the shell now.
+      out.shell_volume_mm3 = detail::signed_volume(detail::mesh_level_set(*shell, 0.0, 0.0));
+    }
+
+    // Outer Hausdorff, pieces -> input: piece vertices on the outer face (|d| <= h/2 by the
+    // interpolated field), each to the nearest of the closest triangles of its 27 voxels (an
+    // upper bound on the true distance, from real triangles).
+    {
+      const openvdb::math::Transform& xf = band.dist->transform();
+      double worst = 0;
+      for (const CutPiece& piece : out.pieces) {
+        tbb::combinable<double> w([] { return 0.0; });
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, piece.mesh.vertices.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+          openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(band.dist->getConstAccessor(), xf);
+          openvdb::tree::ValueAccessor<const Int32Tree, false> ca(closest);
+          double& m = w.local();
+          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const Eigen::Vector3d& x = piece.mesh.vertices[i];
+            if (std::abs(sampler.wsSample(openvdb::Vec3d(x.x(), x.y(), x.z()))) > h / 2) continue;
+            const Eigen::Vector3d p = (x - band.origin) / h;
+            const openvdb::Coord c(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.z())));
+            double best = std::numeric_limits<double>::infinity();
+            for (int dx = -1; dx <= 1; ++dx)
+              for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz) {
+                  openvdb::Int32 k;
+                  if (ca.probeValue(c.offsetBy(dx, dy, dz), k) && k >= 0 && k < ntri) best = std::min(best, band.mesh.dist2(p, static_cast<std::size_t>(k)));
+                }
+            if (std::isfinite(best)) m = std::max(m, std::sqrt(best) * h);
+          }
+        });
+        worst = std::max(worst, w.combine([](double a, double b) { return std::max(a, b); }));
+      }
+      out.outer_hausdorff_mm = worst;
+    }
+  } catch (const std::bad_alloc&) {
+    return make_error(ErrorCode::kInvalidArgument, "pieces: out of memory; use larger voxels than " + fmt_mm(h) + " mm");
+  } catch (const std::exception& e) {
+    return make_error(ErrorCode::kInvalidMesh, std::string("pieces: OpenVDB failed: ") + e.what());
+  }
+
+  // Input -> pieces: every input vertex and triangle centroid to the nearest piece.
+  {
+    TriangleMesh all;
+    for (const CutPiece& piece : out.pieces) {
+      const int base = static_cast<int>(all.vertices.size());
+      all.vertices.insert(all.vertices.end(), piece.mesh.vertices.begin(), piece.mesh.vertices.end());
+      for (const auto& tri : piece.mesh.triangles) all.triangles.push_back({tri[0] + base, tri[1] + base, tri[2] + base});
+    }
+    if (!all.triangles.empty()) {
+      const SurfaceDistance pieces(all);
+      std::vector<Eigen::Vector3d> probes = outer_mm.vertices;
+      for (const auto& tri : outer_mm.triangles)
+        probes.push_back((outer_mm.vertices[static_cast<std::size_t>(tri[0])] + outer_mm.vertices[static_cast<std::size_t>(tri[1])] +
+                          outer_mm.vertices[static_cast<std::size_t>(tri[2])]) / 3);
+      tbb::combinable<double> w([] { return 0.0; });
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, probes.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+        double& m = w.local();
+        for (std::size_t i = r.begin(); i != r.end(); ++i) m = std::max(m, pieces.unsigned_distance(probes[i]));
+      });
+      out.outer_hausdorff_mm = std::max(out.outer_hausdorff_mm, w.combine([](double a, double b) { return std::max(a, b); }));
+    }
+  }
+  return out;
+}
+
+}  // namespace zomefab

@@ -1,0 +1,200 @@
+// Cutting the shell into pieces (src/shell/cut_pieces.cpp): generated shapes split by planes,
+// with exact expectations on volumes, closedness, the kerf and the outer surface.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <map>
+
+#include "shapes.hpp"
+#include "zomefab/free_region.hpp"
+#include "zomefab/mesh.hpp"
+#include "zomefab/pieces.hpp"
+
+namespace zomefab {
+namespace {
+
+Eigen::Vector3d centroid(const TriangleMesh& m, std::size_t f) {
+  const auto& t = m.triangles[f];
+  return (m.vertices[static_cast<std::size_t>(t[0])] + m.vertices[static_cast<std::size_t>(t[1])] + m.vertices[static_cast<std::size_t>(t[2])]) / 3;
+}
+
+// Labels by octant-like sectors: the sign of x (2 labels) or of x and y (4 labels).
+std::vector<int> sector_labels(const TriangleMesh& m, bool four) {
+  std::vector<int> l(m.triangles.size());
+  for (std::size_t f = 0; f < l.size(); ++f) {
+    const Eigen::Vector3d c = centroid(m, f);
+    l[f] = (c.x() > 0 ? 1 : 0) + (four && c.y() > 0 ? 2 : 0);
+  }
+  return l;
+}
+
+// A box with every face cut into squares of about `step` (shared corners merged): closed,
+// outward, fine enough that labels by triangle centroid follow a plane.
+TriangleMesh make_grid_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double step) {
+  TriangleMesh m;
+  std::map<std::array<long, 3>, int> index;
+  const auto vertex = [&](const Eigen::Vector3d& p) {
+    const std::array<long, 3> key{std::lround(p.x() * 1000), std::lround(p.y() * 1000), std::lround(p.z() * 1000)};
+    const auto [it, fresh] = index.emplace(key, static_cast<int>(m.vertices.size()));
+    if (fresh) m.vertices.push_back(p);
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      const int nu = std::max(1, static_cast<int>(std::lround((hi[u] - lo[u]) / step)));
+      const int nv = std::max(1, static_cast<int>(std::lround((hi[v] - lo[v]) / step)));
+      const auto at = [&](int i, int j) {
+        Eigen::Vector3d p;
+        p[axis] = side ? hi[axis] : lo[axis];
+        p[u] = lo[u] + (hi[u] - lo[u]) * i / nu;
+        p[v] = lo[v] + (hi[v] - lo[v]) * j / nv;
+        return vertex(p);
+      };
+      for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+          const int a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+          // (u, v, axis) is right-handed: counter-clockwise in (u, v) faces +axis.
+          if (side) {
+            m.triangles.push_back({a, b, c});
+            m.triangles.push_back({a, c, d});
+          } else {
+            m.triangles.push_back({a, c, b});
+            m.triangles.push_back({a, d, c});
+          }
+        }
+    }
+  return m;
+}
+
+void expect_solid(const CutPiece& p) {
+  const MeshReport r = analyze_mesh(p.mesh);
+  EXPECT_TRUE(r.closed()) << r.open_edges << " open edges";
+  EXPECT_TRUE(r.manifold()) << r.nonmanifold_edges << " non-manifold edges, " << r.nonmanifold_vertices << " vertices";
+  EXPECT_TRUE(r.consistently_oriented());
+  EXPECT_GT(r.signed_volume, 0);
+  EXPECT_EQ(r.components, 1u);
+  EXPECT_TRUE(p.closed_manifold);
+}
+
+TEST(Pieces, EllipsoidInFourPiecesAddsUpToTheShell) {
+  const Eigen::Vector3d radii(60, 50, 40);
+  const TriangleMesh m = test::make_ellipsoid({0.3, 0.2, 0.1}, radii, 5);
+  PieceCutOptions o;
+  o.thickness_mm = 2.5;
+  o.voxel_mm = 0.5;
+  o.kerf_mm = 0.2;
+  auto cut = cut_pieces(m, sector_labels(m, true), 4, o);
+  ASSERT_TRUE(cut) << cut.error().message;
+  ASSERT_EQ(cut->pieces.size(), 4u);
+  double sum = 0;
+  for (const CutPiece& p : cut->pieces) {
+    expect_solid(p);
+    sum += p.volume_mm3;
+  }
+  // Shell of an ellipsoid: V(a,b,c) - V(a-t, b-t, c-t) is close (not exact: the offset of an
+  // ellipsoid is not an ellipsoid) to the meshed shell; the meshed one is the reference.
+  const double pi = std::acos(-1.0);
+  const double approx = 4.0 / 3 * pi * (radii.prod() - (radii.array() - 2.5).prod());
+  EXPECT_NEAR(cut->shell_volume_mm3, approx, 0.02 * approx);
+  // The kerf removes a slab of kerf x the cut's area: two planes through the thickness, each a
+  // ring of about perimeter x t.
+  const double kerf_loss = 0.2 * 2.5 * (2 * pi * std::sqrt((60.0 * 60 + 40.0 * 40) / 2) + 2 * pi * std::sqrt((50.0 * 50 + 40.0 * 40) / 2));
+  // Marching cubes rounds the cut's edges where it meets the outer and inner surfaces (a groove
+  // of about 0.3 mm³ per mm of seam at 0.5 mm voxels): that, not the kerf, is the rest.
+  EXPECT_NEAR(sum, cut->shell_volume_mm3 - kerf_loss, 0.005 * cut->shell_volume_mm3);
+  EXPECT_NEAR(sum, cut->shell_volume_mm3, 0.01 * cut->shell_volume_mm3);
+  EXPECT_LE(cut->outer_hausdorff_mm, o.voxel_mm);
+}
+
+TEST(Pieces, NeighboursKeepTheKerfAndDoNotOverlap) {
+  const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, {50, 40, 35}, 5);
+  PieceCutOptions o;
+  o.kerf_mm = 0.3;
+  auto cut = cut_pieces(m, sector_labels(m, false), 2, o);
+  ASSERT_TRUE(cut) << cut.error().message;
+  ASSERT_EQ(cut->pieces.size(), 2u);
+  const SurfaceDistance b(cut->pieces[1].mesh);
+  double gap = 1e9;
+  for (const auto& v : cut->pieces[0].mesh.vertices) {
+    EXPECT_FALSE(b.inside(v));
+    gap = std::min(gap, b.unsigned_distance(v));
+  }
+  // Marching cubes places the cut faces within a fraction of a voxel of the bisector.
+  EXPECT_GT(gap, 0.5 * o.kerf_mm);
+  EXPECT_LT(gap, 1.5 * o.kerf_mm);
+}
+
+TEST(Pieces, ZeroKerfPiecesTileTheShell) {
+  const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, {50, 40, 35}, 5);
+  PieceCutOptions o;
+  o.kerf_mm = 0;
+  auto cut = cut_pieces(m, sector_labels(m, true), 4, o);
+  ASSERT_TRUE(cut) << cut.error().message;
+  double sum = 0;
+  for (const CutPiece& p : cut->pieces) sum += p.volume_mm3;
+  // Only the rounding of the cut's edges is lost (see above): 0.35 % here, two cut planes.
+  EXPECT_NEAR(sum, cut->shell_volume_mm3, 0.005 * cut->shell_volume_mm3);
+  EXPECT_LT(sum, cut->shell_volume_mm3);
+}
+
+TEST(Pieces, SlabThinnerThanTwiceTheThicknessIsCutSolid) {
+  const TriangleMesh m = make_grid_box({-40, -30, 0}, {40, 30, 4}, 2);  // 4 mm < 2 x 2.5 mm
+  ASSERT_TRUE(analyze_mesh(m).closed() && analyze_mesh(m).outward());
+  PieceCutOptions o;
+  o.kerf_mm = 0;
+  auto cut = cut_pieces(m, sector_labels(m, false), 2, o);
+  ASSERT_TRUE(cut) << cut.error().message;
+  ASSERT_EQ(cut->pieces.size(), 2u);
+  double sum = 0;
+  for (const CutPiece& p : cut->pieces) {
+    expect_solid(p);
+    sum += p.volume_mm3;
+  }
+  EXPECT_NEAR(sum, 80.0 * 60 * 4, 0.02 * 80 * 60 * 4);  // the whole slab (edges rounded by a voxel)
+}
+
+TEST(Pieces, UnusedLabelsGiveNoPiece) {
+  const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, {30, 30, 30}, 4);
+  std::vector<int> l(m.triangles.size(), 2);
+  auto cut = cut_pieces(m, l, 5);
+  ASSERT_TRUE(cut) << cut.error().message;
+  ASSERT_EQ(cut->pieces.size(), 1u);
+  EXPECT_EQ(cut->pieces[0].label, 2);
+  EXPECT_NEAR(cut->pieces[0].volume_mm3, cut->shell_volume_mm3, 1e-6 * cut->shell_volume_mm3);
+}
+
+TEST(Pieces, BadInputIsAnError) {
+  const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, {30, 30, 30}, 2);
+  const std::vector<int> good(m.triangles.size(), 0);
+  EXPECT_FALSE(cut_pieces(m, std::vector<int>(3, 0), 1));
+  EXPECT_FALSE(cut_pieces(m, std::vector<int>(m.triangles.size(), 1), 1));
+  EXPECT_FALSE(cut_pieces(m, good, 0));
+  PieceCutOptions o;
+  o.kerf_mm = 2.5;
+  EXPECT_FALSE(cut_pieces(m, good, 1, o));
+  o = {};
+  o.voxel_mm = 2;
+  EXPECT_FALSE(cut_pieces(m, good, 1, o));
+  o = {};
+  o.max_voxels = 1000;
+  auto r = cut_pieces(m, good, 1, o);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("voxels"), std::string::npos);
+  EXPECT_FALSE(cut_pieces(TriangleMesh{}, {}, 1));
+}
+
+TEST(Pieces, AutomaticVoxelCoarsensForLargeModels) {
+  const TriangleMesh small = test::make_ellipsoid({0, 0, 0}, {100, 100, 100}, 3);
+  const TriangleMesh large = test::make_ellipsoid({0, 0, 0}, {1000, 1000, 1000}, 3);
+  PieceCutOptions o;
+  o.voxel_mm = 0;
+  EXPECT_DOUBLE_EQ(auto_piece_voxel_mm(small, o), 0.5);
+  const double h = auto_piece_voxel_mm(large, o);
+  EXPECT_GT(h, 0.5);
+  EXPECT_LE(h, 1.25);
+}
+
+}  // namespace
+}  // namespace zomefab
