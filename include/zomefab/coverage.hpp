@@ -23,6 +23,7 @@ class SurfaceRaycaster {
     double t;                  // distance along the (unit) direction
     Eigen::Vector3d point;
     Eigen::Vector3d normal;    // outward unit normal of the triangle hit
+    int triangle = -1;         // index of the triangle hit in the mesh given to the constructor
   };
   std::optional<Hit> first_hit(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir) const;
 
@@ -58,6 +59,10 @@ struct PegLanding {
   int ball, hole;
   Eigen::Vector3d point, normal;
   double reach_mm;  // ball centre to the inner surface along the axis
+  // Triangle of the surface mesh the axis hits (the piece hanging on this landing must hold
+  // it); -1 when unknown, e.g. hand-made landings: the partition then takes the triangle whose
+  // centroid is nearest `point`.
+  int triangle = -1;
 };
 std::vector<PegLanding> peg_landings(const Frame& frame, const SurfaceRaycaster& rays, const CoverageOptions& options = {});
 

@@ -1,12 +1,16 @@
 // Surface partition (paper §4): every triangle of the model gets a label, a frame ball whose
 // free hole can take a peg into the piece, by a multi-label graph cut (alpha-expansion on
-// Boykov-Kolmogorov max-flow) over the triangle adjacency graph.
+// Boykov-Kolmogorov max-flow) over the triangle adjacency graph; then pieces are split, merged
+// and re-labelled until each one meets the hard constraints (see partition_surface).
 #pragma once
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "zomefab/coverage.hpp"
 #include "zomefab/frame.hpp"
 #include "zomefab/mesh.hpp"
+#include "zomefab/printer.hpp"
 #include "zomefab/status.hpp"
 
 namespace zomefab {
@@ -23,17 +27,59 @@ struct PartitionOptions {
   // order), each triangle on its nearest: label costs alone cannot remove labels from a start
   // that uses them all (see docs/design.md). 0: start from every triangle's cheapest label.
   double start_spacing_mm = 120.0;
+
+  // Hard constraints on every piece (a label's triangles):
+  // The printer: the piece's surface patch must fit best_print_orientation in the build volume
+  // less 2 × solid_growth_mm on each axis, because the printed solid is the patch grown inward
+  // by up to the shell thickness. Empty: no fit constraint.
+  std::optional<Printer> printer;
+  double solid_growth_mm = 2.5;
+  OrientationOptions orientation;
+  // Smallest piece kept when it can be merged into a neighbour (that then still fits). 1500 mm²
+  // is a disc of about 22 mm radius, a little less than the 25 mm landing radius a peg is
+  // counted to hold (coverage.hpp): a smaller piece wastes a peg and a seam, is fiddly to print
+  // and to glue, and one peg holds its neighbour just as well.
+  double min_piece_area_mm2 = 1500.0;
+  // Rounds of connectivity repair, splitting and merging; 0 = the graph cut alone (its
+  // violations of the constraints listed as problems).
+  int max_rounds = 40;
+};
+
+// One piece (label) of a partition.
+struct PartitionPiece {
+  int triangles = 0;
+  double area_mm2 = 0;
+  int landing_triangle = -1;  // the triangle its landing hits; the piece holds it
+  bool connected = false;     // one edge-connected patch
+  // The patch's best orientation in the shrunk build volume (options.printer less 2 × solid
+  // growth); identity with fits = true when there is no printer.
+  PrintOrientation orientation;
+  bool fits = false;
 };
 
 struct SurfacePartition {
   std::vector<int> triangle_label;  // index into labels
   std::vector<PegLanding> labels;   // one landing per label: the ball and hole a piece hangs on
+                                    // (`triangle` set to the landing triangle used)
+  std::vector<PartitionPiece> piece_info;  // per label
   int pieces = 0;                   // labels used
+  // Of the final labeling: data (Eq. 7 as weighted above) + seams + label costs.
   double energy = 0, seam_length_mm = 0;
+  double support_area_mm2 = 0;      // sum over the pieces' orientations (0 without a printer)
+  int rounds = 0;                   // constraint rounds run
+  // Pieces that could not be made to meet a constraint, each with the reason (one line each).
+  std::vector<std::string> problems;
 };
 
-// `mesh` closed and outward (model mm), `landings` from peg_landings(frame, ...). Error if there
-// are no landings.
+// `mesh` closed and outward (model mm), `landings` from peg_landings(frame, ...). After the graph
+// cut, repeats until nothing changes (at most max_rounds): (a) each label keeps only the
+// connected component holding its landing triangle; other components go to a landing whose
+// triangle they hold, else into the neighbour with the longest shared seam; (b) a piece that
+// does not fit the printer is cut in two between two of the landings it holds (a two-label graph
+// cut; of the cuts tried the one whose halves fit best with the least support), or, holding one
+// landing, re-labelled with its neighbours' labels; (c) a piece below the minimum area is
+// merged into the neighbour that still fits with the least added support. Deterministic.
+// Error if there are no landings or the shrunk printer has no room.
 Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::vector<PegLanding>& landings,
                                            const PartitionOptions& options = {});
 

@@ -25,7 +25,7 @@ std::vector<PegLanding> peg_landings(const Frame& frame, const SurfaceRaycaster&
       const double cosine = std::max(0.2, std::abs(u.dot(hit->normal)));
       const double reach = hit->t - options.shell_thickness_mm / cosine;
       if (reach > options.peg_reach_mm) continue;
-      out.push_back({static_cast<int>(b), h.index, hit->point, hit->normal, reach});
+      out.push_back({static_cast<int>(b), h.index, hit->point, hit->normal, reach, hit->triangle});
     }
   }
   return out;

@@ -52,7 +52,9 @@ std::optional<SurfaceRaycaster::Hit> SurfaceRaycaster::first_hit(const Eigen::Ve
   const K::Vector_3 n = CGAL::cross_product(tri[1] - tri[0], tri[2] - tri[0]);
   Eigen::Vector3d nn(n.x(), n.y(), n.z());
   if (nn.norm() > 0) nn.normalize();
-  return Hit{(q - o).dot(d), q, nn};
+  // The primitive's id is its iterator into `triangles`, which follows the mesh's order.
+  const int index = static_cast<int>(hit->second - impl_->triangles.cbegin());
+  return Hit{(q - o).dot(d), q, nn, index};
 }
 
 }  // namespace zomefab
