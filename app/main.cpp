@@ -123,29 +123,62 @@ Status parse_weights(const std::string& text, EnergyWeights& w) {
   return {};
 }
 
-int run_frame(FrameArgs& a) {
-  Progress progress(a.quiet);
+// Checks and completes the frame options shared by `frame` and `build`.
+Status prepare_frame_job(FrameArgs& a) {
   if (!a.scale.height && !a.scale.size)
-    return fail(make_error(ErrorCode::kInvalidArgument, "give the size to build: --height MM or --size MM"));
+    return make_error(ErrorCode::kInvalidArgument, "give the size to build: --height MM or --size MM");
   const FreeRegionSpec& fr = a.job.lattice.free_region;
   if (!(fr.shell_thickness_mm > 0) || !(fr.clearance_mm >= 0))
-    return fail(make_error(ErrorCode::kInvalidArgument, "--shell must be > 0 and --clearance >= 0"));
+    return make_error(ErrorCode::kInvalidArgument, "--shell must be > 0 and --clearance >= 0");
   // Refuse an existing output folder before doing any work.
   std::error_code ec;
   if (fs::exists(a.out, ec) && !a.force)
-    return fail(make_error(ErrorCode::kIo, fmt::format("output folder {} exists; use --force to replace it", a.out)));
+    return make_error(ErrorCode::kIo, fmt::format("output folder {} exists; use --force to replace it", a.out));
   if (!a.weights.empty())
-    if (Status st = parse_weights(a.weights, a.job.anneal.energy.weights); !st) return fail(st.error());
+    if (Status st = parse_weights(a.weights, a.job.anneal.energy.weights); !st) return st;
   a.job.anneal.energy.mode = a.distance == "nodes" ? DistanceMode::kBallToSurface : DistanceMode::kSurfaceToBall;
   if (!a.inventory.empty()) {
     auto inv = parse_inventory(a.inventory);
-    if (!inv) return fail(inv.error());
+    if (!inv) return inv.error();
     a.job.anneal.inventory = *inv;
   }
   a.job.model = a.model;
   a.job.scale = a.scale.request();
   a.job.optimize = !a.no_optimize;
   a.job.segments = !a.no_segments;
+  return {};
+}
+
+void print_frame_summary(const FrameArgs& a, const FrameJobResult& r) {
+  const Frame& frame = r.frame;
+  const auto& m = r.model;
+  Eigen::AlignedBox3d box;
+  for (const auto& v : m.mesh.vertices) box.extend(v);
+  fmt::print("{}: scaled by {:.6g} to {:.0f} x {:.0f} x {:.0f} mm{}\n", a.model, m.scale, box.sizes().x(), box.sizes().y(),
+             box.sizes().z(), m.flipped ? " (faces flipped to point outward)" : "");
+  std::string parts;
+  for (const auto& [name, n] : frame.part_counts()) parts += fmt::format("{}{}×{}", parts.empty() ? "" : " ", n, name);
+  fmt::print("frame: {} balls, {} struts ({})\n", frame.balls.size(), frame.struts.size(), parts);
+  const Coverage& c0 = r.coverage_before;
+  const Coverage& c1 = r.coverage_after;
+  if (r.anneal)
+    fmt::print("optimized: energy {:.4g} -> {:.4g}; surface to nearest ball p95 {:.1f} -> {:.1f} mm; pegs reach {:.0f}% -> {:.0f}% of the surface; {} proposals in {:.2f} s\n",
+               r.energy_before.total, r.energy_after.total, c0.p95, c1.p95, 100 * c0.peg_fraction, 100 * c1.peg_fraction,
+               r.anneal->proposals, r.anneal->seconds);
+  else
+    fmt::print("cube lattice (not optimized): surface to nearest ball p95 {:.1f} mm; pegs reach {:.0f}% of the surface\n", c0.p95,
+               100 * c0.peg_fraction);
+  if (!a.inventory.empty())
+    fmt::print("inventory {}: the frame uses {} of its balls{}\n", a.inventory, frame.balls.size(),
+               a.job.anneal.inventory.balls ? fmt::format(" (of {})", *a.job.anneal.inventory.balls) : std::string());
+  const Bom bom = compute_bom(frame);
+  for (const auto& k : bom.kits)
+    if (k.kits_needed > 0) fmt::print("kits: {} {} kit(s)\n", k.kits_needed, k.kit);
+}
+
+int run_frame(FrameArgs& a) {
+  Progress progress(a.quiet);
+  if (Status st = prepare_frame_job(a); !st) return fail(st.error());
 
   auto result = run_frame_job(a.job, progress.fn(), [&](std::string_view s) { progress.stage(s); });
   progress.done();
@@ -159,31 +192,93 @@ int run_frame(FrameArgs& a) {
   if (Status st = out->commit(); !st) return fail(st.error());
 
   if (!a.quiet) {
-    const Frame& frame = result->frame;
-    const auto& m = result->model;
-    Eigen::AlignedBox3d box;
-    for (const auto& v : m.mesh.vertices) box.extend(v);
-    fmt::print("{}: scaled by {:.6g} to {:.0f} x {:.0f} x {:.0f} mm{}\n", a.model, m.scale, box.sizes().x(), box.sizes().y(),
-               box.sizes().z(), m.flipped ? " (faces flipped to point outward)" : "");
-    std::string parts;
-    for (const auto& [name, n] : frame.part_counts()) parts += fmt::format("{}{}×{}", parts.empty() ? "" : " ", n, name);
-    fmt::print("frame: {} balls, {} struts ({})\n", frame.balls.size(), frame.struts.size(), parts);
-    const Coverage& c0 = result->coverage_before;
-    const Coverage& c1 = result->coverage_after;
-    if (result->anneal)
-      fmt::print("optimized: energy {:.4g} -> {:.4g}; surface to nearest ball p95 {:.1f} -> {:.1f} mm; pegs reach {:.0f}% -> {:.0f}% of the surface; {} proposals in {:.2f} s\n",
-                 result->energy_before.total, result->energy_after.total, c0.p95, c1.p95, 100 * c0.peg_fraction,
-                 100 * c1.peg_fraction, result->anneal->proposals, result->anneal->seconds);
-    else
-      fmt::print("cube lattice (not optimized): surface to nearest ball p95 {:.1f} mm; pegs reach {:.0f}% of the surface\n",
-                 c0.p95, 100 * c0.peg_fraction);
-    if (!a.inventory.empty())
-      fmt::print("inventory {}: the frame uses {} of its balls{}\n", a.inventory, frame.balls.size(),
-                 a.job.anneal.inventory.balls ? fmt::format(" (of {})", *a.job.anneal.inventory.balls) : std::string());
-    const Bom bom = compute_bom(frame);
-    for (const auto& k : bom.kits)
-      if (k.kits_needed > 0) fmt::print("kits: {} {} kit(s)\n", k.kits_needed, k.kit);
+    print_frame_summary(a, *result);
     fmt::print("wrote {} in {:.1f} s\n", a.out, result->report["timing_s"]["total"].get<double>());
+  }
+  return 0;
+}
+
+// Options of the frame stage, shared by `frame` and `build`.
+void add_frame_options(CLI::App* cmd, FrameArgs& fa) {
+  cmd->add_option("MODEL", fa.model, "Mesh file (OBJ, STL, PLY, OFF)")->required();
+  fa.scale.add(cmd);
+  cmd->add_option("-o,--output", fa.out, "Output folder (written completely or not at all)")->required();
+  cmd->add_option("--cube", fa.job.lattice.cube_part, "Cube edge strut of the initial lattice: B0, B1 or B2")->capture_default_str();
+  cmd->add_option("--shell", fa.job.lattice.free_region.shell_thickness_mm, "Printed shell thickness in mm")->capture_default_str();
+  cmd->add_option("--clearance", fa.job.lattice.free_region.clearance_mm, "Gap between the shell's inside and any Zome part, mm")
+      ->capture_default_str();
+  cmd->add_option("--offset-steps", fa.job.lattice.offset_steps, "Lattice translations tried per axis")->capture_default_str();
+  cmd->add_option("--rotations", fa.job.fallback_rotations, "Orientations tried when none fits along the model's axes (--no-optimize)")
+      ->capture_default_str();
+  cmd->add_option("--placements", fa.job.placement_rotations, "Frame orientations scored by the energy (optimized runs)")
+      ->capture_default_str();
+  cmd->add_flag("--no-optimize", fa.no_optimize, "Keep the cube lattice (the paper's initialization) as it is");
+  cmd->add_flag("--no-segments", fa.no_segments, "Do not give the model's SDF segments cubes of their own");
+  cmd->add_option("--seed", fa.job.anneal.seed, "Random seed of the optimizer")->capture_default_str();
+  cmd->add_option("--t-end", fa.job.anneal.t_end, "Final temperature (T starts at --t-init, x0.99 every 100 proposals)")->capture_default_str();
+  cmd->add_option("--t-init", fa.job.anneal.t_init, "Initial temperature")->capture_default_str();
+  cmd->add_option("--cooling-every", fa.job.anneal.cooling_every, "Proposals between two coolings (x0.99); more = a longer, better search")
+      ->capture_default_str();
+  cmd->add_option("--weights", fa.weights, "Energy weights dist,reg,val,sim (default 1,100,1,1)");
+  cmd->add_option("--distance", fa.distance, "Distance term: surface (each surface sample to its nearest ball) or nodes (paper Eq. 2)")
+      ->check(CLI::IsMember({"surface", "nodes"}))->capture_default_str();
+  cmd->add_option("--n-target", fa.job.anneal.energy.n_target, "Target number of parts (balls + struts); 0 = from the model")
+      ->capture_default_str();
+  cmd->add_option("--samples", fa.job.energy_samples, "Surface samples in the energy")->capture_default_str();
+  cmd->add_option("--inventory", fa.inventory, "Cap the parts: a kit (basic, creator1, basic:N) or a CSV/JSON file of part counts");
+  cmd->add_flag("--force", fa.force, "Replace the output folder if it exists");
+  cmd->add_flag("-q,--quiet", fa.quiet, "No progress or summary");
+}
+
+struct BuildArgs {
+  FrameArgs frame;
+  BuildJobOptions job;
+  std::string printer = "ultimaker3";
+};
+
+int run_build(BuildArgs& b) {
+  FrameArgs& a = b.frame;
+  Progress progress(a.quiet);
+  if (Status st = prepare_frame_job(a); !st) return fail(st.error());
+  auto printer = parse_printer(b.printer);
+  if (!printer) return fail(printer.error());
+  b.job.printer = *printer;
+  b.job.frame = a.job;
+  auto result = run_build_job(b.job, progress.fn(), [&](std::string_view s) { progress.stage(s); });
+  progress.done();
+  if (!result) return fail(result.error());
+
+  progress.stage("writing " + a.out);
+  auto out = StagedOutput::begin(a.out, a.force);
+  if (!out) return fail(out.error());
+  for (const auto& [name, text] : result->files)
+    if (Status st = out->write(name, text); !st) return fail(st.error());
+  // The folder is checked as a whole before it appears: frame and pieces.
+  progress.stage("validating");
+  auto check = validate_folder(out->staging());
+  if (!check) return fail(check.error());
+  if (!check->ok()) {
+    fmt::print(stderr, "zomefab: the result failed its own validation ({} problems); nothing written\n", check->problems.size());
+    for (const auto& p : check->problems) fmt::print(stderr, "  {}\n", p);
+    return kExitInternal;
+  }
+  if (Status st = out->commit(); !st) return fail(st.error());
+  progress.done();
+
+  if (!a.quiet) {
+    print_frame_summary(a, result->frame);
+    const auto& bj = result->report["build"];
+    const auto& ext = bj["largest_piece_extent_mm"];
+    fmt::print("pieces: {} for {} ({:.0f} x {:.0f} x {:.0f} mm build volume); largest {:.0f} x {:.0f} x {:.0f} mm; support {:.0f} mm²; seams {:.1f} m\n",
+               result->pieces.size(), b.job.printer.name, b.job.printer.build_mm.x(), b.job.printer.build_mm.y(), b.job.printer.build_mm.z(),
+               ext[0].get<double>(), ext[1].get<double>(), ext[2].get<double>(), bj["support_area_mm2"].get<double>(),
+               bj["seam_length_mm"].get<double>() / 1000);
+    fmt::print("shell: {:.0f} cm³ ({:.1f}% of the solid model's {:.0f} cm³); pieces {:.2f}% of the shell; outer surface within {:.2f} mm of the model\n",
+               bj["volume_mm3"]["shell"].get<double>() / 1000, 100 * bj["shell_fraction_of_model"].get<double>(),
+               bj["volume_mm3"]["model"].get<double>() / 1000, 100 * bj["pieces_fraction_of_shell"].get<double>(),
+               bj["outer_hausdorff_mm"].get<double>());
+    fmt::print("valid: {} balls, {} struts, {} pieces\n", check->balls, check->struts, check->pieces);
+    fmt::print("wrote {} in {:.1f} s (peak memory {:.0f} MB)\n", a.out, bj["timing_s"]["total"].get<double>(), peak_memory_mb());
   }
   return 0;
 }
@@ -216,35 +311,19 @@ int main(int argc, char** argv) {
 
     FrameArgs fa;
     auto* frame = app.add_subcommand("frame", "Fill a model with a Zome frame, optimize it and write it to a folder");
-    frame->add_option("MODEL", fa.model, "Mesh file (OBJ, STL, PLY, OFF)")->required();
-    fa.scale.add(frame);
-    frame->add_option("-o,--output", fa.out, "Output folder (written completely or not at all)")->required();
-    auto& job = fa.job;
-    frame->add_option("--cube", job.lattice.cube_part, "Cube edge strut of the initial lattice: B0, B1 or B2")->capture_default_str();
-    frame->add_option("--shell", job.lattice.free_region.shell_thickness_mm, "Printed shell thickness in mm")->capture_default_str();
-    frame->add_option("--clearance", job.lattice.free_region.clearance_mm, "Gap between the shell's inside and any Zome part, mm")
+    add_frame_options(frame, fa);
+
+    BuildArgs ba;
+    auto* build = app.add_subcommand("build", "Frame, shell and pieces: everything to print and build a model, in one folder");
+    add_frame_options(build, ba.frame);
+    build->add_option("--printer", ba.printer, "Printer: ultimaker3, prusa-mk4, prusa-mk3s, ender3, bambu-x1, custom:WxDxH (mm) or a JSON file")
         ->capture_default_str();
-    frame->add_option("--offset-steps", job.lattice.offset_steps, "Lattice translations tried per axis")->capture_default_str();
-    frame->add_option("--rotations", job.fallback_rotations, "Orientations tried when none fits along the model's axes (--no-optimize)")
+    build->add_option("--kerf", ba.job.cut.kerf_mm, "Gap between neighbouring pieces, mm")->capture_default_str();
+    build->add_option("--voxel", ba.job.cut.voxel_mm, "Voxel of the shell's volume, mm (0: 0.5 mm, coarser for large models)")
         ->capture_default_str();
-    frame->add_option("--placements", job.placement_rotations, "Frame orientations scored by the energy (optimized runs)")
+    build->add_option("--adaptivity", ba.job.cut.adaptivity, "Mesh adaptivity of the pieces, 0..1 (0: every voxel face; more: fewer triangles)")
         ->capture_default_str();
-    frame->add_flag("--no-optimize", fa.no_optimize, "Keep the cube lattice (the paper's initialization) as it is");
-    frame->add_flag("--no-segments", fa.no_segments, "Do not give the model's SDF segments cubes of their own");
-    frame->add_option("--seed", job.anneal.seed, "Random seed of the optimizer")->capture_default_str();
-    frame->add_option("--t-end", job.anneal.t_end, "Final temperature (T starts at --t-init, x0.99 every 100 proposals)")->capture_default_str();
-    frame->add_option("--t-init", job.anneal.t_init, "Initial temperature")->capture_default_str();
-    frame->add_option("--cooling-every", job.anneal.cooling_every, "Proposals between two coolings (x0.99); more = a longer, better search")
-        ->capture_default_str();
-    frame->add_option("--weights", fa.weights, "Energy weights dist,reg,val,sim (default 1,100,1,1)");
-    frame->add_option("--distance", fa.distance, "Distance term: surface (each surface sample to its nearest ball) or nodes (paper Eq. 2)")
-        ->check(CLI::IsMember({"surface", "nodes"}))->capture_default_str();
-    frame->add_option("--n-target", job.anneal.energy.n_target, "Target number of parts (balls + struts); 0 = from the model")
-        ->capture_default_str();
-    frame->add_option("--samples", job.energy_samples, "Surface samples in the energy")->capture_default_str();
-    frame->add_option("--inventory", fa.inventory, "Cap the parts: a kit (basic, creator1, basic:N) or a CSV/JSON file of part counts");
-    frame->add_flag("--force", fa.force, "Replace the output folder if it exists");
-    frame->add_flag("-q,--quiet", fa.quiet, "No progress or summary");
+    build->add_option("--min-piece-area", ba.job.partition.min_piece_area_mm2, "Smallest piece kept (outer area, mm²)")->capture_default_str();
 
     std::string vdir;
     bool vquiet = false;
@@ -260,6 +339,7 @@ int main(int argc, char** argv) {
     }
     if (*info) return run_info(info_path);
     if (*frame) return run_frame(fa);
+    if (*build) return run_build(ba);
     if (*validate) return run_validate(vdir, vquiet);
     return kExitBadInput;
   } catch (const std::bad_alloc&) {

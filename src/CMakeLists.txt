@@ -33,6 +33,7 @@ add_library(zomefab_core STATIC
   io/pieces_io.cpp
   validate/validate.cpp
   pipeline/frame_job.cpp
+  pipeline/build_job.cpp
   fab/print_orientation.cpp
   partition/alpha_expansion.cpp
   partition/surface_partition.cpp

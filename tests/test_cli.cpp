@@ -76,6 +76,27 @@ TEST(Cli, FrameThenValidateOnTheBundledModel) {
   fs::remove_all(d);
 }
 
+TEST(Cli, BuildWritesPiecesThatValidate) {
+  const fs::path d = temp_dir("build");
+  const std::string before = slurp(kSpot);
+  const CliRun r = run("build " + kSpot + " --height 250 --printer ultimaker3 -o " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("pieces:"), std::string::npos) << r.out;
+  for (const char* f : {"frame.json", "pieces.json", "assembled.3mf", "report.json"}) EXPECT_TRUE(fs::is_regular_file(d / "out" / f)) << f;
+  int stls = 0;
+  for (const auto& e : fs::directory_iterator(d / "out" / "pieces")) stls += e.path().extension() == ".stl";
+  EXPECT_GE(stls, 2);
+  const CliRun v = run("validate " + (d / "out").string());
+  EXPECT_EQ(v.code, 0) << v.out;
+  EXPECT_TRUE(slurp(kSpot) == before) << "the input was modified";
+  // A printer nothing fits: a clear message, no folder.
+  const CliRun small = run("build " + kSpot + " --height 250 --printer custom:8x8x8 -q -o " + (d / "small").string());
+  EXPECT_NE(small.code, 0);
+  EXPECT_FALSE(fs::exists(d / "small"));
+  EXPECT_FALSE(small.out.empty());
+  fs::remove_all(d);
+}
+
 TEST(Cli, ValidateRejectsATamperedFolder) {
   const fs::path d = temp_dir("tamper");
   ASSERT_EQ(run("frame " + kSpot + " --height 400 -q -o " + (d / "out").string()).code, 0);

@@ -17,9 +17,17 @@ namespace zomefab {
 struct PieceCutOptions {
   double thickness_mm = 2.5;  // the shell's; > 0
   double voxel_mm = 0.5;      // > 0, at most thickness / 2; 0 = the finest of 0.5 mm that fits max_voxels
-  double kerf_mm = 0.2;       // gap between neighbouring pieces, >= 0 and < thickness
+  // Gap between neighbouring pieces, >= 0 and < thickness. At least one voxel: with less,
+  // OpenVDB's mesher (vertices inside cells) can put two neighbours' vertices in one cell and
+  // their surfaces cross (measured: kerf 0.2 mm at 0.5 mm voxels, 2 crossing seams on spot at
+  // 400 mm; kerf 0.5 mm: none).
+  double kerf_mm = 0.5;
   // Refuse (or, with voxel_mm = 0, coarsen) when the stored band would exceed this many voxels.
   double max_voxels = 7e7;
+  // volumeToMesh's adaptivity (0..1): merges voxel faces where the surface is flat. Measured on
+  // spot at 400 mm (16 pieces, 0.5 mm): 0 -> 7.3 M triangles, Hausdorff 0.41 mm; 0.05 -> 0.92 M,
+  // 0.43 mm; 0.1 -> 0.78 M, 0.57 mm (more than one voxel's half). Still closed and manifold.
+  double adaptivity = 0.05;
 };
 
 struct CutPiece {
@@ -29,6 +37,9 @@ struct CutPiece {
   double outer_area_mm2 = 0;  // of the label's triangles of the model surface
   std::size_t components = 0;  // edge-connected components of `mesh` (1 expected)
   bool closed_manifold = false;
+  // Voxel-sized closed specks the mesher left apart from the piece (removed) and their volume.
+  std::size_t dropped_specks = 0;
+  double dropped_volume_mm3 = 0;
 };
 
 struct CutResult {
@@ -37,9 +48,12 @@ struct CutResult {
   double voxel_mm = 0;           // used
   std::size_t stored_voxels = 0;
   // Two-sided distance between the pieces' outer faces and the input surface, mm (sampled:
-  // every piece vertex within 0.5 voxel of the surface to the input; input vertices and
-  // triangle centroids to the pieces).
+  // every piece vertex within 0.5 voxel of the surface to the input; every input triangle's
+  // corners and centroid to the piece of its label).
   double outer_hausdorff_mm = 0;
+  struct Seconds {
+    double band = 0, other_label = 0, fields = 0, meshing = 0, shell = 0, hausdorff = 0;
+  } seconds;
 };
 
 // `outer_mm` closed and outward; `triangle_label[t]` in [0, labels) for each triangle.

@@ -14,6 +14,10 @@
 #include "zomefab/cube_lattice.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/optimize.hpp"
+#include "zomefab/partition.hpp"
+#include "zomefab/pieces.hpp"
+#include "zomefab/pieces_io.hpp"
+#include "zomefab/printer.hpp"
 #include "zomefab/progress.hpp"
 #include "zomefab/segment_init.hpp"
 #include "zomefab/segmentation.hpp"
@@ -52,5 +56,31 @@ struct FrameJobResult {
 // Stage messages go to `stage` (one line each), progress of long loops to `progress`.
 Result<FrameJobResult> run_frame_job(const FrameJobOptions& options, const ProgressFn& progress = {},
                                      const std::function<void(std::string_view)>& stage = {});
+
+// `zomefab build`: the frame job, then the shell partition (§4), the pieces cut from the shell
+// (§5.1) and placed on the printer. The shell thickness is the frame's free-region shell.
+struct BuildJobOptions {
+  FrameJobOptions frame;
+  Printer printer{"ultimaker3", Eigen::Vector3d(215, 215, 200)};
+  PartitionOptions partition;     // printer and solid growth are set from the above
+  PieceCutOptions cut;            // thickness is set from the frame's shell; voxel 0 = automatic
+  OrientationOptions orientation;
+};
+
+struct BuildJobResult {
+  FrameJobResult frame;
+  SurfacePartition partition;
+  CutResult cut;                      // piece meshes moved into `pieces`
+  std::vector<PrintedPiece> pieces;
+  PiecesSummary summary;
+  nlohmann::json report;                                  // report.json (frame + build)
+  std::vector<std::pair<std::string, std::string>> files;  // frame files + pieces
+};
+
+Result<BuildJobResult> run_build_job(const BuildJobOptions& options, const ProgressFn& progress = {},
+                                     const std::function<void(std::string_view)>& stage = {});
+
+// Peak resident memory of this process so far, MB.
+double peak_memory_mb();
 
 }  // namespace zomefab

@@ -20,10 +20,12 @@
 #include "zomefab/pieces.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <new>
 #include <string>
 #include <unordered_map>
@@ -39,6 +41,7 @@ namespace {
 using detail::fmt_mm;
 using detail::Int32Tree;
 using FloatLeaf = openvdb::FloatTree::LeafNodeType;
+using Clock = std::chrono::steady_clock;
 using IndexLeaf = Int32Tree::LeafNodeType;
 
 double piece_band_estimate(double area, double t, double h) { return area / (h * h) * detail::band_layers(t, h); }
@@ -58,12 +61,41 @@ int propagate_other_label(const openvdb::FloatTree& dist, const Int32Tree& close
     leaf_of.emplace(dleaves[i]->origin(), i);
   }
   const auto ntri = static_cast<openvdb::Int32>(mesh.t->size());
-  std::vector<char> todo(dleaves.size(), 1);
+  // First sweep: only leaves where labels meet (a leaf with two labels, or a neighbour leaf with
+  // another); nothing else can find a triangle of another label among its neighbours.
+  std::vector<int> lo(dleaves.size(), std::numeric_limits<int>::max()), hi(dleaves.size(), -1);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dleaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      if (!cleaves[i]) continue;
+      for (auto it = dleaves[i]->cbeginValueOn(); it; ++it) {
+        const openvdb::Int32 k = cleaves[i]->getValue(it.pos());
+        if (k < 0 || k >= ntri) continue;
+        lo[i] = std::min(lo[i], label[static_cast<std::size_t>(k)]);
+        hi[i] = std::max(hi[i], label[static_cast<std::size_t>(k)]);
+      }
+    }
+  });
+  std::vector<char> todo(dleaves.size(), 0);
+  for (std::size_t i = 0; i < dleaves.size(); ++i) {
+    if (hi[i] < 0) continue;
+    if (lo[i] != hi[i]) {
+      todo[i] = 1;
+      continue;
+    }
+    const openvdb::Coord o = dleaves[i]->origin();
+    for (int dx = -8; dx <= 8 && !todo[i]; dx += 8)
+      for (int dy = -8; dy <= 8 && !todo[i]; dy += 8)
+        for (int dz = -8; dz <= 8 && !todo[i]; dz += 8) {
+          auto f = leaf_of.find(o.offsetBy(dx, dy, dz));
+          if (f != leaf_of.end() && hi[f->second] >= 0 && (lo[f->second] != lo[i] || hi[f->second] != hi[i])) todo[i] = 1;
+        }
+  }
   std::vector<std::vector<std::pair<openvdb::Index, openvdb::Int32>>> updates(dleaves.size());
   int sweeps = 0;
   for (; sweeps < 400; ++sweeps) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dleaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
       openvdb::tree::ValueAccessor<const Int32Tree, false> cacc(closest), oacc(other);
+      std::vector<openvdb::Int32> tried;
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
         updates[i].clear();
         if (!todo[i] || !cleaves[i] || !oleaves[i]) continue;
@@ -77,6 +109,7 @@ int propagate_other_label(const openvdb::FloatTree& dist, const Int32Tree& close
           const double d1 = std::sqrt(mesh.dist2(p, static_cast<std::size_t>(k1)));
           const openvdb::Int32 start = oleaves[i]->getValue(off);
           openvdb::Int32 best = start;
+          tried.clear();
           double best_d2 = start >= 0 ? mesh.dist2(p, static_cast<std::size_t>(start)) : std::numeric_limits<double>::infinity();
           for (int dx = -1; dx <= 1; ++dx)
             for (int dy = -1; dy <= 1; ++dy)
@@ -86,6 +119,8 @@ int propagate_other_label(const openvdb::FloatTree& dist, const Int32Tree& close
                   openvdb::Int32 k;
                   if (!(which == 0 ? cacc.probeValue(n, k) : oacc.probeValue(n, k))) continue;
                   if (k < 0 || k >= ntri || k == best || label[static_cast<std::size_t>(k)] == l1) continue;
+                  if (std::find(tried.begin(), tried.end(), k) != tried.end()) continue;
+                  tried.push_back(k);
                   const double q = mesh.dist2(p, static_cast<std::size_t>(k));
                   if (q < best_d2 * (1 - 1e-12)) best_d2 = q, best = k;
                 }
@@ -187,6 +222,43 @@ class SeamIndex {
   std::unordered_map<std::uint64_t, std::vector<int>> grid_;
 };
 
+// Removes components of `m` whose volume is below `min_volume` (voxel-sized specks the mesher
+// leaves where a piece's field grazes zero); returns how many, adding their volume to *dropped.
+std::size_t drop_specks(TriangleMesh& m, double min_volume, double* dropped) {
+  std::vector<int> parent(m.vertices.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto find = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    return x;
+  };
+  for (const auto& t : m.triangles) {
+    parent[static_cast<std::size_t>(find(t[0]))] = find(t[1]);
+    parent[static_cast<std::size_t>(find(t[1]))] = find(t[2]);
+  }
+  std::map<int, double> volume;
+  for (const auto& t : m.triangles)
+    volume[find(t[0])] += m.vertices[static_cast<std::size_t>(t[0])].dot(m.vertices[static_cast<std::size_t>(t[1])].cross(m.vertices[static_cast<std::size_t>(t[2])])) / 6;
+  if (volume.size() < 2) return 0;
+  std::size_t removed = 0;
+  std::vector<std::array<int, 3>> kept;
+  kept.reserve(m.triangles.size());
+  for (const auto& [root, v] : volume)
+    if (std::abs(v) < min_volume) ++removed, *dropped += v;
+  if (removed == 0) return 0;
+  for (const auto& t : m.triangles)
+    if (std::abs(volume[find(t[0])]) >= min_volume) kept.push_back(t);
+  m.triangles = std::move(kept);
+  std::vector<int> remap(m.vertices.size(), -1);
+  std::vector<Eigen::Vector3d> verts;
+  for (auto& t : m.triangles)
+    for (int& i : t) {
+      if (remap[static_cast<std::size_t>(i)] < 0) remap[static_cast<std::size_t>(i)] = static_cast<int>(verts.size()), verts.push_back(m.vertices[static_cast<std::size_t>(i)]);
+      i = remap[static_cast<std::size_t>(i)];
+    }
+  m.vertices = std::move(verts);
+  return removed;
+}
+
 }  // namespace
 
 double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& options) {
@@ -226,8 +298,17 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
 
   CutResult out;
   out.voxel_mm = h;
+  auto hausdorff_start = Clock::now();
   try {
+    auto clock = Clock::now();
+    const auto lap = [&clock] {
+      const auto now = Clock::now();
+      const double d = std::chrono::duration<double>(now - clock).count();
+      clock = now;
+      return d;
+    };
     detail::DistanceBand band = detail::make_distance_band(outer_mm, h, std::ceil(t / h) + 3, 2);
+    out.seconds.band = lap();
     if (!band.dist) return make_error(ErrorCode::kInvalidMesh, "pieces: the mesh gave an empty volume (not closed at " + fmt_mm(h) + " mm voxels?)");
     out.stored_voxels = static_cast<std::size_t>(band.dist->tree().activeVoxelCount());
     const openvdb::FloatTree& dist = band.dist->tree();
@@ -236,6 +317,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     for (auto it = other.beginValueOn(); it; ++it) it.setValue(-1);
     const double limit = (t + kerf) / h + 4;  // index units
     propagate_other_label(dist, closest, other, band.mesh, triangle_label, limit + 4);
+    out.seconds.other_label = lap();
 
     const auto ntri = static_cast<openvdb::Int32>(outer_mm.triangles.size());
     const SeamIndex seams(outer_mm, band.mesh, triangle_label, limit);
@@ -309,6 +391,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     acc.clear();
     other.clear();
 
+    out.seconds.fields = lap();
     std::vector<double> patch_area(static_cast<std::size_t>(labels), 0.0);
     std::vector<char> used(static_cast<std::size_t>(labels), 0);
     for (std::size_t f = 0; f < outer_mm.triangles.size(); ++f) {
@@ -323,8 +406,10 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       CutPiece piece;
       piece.label = l;
       piece.outer_area_mm2 = patch_area[static_cast<std::size_t>(l)];
-      piece.mesh = detail::mesh_level_set(*grids[static_cast<std::size_t>(l)], 0.0, 0.0);
+      piece.mesh = detail::mesh_level_set(*grids[static_cast<std::size_t>(l)], 0.0, options.adaptivity);
       grids[static_cast<std::size_t>(l)] = nullptr;
+      // Specks: below a cube of one voxel edge... times 8 (a 2-voxel cube).
+      piece.dropped_specks = drop_specks(piece.mesh, 8 * h * h * h, &piece.dropped_volume_mm3);
       const MeshReport report = analyze_mesh(piece.mesh);
       piece.components = report.components;
       piece.closed_manifold = report.closed() && report.manifold() && report.consistently_oriented() && report.degenerate_triangles == 0;
@@ -332,6 +417,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       out.pieces.push_back(std::move(piece));
     }
 
+    out.seconds.meshing = lap();
     // The uncut shell from the same field, for the volume check.
     {
       openvdb::FloatGrid::Ptr shell = band.dist->deepCopy();
@@ -343,6 +429,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       out.shell_volume_mm3 = detail::signed_volume(detail::mesh_level_set(*shell, 0.0, 0.0));
     }
 
+    out.seconds.shell = lap();
     // Outer Hausdorff, pieces -> input: piece vertices on the outer face (|d| <= h/2 by the
     // interpolated field), each to the nearest of the closest triangles of its 27 voxels (an
     // upper bound on the true distance, from real triangles).
@@ -374,34 +461,56 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       }
       out.outer_hausdorff_mm = worst;
     }
+    hausdorff_start = clock;
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::kInvalidArgument, "pieces: out of memory; use larger voxels than " + fmt_mm(h) + " mm");
   } catch (const std::exception& e) {
     return make_error(ErrorCode::kInvalidMesh, std::string("pieces: OpenVDB failed: ") + e.what());
   }
 
-  // Input -> pieces: every input vertex and triangle centroid to the nearest piece.
+  // Input -> pieces: every input triangle's corners and centroid to the nearest piece. One
+  // piece's search tree at a time (memory); a probe asks a piece only when the piece's box is
+  // nearer than the best distance so far, and its own label's piece first.
   {
-    TriangleMesh all;
-    for (const CutPiece& piece : out.pieces) {
-      const int base = static_cast<int>(all.vertices.size());
-      all.vertices.insert(all.vertices.end(), piece.mesh.vertices.begin(), piece.mesh.vertices.end());
-      for (const auto& tri : piece.mesh.triangles) all.triangles.push_back({tri[0] + base, tri[1] + base, tri[2] + base});
+    std::vector<int> piece_of(static_cast<std::size_t>(labels), -1);
+    for (std::size_t i = 0; i < out.pieces.size(); ++i) piece_of[static_cast<std::size_t>(out.pieces[i].label)] = static_cast<int>(i);
+    std::vector<Eigen::Vector3d> probes;
+    std::vector<int> own;
+    for (std::size_t f = 0; f < outer_mm.triangles.size(); ++f) {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (int k : outer_mm.triangles[f]) {
+        probes.push_back(outer_mm.vertices[static_cast<std::size_t>(k)]);
+        c += outer_mm.vertices[static_cast<std::size_t>(k)] / 3;
+      }
+      probes.push_back(c);
+      own.insert(own.end(), 4, piece_of[static_cast<std::size_t>(triangle_label[f])]);
     }
-    if (!all.triangles.empty()) {
-      const SurfaceDistance pieces(all);
-      std::vector<Eigen::Vector3d> probes = outer_mm.vertices;
-      for (const auto& tri : outer_mm.triangles)
-        probes.push_back((outer_mm.vertices[static_cast<std::size_t>(tri[0])] + outer_mm.vertices[static_cast<std::size_t>(tri[1])] +
-                          outer_mm.vertices[static_cast<std::size_t>(tri[2])]) / 3);
-      tbb::combinable<double> w([] { return 0.0; });
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, probes.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-        double& m = w.local();
-        for (std::size_t i = r.begin(); i != r.end(); ++i) m = std::max(m, pieces.unsigned_distance(probes[i]));
-      });
-      out.outer_hausdorff_mm = std::max(out.outer_hausdorff_mm, w.combine([](double a, double b) { return std::max(a, b); }));
-    }
+    std::vector<double> best(probes.size(), std::numeric_limits<double>::infinity());
+    std::vector<std::size_t> order(out.pieces.size());
+    std::iota(order.begin(), order.end(), 0);
+    for (int pass = 0; pass < 2; ++pass)
+      for (std::size_t i : order) {
+        const TriangleMesh& pm = out.pieces[i].mesh;
+        if (pm.triangles.empty()) continue;
+        Eigen::AlignedBox3d box;
+        for (const auto& v : pm.vertices) box.extend(v);
+        std::vector<std::size_t> ask;
+        for (std::size_t j = 0; j < probes.size(); ++j) {
+          const bool mine = own[j] == static_cast<int>(i);
+          if ((pass == 0) != mine) continue;  // pass 0: own piece; pass 1: the others
+          if (pass == 1 && box.exteriorDistance(probes[j]) >= best[j]) continue;
+          ask.push_back(j);
+        }
+        if (ask.empty()) continue;
+        const SurfaceDistance piece(pm);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ask.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+          for (std::size_t k = r.begin(); k != r.end(); ++k) best[ask[k]] = std::min(best[ask[k]], piece.unsigned_distance(probes[ask[k]]));
+        });
+      }
+    for (double d : best)
+      if (std::isfinite(d)) out.outer_hausdorff_mm = std::max(out.outer_hausdorff_mm, d);
   }
+  out.seconds.hausdorff = std::chrono::duration<double>(Clock::now() - hausdorff_start).count();
   return out;
 }
 

@@ -1,0 +1,191 @@
+// `zomefab build`: frame, partition, pieces. Every stage's time and the peak memory after it go
+// into report.json's "build" section; the figures docs/results.md tabulates come from there.
+#include <fmt/format.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "mesh/cgal_intersect.hpp"
+#include "zomefab/coverage.hpp"
+#include "zomefab/pipeline.hpp"
+
+namespace zomefab {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+// Marching cubes keeps neighbours a kerf apart along voxel edges, but two pieces' triangles in
+// one voxel cell can still meet where the cut bends (measured: 2 of 120 neighbour pairs on spot
+// at 400 mm). Such triangles' corners are moved into their own piece (along the vertex normal,
+// `step` mm at a time) until no two pieces meet; returns the vertices moved.
+std::size_t separate_pieces(std::vector<CutPiece>& pieces, double step, int max_rounds = 30) {
+  std::size_t moved = 0;
+  for (int round = 0; round < max_rounds; ++round) {
+    bool any = false;
+    for (std::size_t i = 0; i < pieces.size(); ++i)
+      for (std::size_t j = i + 1; j < pieces.size(); ++j) {
+        const auto pairs = meeting_triangles(pieces[i].mesh, pieces[j].mesh);
+        if (pairs.empty()) continue;
+        any = true;
+        for (auto [piece, index] : {std::pair{&pieces[i], 0}, std::pair{&pieces[j], 1}}) {
+          TriangleMesh& m = piece->mesh;
+          std::vector<char> mark(m.vertices.size(), 0);
+          for (const auto& pr : pairs)
+            for (int v : m.triangles[static_cast<std::size_t>(index == 0 ? pr.first : pr.second)]) mark[static_cast<std::size_t>(v)] = 1;
+          std::vector<Eigen::Vector3d> normal(m.vertices.size(), Eigen::Vector3d::Zero());
+          for (const auto& t : m.triangles) {
+            if (!mark[static_cast<std::size_t>(t[0])] && !mark[static_cast<std::size_t>(t[1])] && !mark[static_cast<std::size_t>(t[2])]) continue;
+            const Eigen::Vector3d n = (m.vertices[static_cast<std::size_t>(t[1])] - m.vertices[static_cast<std::size_t>(t[0])])
+                                          .cross(m.vertices[static_cast<std::size_t>(t[2])] - m.vertices[static_cast<std::size_t>(t[0])]);
+            for (int v : t) normal[static_cast<std::size_t>(v)] += n;
+          }
+          for (std::size_t v = 0; v < m.vertices.size(); ++v)
+            if (mark[v] && normal[v].norm() > 0) m.vertices[v] -= step * normal[v].normalized(), ++moved;
+        }
+      }
+    if (!any) break;
+  }
+  return moved;
+}
+
+}  // namespace
+
+double peak_memory_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
+
+Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn& progress,
+                                     const std::function<void(std::string_view)>& stage) {
+  const auto say = [&](const std::string& s) {
+    if (stage) stage(s);
+  };
+  const auto t0 = Clock::now();
+  BuildJobResult out;
+  const double thickness = o.frame.lattice.free_region.shell_thickness_mm;
+  FrameJobOptions fo = o.frame;
+  fo.coverage.shell_thickness_mm = thickness;
+  auto frame = run_frame_job(fo, progress, stage);
+  if (!frame) return frame.error();
+  out.frame = std::move(*frame);
+  const double t_frame = since(t0), mem_frame = peak_memory_mb();
+  const TriangleMesh& mesh = out.frame.model.mesh;
+
+  // Partition: labels are the frame's peg landings.
+  const auto t1 = Clock::now();
+  say("partitioning the surface");
+  const SurfaceRaycaster rays(mesh);
+  const std::vector<PegLanding> landings = peg_landings(out.frame.frame, rays, fo.coverage);
+  PartitionOptions po = o.partition;
+  po.printer = o.printer;
+  po.solid_growth_mm = thickness;
+  po.orientation = o.orientation;
+  auto partition = partition_surface(mesh, landings, po);
+  if (!partition) return partition.error();
+  out.partition = std::move(*partition);
+  if (!out.partition.problems.empty()) {
+    std::string list;
+    for (const auto& p : out.partition.problems) list += "\n  " + p;
+    return make_error(ErrorCode::kTooSmall, fmt::format("the shell cannot be cut into pieces that fit {} ({} problem(s)):{}",
+                                                        o.printer.name, out.partition.problems.size(), list));
+  }
+  const double t_partition = since(t1), mem_partition = peak_memory_mb();
+
+  // Pieces.
+  const auto t2 = Clock::now();
+  PieceCutOptions co = o.cut;
+  co.thickness_mm = thickness;
+  say(fmt::format("cutting {} pieces from the shell", out.partition.pieces));
+  auto cut = cut_pieces(mesh, out.partition.triangle_label, out.partition.pieces, co);
+  if (!cut) return cut.error();
+  out.cut = std::move(*cut);
+  const std::size_t separated = separate_pieces(out.cut.pieces, std::max(0.05, co.kerf_mm / 2));
+  for (CutPiece& c : out.cut.pieces) c.volume_mm3 = analyze_mesh(c.mesh).signed_volume;
+  const double t_cut = since(t2), mem_cut = peak_memory_mb();
+
+  const auto t3 = Clock::now();
+  say("placing the pieces on the printer");
+  const int n = static_cast<int>(out.cut.pieces.size());
+  std::vector<std::string> bad;
+  for (int i = 0; i < n; ++i) {
+    CutPiece& c = out.cut.pieces[static_cast<std::size_t>(i)];
+    PrintedPiece p;
+    p.name = piece_name(i, n);
+    p.label = c.label;
+    p.landing = out.partition.labels[static_cast<std::size_t>(c.label)];
+    p.volume_mm3 = c.volume_mm3;
+    p.outer_area_mm2 = c.outer_area_mm2;
+    p.print = best_print_orientation(c.mesh, o.printer, o.orientation);
+    if (!c.closed_manifold || c.components != 1)
+      bad.push_back(fmt::format("{}: the cut solid is not one closed manifold ({} components)", p.name, c.components));
+    if (!p.print.fits)
+      bad.push_back(fmt::format("{}: {:.1f} x {:.1f} x {:.1f} mm does not fit {}", p.name, p.print.extent_mm.x(), p.print.extent_mm.y(),
+                                p.print.extent_mm.z(), o.printer.name));
+    p.assembled = std::move(c.mesh);
+    c.mesh = {};
+    out.pieces.push_back(std::move(p));
+    report(progress, "orientation", static_cast<double>(i + 1) / n);
+  }
+  if (!bad.empty()) {
+    std::string list;
+    for (const auto& b : bad) list += "\n  " + b;
+    return make_error(ErrorCode::kInvalidMesh, fmt::format("{} piece(s) failed:{}", bad.size(), list));
+  }
+  const double t_orient = since(t3);
+
+  out.summary.printer = o.printer;
+  out.summary.thickness_mm = thickness;
+  out.summary.kerf_mm = co.kerf_mm;
+  out.summary.voxel_mm = out.cut.voxel_mm;
+  out.summary.model_volume_mm3 = analyze_mesh(mesh).signed_volume;
+  out.summary.shell_volume_mm3 = out.cut.shell_volume_mm3;
+  out.summary.outer_hausdorff_mm = out.cut.outer_hausdorff_mm;
+
+  const auto t4 = Clock::now();
+  say("writing the pieces");
+  out.files = out.frame.files;
+  for (const PrintedPiece& p : out.pieces) out.files.emplace_back(piece_file(p), piece_stl(p));
+  const nlohmann::json pj = pieces_json(out.pieces, out.summary);
+  out.files.emplace_back("pieces.json", pj.dump(1));
+  const std::string three_mf = assembled_3mf(out.pieces);
+  if (three_mf.empty()) return make_error(ErrorCode::kIo, "could not write the 3MF (libzip failed)");
+  out.files.emplace_back("assembled.3mf", three_mf);
+  const double t_write = since(t4);
+
+  double largest = 0, support = 0, pieces_volume = 0;
+  Eigen::Vector3d largest_extent = Eigen::Vector3d::Zero();
+  for (const PrintedPiece& p : out.pieces) {
+    support += p.print.support_area_mm2;
+    pieces_volume += p.volume_mm3;
+    if (p.print.extent_mm.maxCoeff() > largest) largest = p.print.extent_mm.maxCoeff(), largest_extent = p.print.extent_mm;
+  }
+  out.report = out.frame.report;
+  out.report["command"] = "build";
+  out.report["build"] = {
+      {"printer", {{"name", o.printer.name}, {"build_mm", vec3(o.printer.build_mm)}}},
+      {"pieces", out.pieces.size()},
+      {"largest_piece_extent_mm", vec3(largest_extent)},
+      {"support_area_mm2", support},
+      {"seam_length_mm", out.partition.seam_length_mm},
+      {"partition_rounds", out.partition.rounds},
+      {"vertices_moved_apart", separated},
+      {"peg_landings", landings.size()},
+      {"volume_mm3", {{"model", out.summary.model_volume_mm3}, {"shell", out.cut.shell_volume_mm3}, {"pieces", pieces_volume}}},
+      {"shell_fraction_of_model", out.cut.shell_volume_mm3 / out.summary.model_volume_mm3},
+      {"pieces_fraction_of_shell", pieces_volume / out.cut.shell_volume_mm3},
+      {"outer_hausdorff_mm", out.cut.outer_hausdorff_mm},
+      {"voxel_mm", out.cut.voxel_mm},
+      {"kerf_mm", co.kerf_mm},
+      {"thickness_mm", thickness},
+      {"timing_s", {{"frame", t_frame}, {"partition", t_partition}, {"cut", t_cut}, {"orientation", t_orient}, {"write", t_write}, {"total", since(t0)}}},
+      {"peak_memory_mb", {{"frame", mem_frame}, {"partition", mem_partition}, {"cut", mem_cut}, {"total", peak_memory_mb()}}},
+  };
+  for (auto& [name, text] : out.files)
+    if (name == "report.json") text = out.report.dump(1);
+  return out;
+}
+
+}  // namespace zomefab
