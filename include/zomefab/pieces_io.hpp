@@ -29,6 +29,8 @@ struct PiecesSummary {
   Printer printer;
   double thickness_mm = 0, kerf_mm = 0, voxel_mm = 0;
   double model_volume_mm3 = 0, shell_volume_mm3 = 0, outer_hausdorff_mm = 0;
+  // The kerf's share of the shell, removed on purpose: kerf × thickness × seam length.
+  double kerf_volume_mm3 = 0;
 };
 
 // "piece_01" for index 0 of `count` pieces ("piece_001" when count > 99).

@@ -202,6 +202,7 @@ nlohmann::json pieces_json(const std::vector<PrintedPiece>& pieces, const Pieces
         {"voxel_mm", summary.voxel_mm},
         {"model_volume_mm3", summary.model_volume_mm3},
         {"shell_volume_mm3", summary.shell_volume_mm3},
+        {"kerf_volume_mm3", summary.kerf_volume_mm3},
         {"pieces_volume_mm3", total},
         {"outer_hausdorff_mm", summary.outer_hausdorff_mm}}},
       {"pieces", list},

@@ -143,6 +143,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   out.summary.model_volume_mm3 = analyze_mesh(mesh).signed_volume;
   out.summary.shell_volume_mm3 = out.cut.shell_volume_mm3;
   out.summary.outer_hausdorff_mm = out.cut.outer_hausdorff_mm;
+  out.summary.kerf_volume_mm3 = co.kerf_mm * thickness * out.partition.seam_length_mm;
 
   const auto t4 = Clock::now();
   say("writing the pieces");
@@ -176,6 +177,8 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"volume_mm3", {{"model", out.summary.model_volume_mm3}, {"shell", out.cut.shell_volume_mm3}, {"pieces", pieces_volume}}},
       {"shell_fraction_of_model", out.cut.shell_volume_mm3 / out.summary.model_volume_mm3},
       {"pieces_fraction_of_shell", pieces_volume / out.cut.shell_volume_mm3},
+      {"kerf_volume_mm3", out.summary.kerf_volume_mm3},
+      {"pieces_and_kerf_fraction_of_shell", (pieces_volume + out.summary.kerf_volume_mm3) / out.cut.shell_volume_mm3},
       {"outer_hausdorff_mm", out.cut.outer_hausdorff_mm},
       {"voxel_mm", out.cut.voxel_mm},
       {"kerf_mm", co.kerf_mm},

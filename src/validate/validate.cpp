@@ -364,7 +364,7 @@ void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationRe
   std::vector<PieceUnderTest> pieces;
   Eigen::Vector3d build;
   std::string printer;
-  double shell_volume = 0;
+  double shell_volume = 0, kerf_volume = 0;
   try {
     const auto j = nlohmann::json::parse(*text);
     if (j.value("format", std::string()) != "zomefab-pieces")
@@ -372,6 +372,7 @@ void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationRe
     printer = j.at("printer").value("name", std::string("printer"));
     build = json_vec3(j.at("printer").at("build_mm"));
     shell_volume = j.at("summary").at("shell_volume_mm3").get<double>();
+    kerf_volume = j.at("summary").value("kerf_volume_mm3", 0.0);
     for (const auto& jp : j.at("pieces")) {
       PieceUnderTest p;
       p.name = jp.at("name").get<std::string>();
@@ -411,9 +412,12 @@ void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationRe
   for (const PieceUnderTest& p : pieces) total += p.read || p.volume != 0 ? p.volume : p.listed_volume;
   if (!(shell_volume > 0))
     problems.add("piece volumes", "pieces.json: summary.shell_volume_mm3 is not a positive volume");
-  else if (std::abs(total - shell_volume) > 0.01 * shell_volume)
-    problems.add("piece volumes", fmt::format("the pieces' volumes add up to {:.1f} mm³ but the shell is {:.1f} mm³ ({:+.2f} %, 1 % allowed)",
-                                              total, shell_volume, 100 * (total / shell_volume - 1)));
+  else if (!(kerf_volume >= 0 && kerf_volume < 0.1 * shell_volume))
+    problems.add("piece volumes", "pieces.json: summary.kerf_volume_mm3 is not between 0 and 10 % of the shell");
+  else if (std::abs(total + kerf_volume - shell_volume) > 0.01 * shell_volume)
+    // The kerf between neighbours is removed on purpose; the rest must be the shell's.
+    problems.add("piece volumes", fmt::format("the pieces' volumes ({:.1f} mm³) and the kerf ({:.1f} mm³) add up to {:+.2f} % of the shell's {:.1f} mm³ (1 % allowed)",
+                                              total, kerf_volume, 100 * ((total + kerf_volume) / shell_volume - 1), shell_volume));
 
   // Pairs of pieces as assembled, pruned by their boxes; each surviving pair is an exact test.
   std::vector<std::pair<std::size_t, std::size_t>> pairs;
