@@ -162,7 +162,8 @@ TEST(Pieces, UnusedLabelsGiveNoPiece) {
   ASSERT_TRUE(cut) << cut.error().message;
   ASSERT_EQ(cut->pieces.size(), 1u);
   EXPECT_EQ(cut->pieces[0].label, 2);
-  EXPECT_NEAR(cut->pieces[0].volume_mm3, cut->shell_volume_mm3, 1e-6 * cut->shell_volume_mm3);
+  // Same zero set; the adaptive mesher also sees the values away from it (clamped in the piece).
+  EXPECT_NEAR(cut->pieces[0].volume_mm3, cut->shell_volume_mm3, 5e-3 * cut->shell_volume_mm3);
 }
 
 TEST(Pieces, BadInputIsAnError) {

@@ -426,7 +426,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
         it.setValue(std::max(d, static_cast<float>(-t) - d));
       }
       // The background (outside) and inside tiles are both outside the shell now.
-      out.shell_volume_mm3 = detail::signed_volume(detail::mesh_level_set(*shell, 0.0, 0.0));
+      out.shell_volume_mm3 = detail::signed_volume(detail::mesh_level_set(*shell, 0.0, options.adaptivity));
     }
 
     out.seconds.shell = lap();

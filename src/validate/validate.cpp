@@ -416,7 +416,7 @@ void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationRe
     problems.add("piece volumes", "pieces.json: summary.kerf_volume_mm3 is not between 0 and 10 % of the shell");
   else if (std::abs(total + kerf_volume - shell_volume) > 0.01 * shell_volume)
     // The kerf between neighbours is removed on purpose; the rest must be the shell's.
-    problems.add("piece volumes", fmt::format("the pieces' volumes ({:.1f} mm³) and the kerf ({:.1f} mm³) add up to {:+.2f} % of the shell's {:.1f} mm³ (1 % allowed)",
+    problems.add("piece volumes", fmt::format("the pieces' volumes add up to {:.1f} mm³; with the kerf's {:.1f} mm³ that is {:+.2f} % of the shell's {:.1f} mm³ (1 % allowed)",
                                               total, kerf_volume, 100 * ((total + kerf_volume) / shell_volume - 1), shell_volume));
 
   // Pairs of pieces as assembled, pruned by their boxes; each surviving pair is an exact test.
