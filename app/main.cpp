@@ -123,6 +123,15 @@ Status parse_weights(const std::string& text, EnergyWeights& w) {
   return {};
 }
 
+// The files of a job in a staging folder beside `dir` (committed by the caller).
+Result<StagedOutput> stage_files(const std::string& dir, bool force, const std::vector<std::pair<std::string, std::string>>& files) {
+  auto out = StagedOutput::begin(dir, force);
+  if (!out) return out.error();
+  for (const auto& [name, text] : files)
+    if (Status st = out->write(name, text); !st) return st.error();
+  return out;
+}
+
 // Checks and completes the frame options shared by `frame` and `build`.
 Status prepare_frame_job(FrameArgs& a) {
   if (!a.scale.height && !a.scale.size)
@@ -185,10 +194,8 @@ int run_frame(FrameArgs& a) {
   if (!result) return fail(result.error());
 
   progress.stage("writing " + a.out);
-  auto out = StagedOutput::begin(a.out, a.force);
+  auto out = stage_files(a.out, a.force, result->files);
   if (!out) return fail(out.error());
-  for (const auto& [name, text] : result->files)
-    if (Status st = out->write(name, text); !st) return fail(st.error());
   if (Status st = out->commit(); !st) return fail(st.error());
 
   if (!a.quiet) {
@@ -249,10 +256,8 @@ int run_build(BuildArgs& b) {
   if (!result) return fail(result.error());
 
   progress.stage("writing " + a.out);
-  auto out = StagedOutput::begin(a.out, a.force);
+  auto out = stage_files(a.out, a.force, result->files);
   if (!out) return fail(out.error());
-  for (const auto& [name, text] : result->files)
-    if (Status st = out->write(name, text); !st) return fail(st.error());
   // The folder is checked as a whole before it appears: frame and pieces.
   progress.stage("validating");
   auto check = validate_folder(out->staging());

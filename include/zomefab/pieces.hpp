@@ -20,13 +20,13 @@ struct PieceCutOptions {
   // Gap between neighbouring pieces, >= 0 and < thickness. At least one voxel: with less,
   // OpenVDB's mesher (vertices inside cells) can put two neighbours' vertices in one cell and
   // their surfaces cross (measured: kerf 0.2 mm at 0.5 mm voxels, 2 crossing seams on spot at
-  // 400 mm; kerf 0.5 mm: none).
+  // 400 mm; kerf 0.5 mm: none; the validator finds such crossings).
   double kerf_mm = 0.5;
   // Refuse (or, with voxel_mm = 0, coarsen) when the stored band would exceed this many voxels.
   double max_voxels = 7e7;
   // volumeToMesh's adaptivity (0..1): merges voxel faces where the surface is flat. Measured on
-  // spot at 400 mm (16 pieces, 0.5 mm): 0 -> 7.3 M triangles, Hausdorff 0.41 mm; 0.05 -> 0.92 M,
-  // 0.43 mm; 0.1 -> 0.78 M, 0.57 mm (more than one voxel's half). Still closed and manifold.
+  // spot at 400 mm (16 pieces, 0.5 mm voxels, kerf 0.2 mm): 0 -> 7.3 M triangles, Hausdorff
+  // 0.41 mm; 0.05 -> 0.92 M, 0.43 mm; 0.1 -> 0.78 M, 0.57 mm. Closed and manifold in all three.
   double adaptivity = 0.05;
 };
 

@@ -6,7 +6,6 @@
 // other's is a vertex tested for containment (Side_of_triangle_mesh through SurfaceDistance).
 // PMP::do_intersect itself took 0.15 s per pair of 30k-triangle pieces, mostly building trees for
 // the bounded-side test of every pair; this takes a few milliseconds. One CGAL translation unit.
-#include <algorithm>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
@@ -121,21 +120,6 @@ Eigen::Vector3d some_vertex(const TriangleMesh& m) {
   return Eigen::Vector3d::Zero();
 }
 }  // namespace
-
-std::vector<std::pair<int, int>> meeting_triangles(const TriangleMesh& a, const TriangleMesh& b) {
-  std::vector<std::pair<int, int>> out;
-  const Eigen::AlignedBox3d box_a = bounds(a), box_b = bounds(b);
-  if (box_a.isEmpty() || box_b.isEmpty() || !box_a.intersects(box_b)) return out;
-  const Eigen::AlignedBox3d common = box_a.intersection(box_b);
-  std::vector<Box> ba = boxes_in(a, common), bb = boxes_in(b, common);
-  if (ba.empty() || bb.empty()) return out;
-  CGAL::box_intersection_d(ba.begin(), ba.end(), bb.begin(), bb.end(), [&](const Box& x, const Box& y) {
-    if (meet(make_tri(a, a.triangles[x.info()]), make_tri(b, b.triangles[y.info()])))
-      out.emplace_back(static_cast<int>(x.info()), static_cast<int>(y.info()));
-  });
-  std::sort(out.begin(), out.end());  // box_intersection_d's order is not specified
-  return out;
-}
 
 bool solids_intersect(const TriangleMesh& a, const TriangleMesh& b) {
   const Eigen::AlignedBox3d box_a = bounds(a), box_b = bounds(b);

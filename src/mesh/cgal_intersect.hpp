@@ -1,8 +1,6 @@
 // Whether two closed triangle meshes overlap as solids (private to the library; the validator's
 // test of printed pieces). CGAL lives in cgal_intersect.cpp only.
 #pragma once
-#include <utility>
-#include <vector>
 
 #include "zomefab/mesh.hpp"
 
@@ -12,8 +10,5 @@ namespace zomefab {
 // solid contains the other. The containment test assumes closed meshes (inside by ray casting);
 // for open ones it is a best guess.
 bool solids_intersect(const TriangleMesh& a, const TriangleMesh& b);
-
-// Every pair (triangle of a, triangle of b) whose triangles meet (exact predicates).
-std::vector<std::pair<int, int>> meeting_triangles(const TriangleMesh& a, const TriangleMesh& b);
 
 }  // namespace zomefab

@@ -19,6 +19,30 @@ namespace zomefab::detail {
 
 using Int32Tree = openvdb::FloatTree::ValueConverter<openvdb::Int32>::Type;
 
+using IndexUpdates = std::vector<std::vector<std::pair<openvdb::Index, openvdb::Int32>>>;
+
+// The end of one Jacobi sweep over leaves: writes each leaf's updates (voxel offset, triangle)
+// and marks for the next sweep the leaves that changed and their 26 neighbours (todo). Returns
+// whether anything changed.
+inline bool apply_sweep(std::vector<Int32Tree::LeafNodeType*>& leaves, const IndexUpdates& updates,
+                        const std::unordered_map<openvdb::Coord, std::size_t>& leaf_of, std::vector<char>& todo) {
+  std::fill(todo.begin(), todo.end(), 0);
+  bool any = false;
+  for (std::size_t i = 0; i < leaves.size(); ++i) {
+    if (updates[i].empty()) continue;
+    any = true;
+    for (const auto& [off, k] : updates[i]) leaves[i]->setValueOnly(off, k);
+    const openvdb::Coord o = leaves[i]->origin();
+    for (int dx = -8; dx <= 8; dx += 8)
+      for (int dy = -8; dy <= 8; dy += 8)
+        for (int dz = -8; dz <= 8; dz += 8) {
+          auto f = leaf_of.find(o.offsetBy(dx, dy, dz));
+          if (f != leaf_of.end()) todo[f->second] = 1;
+        }
+  }
+  return any;
+}
+
 // dist2(p, k): squared distance from index-space point p to triangle k (k < ntri).
 // Returns the number of sweeps made (at most max_sweeps).
 template <class Dist2>
@@ -35,7 +59,7 @@ int propagate_closest_triangles(openvdb::FloatTree& dist, Int32Tree& index, open
     leaf_of.emplace(dleaves[i]->origin(), i);
   }
   std::vector<char> todo(dleaves.size(), 1);
-  std::vector<std::vector<std::pair<openvdb::Index, openvdb::Int32>>> updates(dleaves.size());
+  IndexUpdates updates(dleaves.size());
   int sweeps = 0;
   for (; sweeps < max_sweeps; ++sweeps) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dleaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
@@ -66,27 +90,7 @@ int propagate_closest_triangles(openvdb::FloatTree& dist, Int32Tree& index, open
         }
       }
     });
-    std::vector<char> changed(dleaves.size(), 0);
-    bool any = false;
-    for (std::size_t i = 0; i < dleaves.size(); ++i) {
-      if (updates[i].empty()) continue;
-      changed[i] = 1;
-      any = true;
-      for (const auto& [off, k] : updates[i]) ileaves[i]->setValueOnly(off, k);
-    }
-    if (!any) break;
-    // Next sweep: the leaves that changed and their neighbours.
-    std::fill(todo.begin(), todo.end(), 0);
-    for (std::size_t i = 0; i < dleaves.size(); ++i) {
-      if (!changed[i]) continue;
-      const openvdb::Coord o = dleaves[i]->origin();
-      for (int dx = -8; dx <= 8; dx += 8)
-        for (int dy = -8; dy <= 8; dy += 8)
-          for (int dz = -8; dz <= 8; dz += 8) {
-            auto f = leaf_of.find(o.offsetBy(dx, dy, dz));
-            if (f != leaf_of.end()) todo[f->second] = 1;
-          }
-    }
+    if (!apply_sweep(ileaves, updates, leaf_of, todo)) break;
   }
   return sweeps;
 }

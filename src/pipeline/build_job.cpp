@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "mesh/cgal_intersect.hpp"
 #include "zomefab/coverage.hpp"
 #include "zomefab/pipeline.hpp"
 
@@ -16,40 +15,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-// Marching cubes keeps neighbours a kerf apart along voxel edges, but two pieces' triangles in
-// one voxel cell can still meet where the cut bends (measured: 2 of 120 neighbour pairs on spot
-// at 400 mm). Such triangles' corners are moved into their own piece (along the vertex normal,
-// `step` mm at a time) until no two pieces meet; returns the vertices moved.
-std::size_t separate_pieces(std::vector<CutPiece>& pieces, double step, int max_rounds = 30) {
-  std::size_t moved = 0;
-  for (int round = 0; round < max_rounds; ++round) {
-    bool any = false;
-    for (std::size_t i = 0; i < pieces.size(); ++i)
-      for (std::size_t j = i + 1; j < pieces.size(); ++j) {
-        const auto pairs = meeting_triangles(pieces[i].mesh, pieces[j].mesh);
-        if (pairs.empty()) continue;
-        any = true;
-        for (auto [piece, index] : {std::pair{&pieces[i], 0}, std::pair{&pieces[j], 1}}) {
-          TriangleMesh& m = piece->mesh;
-          std::vector<char> mark(m.vertices.size(), 0);
-          for (const auto& pr : pairs)
-            for (int v : m.triangles[static_cast<std::size_t>(index == 0 ? pr.first : pr.second)]) mark[static_cast<std::size_t>(v)] = 1;
-          std::vector<Eigen::Vector3d> normal(m.vertices.size(), Eigen::Vector3d::Zero());
-          for (const auto& t : m.triangles) {
-            if (!mark[static_cast<std::size_t>(t[0])] && !mark[static_cast<std::size_t>(t[1])] && !mark[static_cast<std::size_t>(t[2])]) continue;
-            const Eigen::Vector3d n = (m.vertices[static_cast<std::size_t>(t[1])] - m.vertices[static_cast<std::size_t>(t[0])])
-                                          .cross(m.vertices[static_cast<std::size_t>(t[2])] - m.vertices[static_cast<std::size_t>(t[0])]);
-            for (int v : t) normal[static_cast<std::size_t>(v)] += n;
-          }
-          for (std::size_t v = 0; v < m.vertices.size(); ++v)
-            if (mark[v] && normal[v].norm() > 0) m.vertices[v] -= step * normal[v].normalized(), ++moved;
-        }
-      }
-    if (!any) break;
-  }
-  return moved;
-}
-
 }  // namespace
 
 double peak_memory_mb() {
@@ -102,8 +67,6 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   auto cut = cut_pieces(mesh, out.partition.triangle_label, out.partition.pieces, co);
   if (!cut) return cut.error();
   out.cut = std::move(*cut);
-  const std::size_t separated = separate_pieces(out.cut.pieces, std::max(0.05, co.kerf_mm / 2));
-  for (CutPiece& c : out.cut.pieces) c.volume_mm3 = analyze_mesh(c.mesh).signed_volume;
   const double t_cut = since(t2), mem_cut = peak_memory_mb();
 
   const auto t3 = Clock::now();
@@ -125,7 +88,6 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       bad.push_back(fmt::format("{}: {:.1f} x {:.1f} x {:.1f} mm does not fit {}", p.name, p.print.extent_mm.x(), p.print.extent_mm.y(),
                                 p.print.extent_mm.z(), o.printer.name));
     p.assembled = std::move(c.mesh);
-    c.mesh = {};
     out.pieces.push_back(std::move(p));
     report(progress, "orientation", static_cast<double>(i + 1) / n);
   }
@@ -172,7 +134,6 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"support_area_mm2", support},
       {"seam_length_mm", out.partition.seam_length_mm},
       {"partition_rounds", out.partition.rounds},
-      {"vertices_moved_apart", separated},
       {"peg_landings", landings.size()},
       {"volume_mm3", {{"model", out.summary.model_volume_mm3}, {"shell", out.cut.shell_volume_mm3}, {"pieces", pieces_volume}}},
       {"shell_fraction_of_model", out.cut.shell_volume_mm3 / out.summary.model_volume_mm3},

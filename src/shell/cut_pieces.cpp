@@ -90,7 +90,7 @@ int propagate_other_label(const openvdb::FloatTree& dist, const Int32Tree& close
           if (f != leaf_of.end() && hi[f->second] >= 0 && (lo[f->second] != lo[i] || hi[f->second] != hi[i])) todo[i] = 1;
         }
   }
-  std::vector<std::vector<std::pair<openvdb::Index, openvdb::Int32>>> updates(dleaves.size());
+  detail::IndexUpdates updates(dleaves.size());
   int sweeps = 0;
   for (; sweeps < 400; ++sweeps) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dleaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
@@ -129,26 +129,7 @@ int propagate_other_label(const openvdb::FloatTree& dist, const Int32Tree& close
         }
       }
     });
-    std::vector<char> changed(dleaves.size(), 0);
-    bool any = false;
-    for (std::size_t i = 0; i < dleaves.size(); ++i) {
-      if (updates[i].empty()) continue;
-      changed[i] = 1;
-      any = true;
-      for (const auto& [off, k] : updates[i]) oleaves[i]->setValueOnly(off, k);
-    }
-    if (!any) break;
-    std::fill(todo.begin(), todo.end(), 0);
-    for (std::size_t i = 0; i < dleaves.size(); ++i) {
-      if (!changed[i]) continue;
-      const openvdb::Coord o = dleaves[i]->origin();
-      for (int dx = -8; dx <= 8; dx += 8)
-        for (int dy = -8; dy <= 8; dy += 8)
-          for (int dz = -8; dz <= 8; dz += 8) {
-            auto f = leaf_of.find(o.offsetBy(dx, dy, dz));
-            if (f != leaf_of.end()) todo[f->second] = 1;
-          }
-    }
+    if (!detail::apply_sweep(oleaves, updates, leaf_of, todo)) break;
   }
   return sweeps;
 }
