@@ -21,6 +21,7 @@ add_library(zomefab_core STATIC
   mesh/vdb_distance.cpp
   mesh/cgal_segmentation.cpp
   mesh/cgal_intersect.cpp
+  mesh/cgal_cleanup.cpp
   shell/offset_shell.cpp
   shell/cut_pieces.cpp
   io/vzome.cpp

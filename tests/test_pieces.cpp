@@ -101,11 +101,13 @@ TEST(Pieces, EllipsoidInFourPiecesAddsUpToTheShell) {
   // The kerf removes a slab of kerf x the cut's area: two planes through the thickness, each a
   // ring of about perimeter x t.
   const double kerf_loss = 0.2 * 2.5 * (2 * pi * std::sqrt((60.0 * 60 + 40.0 * 40) / 2) + 2 * pi * std::sqrt((50.0 * 50 + 40.0 * 40) / 2));
-  // Marching cubes rounds the cut's edges where it meets the outer and inner surfaces (a groove
-  // of about 0.3 mm³ per mm of seam at 0.5 mm voxels): that, not the kerf, is the rest.
-  EXPECT_NEAR(sum, cut->shell_volume_mm3 - kerf_loss, 0.005 * cut->shell_volume_mm3);
-  EXPECT_NEAR(sum, cut->shell_volume_mm3, 0.01 * cut->shell_volume_mm3);
-  EXPECT_LE(cut->outer_hausdorff_mm, o.voxel_mm);
+  // The rest: marching cubes rounds the cut's edges where it meets the outer and inner surfaces
+  // (about 0.3 mm³ per mm of seam at 0.5 mm voxels), and the gap widens below the surface (up to
+  // ~1.75 kerf, cut_pieces.cpp): 0.72 % here; the validator's bound is 1 %.
+  EXPECT_NEAR(sum + kerf_loss, cut->shell_volume_mm3, 0.01 * cut->shell_volume_mm3);
+  EXPECT_LT(sum + kerf_loss, cut->shell_volume_mm3);
+  // Input points on a seam are half a kerf from either piece by design.
+  EXPECT_LE(cut->outer_hausdorff_mm, o.voxel_mm + o.kerf_mm / 2);
 }
 
 TEST(Pieces, NeighboursKeepTheKerfAndDoNotOverlap) {
@@ -121,9 +123,9 @@ TEST(Pieces, NeighboursKeepTheKerfAndDoNotOverlap) {
     EXPECT_FALSE(b.inside(v));
     gap = std::min(gap, b.unsigned_distance(v));
   }
-  // Marching cubes places the cut faces within a fraction of a voxel of the bisector.
+  // At least the kerf everywhere; wider below the surface where the crease term dominates.
   EXPECT_GT(gap, 0.5 * o.kerf_mm);
-  EXPECT_LT(gap, 1.5 * o.kerf_mm);
+  EXPECT_LT(gap, 2.0 * o.kerf_mm);  // up to ~1.75 kerf below the surface (cut_pieces.cpp)
 }
 
 TEST(Pieces, ZeroKerfPiecesTileTheShell) {

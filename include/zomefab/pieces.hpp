@@ -17,11 +17,11 @@ namespace zomefab {
 struct PieceCutOptions {
   double thickness_mm = 2.5;  // the shell's; > 0
   double voxel_mm = 0.5;      // > 0, at most thickness / 2; 0 = the finest of 0.5 mm that fits max_voxels
-  // Gap between neighbouring pieces, >= 0 and < thickness. At least one voxel: with less,
-  // OpenVDB's mesher (vertices inside cells) can put two neighbours' vertices in one cell and
-  // their surfaces cross (measured: kerf 0.2 mm at 0.5 mm voxels, 2 crossing seams on spot at
-  // 400 mm; kerf 0.5 mm: none; the validator finds such crossings).
-  double kerf_mm = 0.5;
+  // Gap between neighbouring pieces, >= 0 and < thickness: the nominal gap at the surface;
+  // below it the gap is between 1 and ~1.75 kerfs (see cut_pieces.cpp). 0.3 mm: a glue gap for
+  // FDM pieces; measured on bunny at 400 mm with 0.5 mm voxels, no neighbours cross at 0.3 or
+  // 0.5 mm (the validator checks every build).
+  double kerf_mm = 0.3;
   // Refuse (or, with voxel_mm = 0, coarsen) when the stored band would exceed this many voxels.
   double max_voxels = 7e7;
   // volumeToMesh's adaptivity (0..1): merges voxel faces where the surface is flat. Measured on
@@ -40,6 +40,8 @@ struct CutPiece {
   // Voxel-sized closed specks the mesher left apart from the piece (removed) and their volume.
   std::size_t dropped_specks = 0;
   double dropped_volume_mm3 = 0;
+  // Zero-area triangles adaptive meshing left (T-junction fillers), removed by CGAL.
+  std::size_t removed_degenerate = 0;
 };
 
 struct CutResult {

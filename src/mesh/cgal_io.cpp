@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -40,9 +41,16 @@ struct Soup {
 };
 
 // Silences std::cerr / std::cout while a CGAL reader runs (they print warnings on bad input).
+// The streams are process-wide, so the swap is held under one lock: readers on several threads
+// take turns through the silenced part instead of restoring each other's buffers.
+std::recursive_mutex& silence_lock() {
+  static std::recursive_mutex m;
+  return m;
+}
+
 class Silence {
  public:
-  Silence() : err_(std::cerr.rdbuf(&null_)), out_(std::cout.rdbuf(&null_)) {}
+  Silence() : lock_(silence_lock()), err_(std::cerr.rdbuf(&null_)), out_(std::cout.rdbuf(&null_)) {}
   ~Silence() {
     std::cerr.rdbuf(err_);
     std::cout.rdbuf(out_);
@@ -51,6 +59,7 @@ class Silence {
   Silence& operator=(const Silence&) = delete;
 
  private:
+  std::lock_guard<std::recursive_mutex> lock_;
   struct NullBuf : std::streambuf {
     int overflow(int c) override { return traits_type::not_eof(c); }
   } null_;

@@ -4,19 +4,23 @@
 // With d the model's exact signed distance (shell/shell_band.hpp), the shell is s <= 0 for
 // s = max(d, -t - d). Every band voxel knows its closest triangle (label L1, closest point q).
 // Piece L1 gets max(s, r) at the voxel with a cut field r < 0 inside, and the label across the
-// nearest cut (L2) gets max(s, kerf - r): the two values sum to the kerf at every voxel, and so
-// along every voxel edge the mesher interpolates, so neighbours cannot overlap and keep about a
-// kerf between them. The cut field:
+// nearest cut (L2) gets max(s, kerf - r): the two values sum to the kerf at every voxel, so at
+// most one piece is inside at any voxel. The cut field:
 //  - near a seam of the surface labelling (within thickness + kerf + 4 voxels of q): minus the
 //    distance from q to the nearest seam edge of L1's patch, + kerf/2: the cut is the seam swept
-//    along the surface normal, through the thickness, as a maker would cut it;
+//    along the surface normal, through the thickness, as a maker would cut it; but at least the
+//    first-order distance to the bisector of the two labels' surfaces, (d1 - d2) / |g1 - g2|
+//    + kerf/2 (g the unit directions from the closest points): below a convex crease the two
+//    sides' swept seams meet along the crease's bisector with no gap (measured: 1-6 crossing
+//    neighbour pairs on bunny at 400 mm without this term, none with it);
 //  - else, where a voxel is near the surface of another label (the two sides of a part thinner
 //    than twice the shell), the bisector (d1 - d2)/2 + kerf/2 of the two surfaces, d2 the
 //    distance to the nearest triangle of another label (propagated between neighbours as the
 //    closest triangles are);
 //  - else -t (interior of the piece: s decides).
 // (The bisector alone is not a distance near a seam: at depth z its kerf level set lies
-// sqrt(kerf^2 + 2 kerf z) from the seam, a 1 mm gap for a 0.2 mm kerf; measured in the tests.)
+// sqrt(kerf^2 + 2 kerf z) from the seam, a 1 mm gap for a 0.2 mm kerf; measured in the tests.
+// A fast-sweeping redistance of it was tried: neighbours then overlapped by up to 0.5 mm on bunny.)
 #include "zomefab/pieces.hpp"
 
 #include <algorithm>
@@ -31,6 +35,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "mesh/cgal_cleanup.hpp"
 #include "shell/shell_band.hpp"
 #include "zomefab/free_region.hpp"
 
@@ -336,6 +341,21 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
             // closest point's distance to the seam.
             r1 = -seam.distance * h + kerf / 2;
             l2 = seam.label;
+            // Below a convex crease the swept seams of the two sides meet along the crease's
+            // bisector with no gap; the bisector's own distance (first order: (d1 - d2) over
+            // the gradient difference) keeps the kerf there too.
+            if (k2 >= 0 && k2 < ntri && triangle_label[static_cast<std::size_t>(k2)] == l2) {
+              const Eigen::Vector3d q2 = band.mesh.closest(p, static_cast<std::size_t>(k2));
+              const double d1 = (p - q).norm(), d2 = (p - q2).norm();
+              if (d1 > 0 && d2 > 0) {
+                const double g = ((p - q) / d1 - (p - q2) / d2).norm();
+                // Beside a flat seam below the surface this first-order distance is about half
+                // the true one, so the gap there grows to up to ~1.75 kerf (measured); limiting
+                // it to creases (closest points facing > 30 or 40 degrees apart) left one
+                // crossing on bunny.
+                if (g > 1e-6) r1 = std::max(r1, (d1 - d2) * h / g + kerf / 2);
+              }
+            }
           } else if (k2 >= 0 && k2 < ntri) {
             // Elsewhere (the two sides of a part thinner than twice the shell): the bisector of
             // the two labels' surfaces, whose gradient is ~2 there.
@@ -391,7 +411,12 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       grids[static_cast<std::size_t>(l)] = nullptr;
       // Specks: below a cube of one voxel edge... times 8 (a 2-voxel cube).
       piece.dropped_specks = drop_specks(piece.mesh, 8 * h * h * h, &piece.dropped_volume_mm3);
-      const MeshReport report = analyze_mesh(piece.mesh);
+      MeshReport report = analyze_mesh(piece.mesh);
+      if (report.degenerate_triangles > 0) {
+        piece.removed_degenerate = report.degenerate_triangles;
+        remove_degenerate_triangles(piece.mesh);  // if CGAL cannot, the report below says so
+        report = analyze_mesh(piece.mesh);
+      }
       piece.components = report.components;
       piece.closed_manifold = report.closed() && report.manifold() && report.consistently_oriented() && report.degenerate_triangles == 0;
       piece.volume_mm3 = report.signed_volume;

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <mutex>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -222,13 +221,7 @@ void check_piece_file(const std::filesystem::path& dir, const Eigen::Vector3d& b
   std::error_code ec;
   if (p.file.empty() || escapes) return add("piece files", fmt::format("file '{}' is not a path inside the folder", p.file));
   if (!std::filesystem::is_regular_file(dir / rel, ec)) return add("piece files", fmt::format("{} is missing", p.file));
-  // read_mesh silences std::cout/std::cerr by swapping their buffers while CGAL reads, which is
-  // not safe from two threads at once: reading is serialized, the analysis is not.
-  static std::mutex read_lock;
-  auto mesh = [&] {
-    const std::lock_guard<std::mutex> lock(read_lock);
-    return read_mesh(dir / rel);
-  }();
+  auto mesh = read_mesh(dir / rel);
   if (!mesh) return add("piece files", fmt::format("{} cannot be read: {}", p.file, mesh.error().message));
   const MeshReport r = analyze_mesh(*mesh);
   const auto edge = [](const std::vector<std::array<int, 2>>& ex) {
