@@ -326,6 +326,9 @@ int main(int argc, char** argv) {
     build->add_option("--kerf", ba.job.cut.kerf_mm, "Gap between neighbouring pieces, mm")->capture_default_str();
     build->add_option("--voxel", ba.job.cut.voxel_mm, "Voxel of the shell's volume, mm (0: 0.5 mm, coarser for large models)")
         ->capture_default_str();
+    build->add_option("--min-feature", ba.job.cut.min_feature_mm,
+                      "Thinnest wall and narrowest gap the pieces keep, mm: thinner fins are thickened, narrower cracks widened to it; 0 = off")
+        ->capture_default_str();
     build->add_option("--adaptivity", ba.job.cut.adaptivity, "Mesh adaptivity of the pieces, 0..1 (0: every voxel face; more: fewer triangles)")
         ->capture_default_str();
     build->add_option("--min-piece-area", ba.job.partition.min_piece_area_mm2, "Smallest piece kept (outer area, mm²)")->capture_default_str();

@@ -28,6 +28,12 @@ struct PieceCutOptions {
   // spot at 400 mm (16 pieces, 0.5 mm voxels, kerf 0.2 mm): 0 -> 7.3 M triangles, Hausdorff
   // 0.41 mm; 0.05 -> 0.92 M, 0.43 mm; 0.1 -> 0.78 M, 0.57 mm. Closed and manifold in all three.
   double adaptivity = 0.05;
+  // Thinnest wall and narrowest gap a piece keeps, mm (0 = off, at most the thickness). A level
+  // set of 0.5 mm voxels loses what is thinner than a voxel: knife edges, fins, and cracks or
+  // slits, which it fills (max-planck 1.15 mm, nefertiti 1.65, horse 2.38 mm from the input at
+  // 400 mm). There the surface moves out (thin wall) or in (narrow gap) by half the difference,
+  // so the piece keeps the feature at a printable width: two 0.4 mm extrusion lines.
+  double min_feature_mm = 0.8;
 };
 
 struct CutPiece {
@@ -46,6 +52,10 @@ struct CutPiece {
 
 struct CutResult {
   std::vector<CutPiece> pieces;  // one per label that has triangles, in label order
+  // Model triangles on a wall thinner than min_feature (the inward ray from the centroid meets
+  // the surface sooner: thickened) or beside a narrower gap (the outward ray: widened).
+  std::size_t thin_wall_triangles = 0, thin_gap_triangles = 0;
+  double thin_wall_area_mm2 = 0, thin_gap_area_mm2 = 0;
   double shell_volume_mm3 = 0;   // the uncut shell, meshed from the same field
   double voxel_mm = 0;           // used
   std::size_t stored_voxels = 0;
@@ -53,6 +63,11 @@ struct CutResult {
   // every piece vertex within 0.5 voxel of the surface to the input; every input triangle's
   // corners and centroid to the piece of its label).
   double outer_hausdorff_mm = 0;
+  // Where it is reached (model millimetres) and on which side: true when an input point is that
+  // far from every piece (a feature the pieces lost), false when a piece vertex is that far
+  // from the input.
+  Eigen::Vector3d outer_hausdorff_at = Eigen::Vector3d::Zero();
+  bool outer_hausdorff_on_input = false;
   struct Seconds {
     double band = 0, other_label = 0, fields = 0, meshing = 0, shell = 0, hausdorff = 0;
   } seconds;

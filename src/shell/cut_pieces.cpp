@@ -35,8 +35,11 @@
 #include <unordered_map>
 #include <vector>
 
+#include <openvdb/tools/Morphology.h>
+
 #include "mesh/cgal_cleanup.hpp"
 #include "shell/shell_band.hpp"
+#include "zomefab/coverage.hpp"
 #include "zomefab/free_region.hpp"
 
 namespace zomefab {
@@ -245,6 +248,83 @@ std::size_t drop_specks(TriangleMesh& m, double min_volume, double* dropped) {
   return removed;
 }
 
+// How far each model vertex moves so that no wall and no gap is thinner than `min_feature`: out
+// by (min_feature - thickness) / 2 where the ray from a triangle's centroid along the inward
+// normal meets the surface sooner (a fin, a knife edge), in by (min_feature - gap) / 2 where the
+// outward ray does (a crack, a slit between two parts). A vertex takes its incident triangles'
+// largest shift each way.
+struct ThinFeatures {
+  std::vector<double> vertex_shift_mm;  // > 0 out, < 0 in
+  std::size_t wall_triangles = 0, gap_triangles = 0;
+  double wall_area_mm2 = 0, gap_area_mm2 = 0;
+};
+ThinFeatures thin_feature_shift(const TriangleMesh& m, double min_feature) {
+  ThinFeatures out;
+  const SurfaceRaycaster rays(m);
+  std::vector<double> wall(m.triangles.size(), 0.0), gap(m.triangles.size(), 0.0), area(m.triangles.size(), 0.0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m.triangles.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t f = r.begin(); f != r.end(); ++f) {
+      const auto& tr = m.triangles[f];
+      const Eigen::Vector3d& a = m.vertices[static_cast<std::size_t>(tr[0])];
+      const Eigen::Vector3d& b = m.vertices[static_cast<std::size_t>(tr[1])];
+      const Eigen::Vector3d& c = m.vertices[static_cast<std::size_t>(tr[2])];
+      const Eigen::Vector3d n = (b - a).cross(c - a);
+      if (!(n.norm() > 0)) continue;
+      area[f] = n.norm() / 2;
+      const Eigen::Vector3d out_dir = n.normalized(), centroid = (a + b + c) / 3;
+      constexpr double kStart = 1e-4;  // mm off the triangle's own plane
+      const auto inward = rays.first_hit(centroid - kStart * out_dir, -out_dir);
+      if (inward && inward->t + kStart < min_feature) wall[f] = (min_feature - inward->t - kStart) / 2;
+      const auto outward = rays.first_hit(centroid + kStart * out_dir, out_dir);
+      if (outward && outward->t + kStart < min_feature) gap[f] = (min_feature - outward->t - kStart) / 2;
+    }
+  });
+  std::vector<double> out_shift(m.vertices.size(), 0.0), in_shift(m.vertices.size(), 0.0);
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    if (wall[f] > 0) ++out.wall_triangles, out.wall_area_mm2 += area[f];
+    if (gap[f] > 0) ++out.gap_triangles, out.gap_area_mm2 += area[f];
+    for (int k : m.triangles[f]) {
+      out_shift[static_cast<std::size_t>(k)] = std::max(out_shift[static_cast<std::size_t>(k)], wall[f]);
+      in_shift[static_cast<std::size_t>(k)] = std::max(in_shift[static_cast<std::size_t>(k)], gap[f]);
+    }
+  }
+  out.vertex_shift_mm.resize(m.vertices.size());
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) out.vertex_shift_mm[v] = out_shift[v] - in_shift[v];
+  return out;
+}
+
+// d -= the shift at each band voxel's closest point (barycentric in its closest triangle).
+void shift_thin_features(detail::DistanceBand& band, const std::vector<double>& vertex_shift_mm) {
+  std::vector<FloatLeaf*> leaves;
+  band.dist->tree().getNodes(leaves);
+  const auto ntri = static_cast<openvdb::Int32>(band.mesh.t->size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
+    openvdb::tree::ValueAccessor<const Int32Tree, false> cacc(band.closest->tree());
+    for (std::size_t li = range.begin(); li != range.end(); ++li)
+      for (auto it = leaves[li]->beginValueOn(); it; ++it) {
+        const openvdb::Int32 k = cacc.getValue(it.getCoord());
+        if (k < 0 || k >= ntri) continue;
+        const auto& tr = (*band.mesh.t)[static_cast<std::size_t>(k)];
+        const double s0 = vertex_shift_mm[static_cast<std::size_t>(tr[0])], s1 = vertex_shift_mm[static_cast<std::size_t>(tr[1])],
+                     s2 = vertex_shift_mm[static_cast<std::size_t>(tr[2])];
+        if (s0 == 0 && s1 == 0 && s2 == 0) continue;  // most voxels
+        const openvdb::Coord ijk = it.getCoord();
+        const Eigen::Vector3d q = band.mesh.closest(Eigen::Vector3d(ijk.x(), ijk.y(), ijk.z()), static_cast<std::size_t>(k));
+        const Eigen::Vector3d& a = band.mesh.v[static_cast<std::size_t>(tr[0])];
+        const Eigen::Vector3d& b = band.mesh.v[static_cast<std::size_t>(tr[1])];
+        const Eigen::Vector3d& c = band.mesh.v[static_cast<std::size_t>(tr[2])];
+        const Eigen::Vector3d n = (b - a).cross(c - a);
+        const double n2 = n.squaredNorm();
+        double shift = (s0 + s1 + s2) / 3;
+        if (n2 > 0) {
+          const double wa = std::clamp((c - b).cross(q - b).dot(n) / n2, 0.0, 1.0), wb = std::clamp((a - c).cross(q - c).dot(n) / n2, 0.0, 1.0);
+          shift = wa * s0 + wb * s1 + std::max(0.0, 1 - wa - wb) * s2;
+        }
+        it.setValue(static_cast<float>(*it - shift));
+      }
+  });
+}
+
 }  // namespace
 
 double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& options) {
@@ -262,6 +342,8 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     return make_error(ErrorCode::kInvalidArgument, "pieces: the thickness must be a positive number of millimetres (got " + fmt_mm(t) + ")");
   if (!std::isfinite(kerf) || kerf < 0 || kerf >= t)
     return make_error(ErrorCode::kInvalidArgument, "pieces: the kerf must be at least 0 and less than the thickness (got " + fmt_mm(kerf) + " mm)");
+  if (!std::isfinite(options.min_feature_mm) || options.min_feature_mm < 0 || options.min_feature_mm > t)
+    return make_error(ErrorCode::kInvalidArgument, "pieces: the minimum feature must be between 0 and the thickness (got " + fmt_mm(options.min_feature_mm) + " mm)");
   if (outer_mm.triangles.empty()) return make_error(ErrorCode::kInvalidMesh, "pieces: the mesh has no triangles");
   if (triangle_label.size() != outer_mm.triangles.size())
     return make_error(ErrorCode::kInvalidArgument, "pieces: " + std::to_string(triangle_label.size()) + " labels for " +
@@ -294,8 +376,16 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       return d;
     };
     detail::DistanceBand band = detail::make_distance_band(outer_mm, h, std::ceil(t / h) + 3, 2);
-    out.seconds.band = lap();
     if (!band.dist) return make_error(ErrorCode::kInvalidMesh, "pieces: the mesh gave an empty volume (not closed at " + fmt_mm(h) + " mm voxels?)");
+    if (options.min_feature_mm > 0) {
+      const ThinFeatures thin = thin_feature_shift(outer_mm, options.min_feature_mm);
+      out.thin_wall_triangles = thin.wall_triangles;
+      out.thin_gap_triangles = thin.gap_triangles;
+      out.thin_wall_area_mm2 = thin.wall_area_mm2;
+      out.thin_gap_area_mm2 = thin.gap_area_mm2;
+      if (thin.wall_triangles + thin.gap_triangles > 0) shift_thin_features(band, thin.vertex_shift_mm);
+    }
+    out.seconds.band = lap();
     out.stored_voxels = static_cast<std::size_t>(band.dist->tree().activeVoxelCount());
     const openvdb::FloatTree& dist = band.dist->tree();
     const Int32Tree& closest = band.closest->tree();
@@ -313,6 +403,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       openvdb::Coord ijk;
       int l1, l2;
       float v1, v2;
+      bool at_cut;  // within two voxels of either side of the cut: meshed without merging
     };
     std::vector<const FloatLeaf*> leaves;
     dist.getNodes(leaves);
@@ -367,8 +458,9 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
             }
           }
           if (l2 >= 0) r2 = kerf - r1;
+          const bool at_cut = l2 >= 0 && r1 > -2 * h && r1 < kerf + 2 * h && s < 2 * h;
           values[li].push_back({ijk, l1, l2, static_cast<float>(std::min(3 * h, std::max(s, r1))),
-                                static_cast<float>(std::min(3 * h, std::max(s, r2)))});
+                                static_cast<float>(std::min(3 * h, std::max(s, r2))), at_cut});
         }
       }
     });
@@ -382,13 +474,22 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       g->setTransform(band.dist->transform().copy());
       acc.push_back(g->getAccessor());
     }
-    for (auto& leaf_values : values) {
-      for (const Value& v : leaf_values) {
-        acc[static_cast<std::size_t>(v.l1)].setValue(v.ijk, v.v1);
-        if (v.l2 >= 0) acc[static_cast<std::size_t>(v.l2)].setValue(v.ijk, v.v2);
+    // Adaptive meshing merges faces where the field is flat, moving the surface by up to a
+    // fraction of a voxel: two neighbours' merged faces, a kerf apart, crossed on fandisk (4
+    // vertices, 0.05 mm). Near the cut the faces keep the voxel resolution.
+    auto no_merge = std::make_shared<openvdb::BoolTree>(false);
+    {
+      openvdb::tree::ValueAccessor<openvdb::BoolTree> macc(*no_merge);
+      for (auto& leaf_values : values) {
+        for (const Value& v : leaf_values) {
+          acc[static_cast<std::size_t>(v.l1)].setValue(v.ijk, v.v1);
+          if (v.l2 >= 0) acc[static_cast<std::size_t>(v.l2)].setValue(v.ijk, v.v2);
+          if (v.at_cut) macc.setValueOn(v.ijk, true);
+        }
+        leaf_values = {};
       }
-      leaf_values = {};
     }
+    openvdb::tools::dilateActiveValues(*no_merge, 1, openvdb::tools::NN_FACE_EDGE_VERTEX);
     acc.clear();
     other.clear();
 
@@ -407,7 +508,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       CutPiece piece;
       piece.label = l;
       piece.outer_area_mm2 = patch_area[static_cast<std::size_t>(l)];
-      piece.mesh = detail::mesh_level_set(*grids[static_cast<std::size_t>(l)], 0.0, options.adaptivity);
+      piece.mesh = detail::mesh_level_set(*grids[static_cast<std::size_t>(l)], 0.0, options.adaptivity, nullptr, no_merge);
       grids[static_cast<std::size_t>(l)] = nullptr;
       // Specks: below a cube of one voxel edge... times 8 (a 2-voxel cube).
       piece.dropped_specks = drop_specks(piece.mesh, 8 * h * h * h, &piece.dropped_volume_mm3);
@@ -441,13 +542,13 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     // upper bound on the true distance, from real triangles).
     {
       const openvdb::math::Transform& xf = band.dist->transform();
-      double worst = 0;
+      using Worst = std::pair<double, std::size_t>;  // distance, vertex
       for (const CutPiece& piece : out.pieces) {
-        tbb::combinable<double> w([] { return 0.0; });
+        tbb::combinable<Worst> w([] { return Worst{0.0, 0}; });
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, piece.mesh.vertices.size()), [&](const tbb::blocked_range<std::size_t>& r) {
           openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(band.dist->getConstAccessor(), xf);
           openvdb::tree::ValueAccessor<const Int32Tree, false> ca(closest);
-          double& m = w.local();
+          Worst& m = w.local();
           for (std::size_t i = r.begin(); i != r.end(); ++i) {
             const Eigen::Vector3d& x = piece.mesh.vertices[i];
             if (std::abs(sampler.wsSample(openvdb::Vec3d(x.x(), x.y(), x.z()))) > h / 2) continue;
@@ -460,12 +561,16 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
                   openvdb::Int32 k;
                   if (ca.probeValue(c.offsetBy(dx, dy, dz), k) && k >= 0 && k < ntri) best = std::min(best, band.mesh.dist2(p, static_cast<std::size_t>(k)));
                 }
-            if (std::isfinite(best)) m = std::max(m, std::sqrt(best) * h);
+            if (std::isfinite(best)) m = std::max(m, Worst{std::sqrt(best) * h, i});
           }
         });
-        worst = std::max(worst, w.combine([](double a, double b) { return std::max(a, b); }));
+        const Worst piece_worst = w.combine([](const Worst& a, const Worst& b) { return std::max(a, b); });
+        if (piece_worst.first > out.outer_hausdorff_mm) {
+          out.outer_hausdorff_mm = piece_worst.first;
+          out.outer_hausdorff_at = piece.mesh.vertices[piece_worst.second];
+          out.outer_hausdorff_on_input = false;
+        }
       }
-      out.outer_hausdorff_mm = worst;
     }
     hausdorff_start = clock;
   } catch (const std::bad_alloc&) {
@@ -513,8 +618,12 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
           for (std::size_t k = r.begin(); k != r.end(); ++k) best[ask[k]] = std::min(best[ask[k]], piece.unsigned_distance(probes[ask[k]]));
         });
       }
-    for (double d : best)
-      if (std::isfinite(d)) out.outer_hausdorff_mm = std::max(out.outer_hausdorff_mm, d);
+    for (std::size_t j = 0; j < best.size(); ++j)
+      if (std::isfinite(best[j]) && best[j] > out.outer_hausdorff_mm) {
+        out.outer_hausdorff_mm = best[j];
+        out.outer_hausdorff_at = probes[j];
+        out.outer_hausdorff_on_input = true;
+      }
   }
   out.seconds.hausdorff = std::chrono::duration<double>(Clock::now() - hausdorff_start).count();
   return out;

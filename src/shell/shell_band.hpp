@@ -174,12 +174,26 @@ inline DistanceBand make_distance_band(const TriangleMesh& outer_mm, double h, d
 // (so the region phi < iso has positive signed volume). Each quad of volumeToMesh is split along
 // the diagonal whose two triangles both agree with grad phi (sampled at their centroids), the
 // shorter one if both do; faces with a repeated corner are dropped (counted in *dropped); vertices
-// no triangle uses are removed.
-inline TriangleMesh mesh_level_set(const openvdb::FloatGrid& grid, double iso, double adaptivity, std::size_t* dropped_out = nullptr) {
+// no triangle uses are removed. `no_merge` (optional, the grid's tree layout): voxels where
+// adaptivity merges no faces (volumeToMesh's adaptivity mask).
+inline TriangleMesh mesh_level_set(const openvdb::FloatGrid& grid, double iso, double adaptivity, std::size_t* dropped_out = nullptr,
+                                   openvdb::BoolTree::ConstPtr no_merge = nullptr) {
   std::vector<openvdb::Vec3s> points;
   std::vector<openvdb::Vec3I> tris;
   std::vector<openvdb::Vec4I> quads;
-  openvdb::tools::volumeToMesh(grid, points, tris, quads, iso, adaptivity, true);
+  {
+    openvdb::tools::VolumeToMesh mesher(iso, adaptivity, true);
+    if (no_merge) mesher.setAdaptivityMask(no_merge);
+    mesher(grid);
+    points.resize(mesher.pointListSize());
+    for (std::size_t i = 0; i < points.size(); ++i) points[i] = mesher.pointList()[i];
+    mesher.pointList().reset(nullptr);
+    openvdb::tools::PolygonPoolList& pools = mesher.polygonPoolList();
+    for (std::size_t n = 0; n < mesher.polygonPoolListSize(); ++n) {
+      for (std::size_t i = 0; i < pools[n].numQuads(); ++i) quads.push_back(pools[n].quad(i));
+      for (std::size_t i = 0; i < pools[n].numTriangles(); ++i) tris.push_back(pools[n].triangle(i));
+    }
+  }
   const double h = grid.voxelSize()[0];
   TriangleMesh out;
   out.vertices.reserve(points.size());
