@@ -61,8 +61,13 @@ struct CutResult {
   std::size_t stored_voxels = 0;
   // Two-sided distance between the pieces' outer faces and the input surface, mm (sampled:
   // every piece vertex within 0.5 voxel of the surface to the input; every input triangle's
-  // corners and centroid to the piece of its label).
+  // corners and centroid to the nearest piece), except input points in the kerf (within a kerf
+  // and a voxel of a seam), whose largest distance is seam_hausdorff_mm, and the thin features
+  // moved on purpose by min_feature (model triangles with a vertex shifted, and piece vertices
+  // nearest to them): thin_feature_hausdorff_mm.
   double outer_hausdorff_mm = 0;
+  double seam_hausdorff_mm = 0;
+  double thin_feature_hausdorff_mm = 0;
   // Where it is reached (model millimetres) and on which side: true when an input point is that
   // far from every piece (a feature the pieces lost), false when a piece vertex is that far
   // from the input.

@@ -141,6 +141,8 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"kerf_volume_mm3", out.summary.kerf_volume_mm3},
       {"pieces_and_kerf_fraction_of_shell", (pieces_volume + out.summary.kerf_volume_mm3) / out.cut.shell_volume_mm3},
       {"outer_hausdorff_mm", out.cut.outer_hausdorff_mm},
+      {"seam_hausdorff_mm", out.cut.seam_hausdorff_mm},
+      {"thin_feature_hausdorff_mm", out.cut.thin_feature_hausdorff_mm},
       {"outer_hausdorff_at_mm", {out.cut.outer_hausdorff_at.x(), out.cut.outer_hausdorff_at.y(), out.cut.outer_hausdorff_at.z()}},
       {"outer_hausdorff_side", out.cut.outer_hausdorff_on_input ? "input point far from the pieces" : "piece vertex far from the input"},
       {"voxel_mm", out.cut.voxel_mm},

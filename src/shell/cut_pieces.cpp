@@ -24,12 +24,14 @@
 #include "zomefab/pieces.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <new>
 #include <string>
 #include <unordered_map>
@@ -252,7 +254,7 @@ std::size_t drop_specks(TriangleMesh& m, double min_volume, double* dropped) {
 // by (min_feature - thickness) / 2 where the ray from a triangle's centroid along the inward
 // normal meets the surface sooner (a fin, a knife edge), in by (min_feature - gap) / 2 where the
 // outward ray does (a crack, a slit between two parts). A vertex takes its incident triangles'
-// largest shift each way.
+// largest shift each way (sampled at the centroid and near the vertex).
 struct ThinFeatures {
   std::vector<double> vertex_shift_mm;  // > 0 out, < 0 in
   std::size_t wall_triangles = 0, gap_triangles = 0;
@@ -261,31 +263,45 @@ struct ThinFeatures {
 ThinFeatures thin_feature_shift(const TriangleMesh& m, double min_feature) {
   ThinFeatures out;
   const SurfaceRaycaster rays(m);
-  std::vector<double> wall(m.triangles.size(), 0.0), gap(m.triangles.size(), 0.0), area(m.triangles.size(), 0.0);
+  // Per triangle and corner: the largest shift out (wall) and in (gap) at the centroid and at a
+  // point near the corner (a quarter of the way to the centroid: knife edges thin toward them).
+  struct Shifts {
+    std::array<double, 3> wall{}, gap{};
+    double area = 0;
+  };
+  std::vector<Shifts> shifts(m.triangles.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m.triangles.size()), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t f = r.begin(); f != r.end(); ++f) {
       const auto& tr = m.triangles[f];
-      const Eigen::Vector3d& a = m.vertices[static_cast<std::size_t>(tr[0])];
-      const Eigen::Vector3d& b = m.vertices[static_cast<std::size_t>(tr[1])];
-      const Eigen::Vector3d& c = m.vertices[static_cast<std::size_t>(tr[2])];
-      const Eigen::Vector3d n = (b - a).cross(c - a);
+      const std::array<Eigen::Vector3d, 3> v = {m.vertices[static_cast<std::size_t>(tr[0])], m.vertices[static_cast<std::size_t>(tr[1])],
+                                                m.vertices[static_cast<std::size_t>(tr[2])]};
+      const Eigen::Vector3d n = (v[1] - v[0]).cross(v[2] - v[0]);
       if (!(n.norm() > 0)) continue;
-      area[f] = n.norm() / 2;
-      const Eigen::Vector3d out_dir = n.normalized(), centroid = (a + b + c) / 3;
+      Shifts& sh = shifts[f];
+      sh.area = n.norm() / 2;
+      const Eigen::Vector3d out_dir = n.normalized(), centroid = (v[0] + v[1] + v[2]) / 3;
       constexpr double kStart = 1e-4;  // mm off the triangle's own plane
-      const auto inward = rays.first_hit(centroid - kStart * out_dir, -out_dir);
-      if (inward && inward->t + kStart < min_feature) wall[f] = (min_feature - inward->t - kStart) / 2;
-      const auto outward = rays.first_hit(centroid + kStart * out_dir, out_dir);
-      if (outward && outward->t + kStart < min_feature) gap[f] = (min_feature - outward->t - kStart) / 2;
+      const auto shift_at = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& dir) {
+        const auto hit = rays.first_hit(p + kStart * dir, dir);
+        return hit && hit->t + kStart < min_feature ? (min_feature - hit->t - kStart) / 2 : 0.0;
+      };
+      const double wall_c = shift_at(centroid, -out_dir), gap_c = shift_at(centroid, out_dir);
+      for (std::size_t k = 0; k < 3; ++k) {
+        const Eigen::Vector3d p = 0.75 * v[k] + 0.25 * centroid;
+        sh.wall[k] = std::max(wall_c, shift_at(p, -out_dir));
+        sh.gap[k] = std::max(gap_c, shift_at(p, out_dir));
+      }
     }
   });
   std::vector<double> out_shift(m.vertices.size(), 0.0), in_shift(m.vertices.size(), 0.0);
   for (std::size_t f = 0; f < m.triangles.size(); ++f) {
-    if (wall[f] > 0) ++out.wall_triangles, out.wall_area_mm2 += area[f];
-    if (gap[f] > 0) ++out.gap_triangles, out.gap_area_mm2 += area[f];
-    for (int k : m.triangles[f]) {
-      out_shift[static_cast<std::size_t>(k)] = std::max(out_shift[static_cast<std::size_t>(k)], wall[f]);
-      in_shift[static_cast<std::size_t>(k)] = std::max(in_shift[static_cast<std::size_t>(k)], gap[f]);
+    const Shifts& sh = shifts[f];
+    if (std::max({sh.wall[0], sh.wall[1], sh.wall[2]}) > 0) ++out.wall_triangles, out.wall_area_mm2 += sh.area;
+    if (std::max({sh.gap[0], sh.gap[1], sh.gap[2]}) > 0) ++out.gap_triangles, out.gap_area_mm2 += sh.area;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const auto vk = static_cast<std::size_t>(m.triangles[f][k]);
+      out_shift[vk] = std::max(out_shift[vk], sh.wall[k]);
+      in_shift[vk] = std::max(in_shift[vk], sh.gap[k]);
     }
   }
   out.vertex_shift_mm.resize(m.vertices.size());
@@ -366,6 +382,10 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
 
   CutResult out;
   out.voxel_mm = h;
+  std::optional<SeamIndex> seams;  // index space
+  // Model triangles moved by min_feature (a vertex shifted): measured apart from the rest.
+  std::vector<char> moved(outer_mm.triangles.size(), 0);
+  Eigen::Vector3d band_origin = Eigen::Vector3d::Zero();
   auto hausdorff_start = Clock::now();
   try {
     auto clock = Clock::now();
@@ -379,6 +399,9 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     if (!band.dist) return make_error(ErrorCode::kInvalidMesh, "pieces: the mesh gave an empty volume (not closed at " + fmt_mm(h) + " mm voxels?)");
     if (options.min_feature_mm > 0) {
       const ThinFeatures thin = thin_feature_shift(outer_mm, options.min_feature_mm);
+      for (std::size_t f = 0; f < outer_mm.triangles.size(); ++f)
+        for (int k : outer_mm.triangles[f])
+          if (thin.vertex_shift_mm[static_cast<std::size_t>(k)] != 0) moved[f] = 1;
       out.thin_wall_triangles = thin.wall_triangles;
       out.thin_gap_triangles = thin.gap_triangles;
       out.thin_wall_area_mm2 = thin.wall_area_mm2;
@@ -396,7 +419,8 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     out.seconds.other_label = lap();
 
     const auto ntri = static_cast<openvdb::Int32>(outer_mm.triangles.size());
-    const SeamIndex seams(outer_mm, band.mesh, triangle_label, limit);
+    seams.emplace(outer_mm, band.mesh, triangle_label, limit);
+    band_origin = band.origin;
 
     // Per voxel: its own label's value and (near a cut) the value of the label across it.
     struct Value {
@@ -425,7 +449,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
           double r1 = -t, r2 = 0;
           int l2 = -1;
           const Eigen::Vector3d q = band.mesh.closest(p, static_cast<std::size_t>(k1));
-          const auto seam = seams.nearest(q, l1);
+          const auto seam = seams->nearest(q, l1);
           if (seam.label >= 0) {
             // Near a seam of the surface: the cut is the seam swept along the surface normal
             // (its points have their closest surface point on the seam); distance to it ~ the
@@ -545,6 +569,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       using Worst = std::pair<double, std::size_t>;  // distance, vertex
       for (const CutPiece& piece : out.pieces) {
         tbb::combinable<Worst> w([] { return Worst{0.0, 0}; });
+        tbb::combinable<double> thin([] { return 0.0; });
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, piece.mesh.vertices.size()), [&](const tbb::blocked_range<std::size_t>& r) {
           openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(band.dist->getConstAccessor(), xf);
           openvdb::tree::ValueAccessor<const Int32Tree, false> ca(closest);
@@ -555,16 +580,24 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
             const Eigen::Vector3d p = (x - band.origin) / h;
             const openvdb::Coord c(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.z())));
             double best = std::numeric_limits<double>::infinity();
+            openvdb::Int32 best_k = -1;
             for (int dx = -1; dx <= 1; ++dx)
               for (int dy = -1; dy <= 1; ++dy)
                 for (int dz = -1; dz <= 1; ++dz) {
                   openvdb::Int32 k;
-                  if (ca.probeValue(c.offsetBy(dx, dy, dz), k) && k >= 0 && k < ntri) best = std::min(best, band.mesh.dist2(p, static_cast<std::size_t>(k)));
+                  if (!ca.probeValue(c.offsetBy(dx, dy, dz), k) || k < 0 || k >= ntri) continue;
+                  const double d2 = band.mesh.dist2(p, static_cast<std::size_t>(k));
+                  if (d2 < best) best = d2, best_k = k;
                 }
-            if (std::isfinite(best)) m = std::max(m, Worst{std::sqrt(best) * h, i});
+            if (!std::isfinite(best)) continue;
+            if (moved[static_cast<std::size_t>(best_k)])
+              thin.local() = std::max(thin.local(), std::sqrt(best) * h);
+            else
+              m = std::max(m, Worst{std::sqrt(best) * h, i});
           }
         });
         const Worst piece_worst = w.combine([](const Worst& a, const Worst& b) { return std::max(a, b); });
+        out.thin_feature_hausdorff_mm = std::max(out.thin_feature_hausdorff_mm, thin.combine([](double a, double b) { return std::max(a, b); }));
         if (piece_worst.first > out.outer_hausdorff_mm) {
           out.outer_hausdorff_mm = piece_worst.first;
           out.outer_hausdorff_at = piece.mesh.vertices[piece_worst.second];
@@ -618,12 +651,25 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
           for (std::size_t k = r.begin(); k != r.end(); ++k) best[ask[k]] = std::min(best[ask[k]], piece.unsigned_distance(probes[ask[k]]));
         });
       }
-    for (std::size_t j = 0; j < best.size(); ++j)
-      if (std::isfinite(best[j]) && best[j] > out.outer_hausdorff_mm) {
+    // Input points in the kerf (within a kerf and a voxel of a seam) are apart from the pieces by
+    // design: their distance is the seam's, not the outer surface's.
+    const double seam_band = kerf + h;
+    for (std::size_t j = 0; j < best.size(); ++j) {
+      if (!std::isfinite(best[j])) continue;
+      const int label = triangle_label[j / 4];
+      if (moved[j / 4]) {
+        out.thin_feature_hausdorff_mm = std::max(out.thin_feature_hausdorff_mm, best[j]);
+        continue;
+      }
+      const SeamIndex::Hit seam = seams->nearest((probes[j] - band_origin) / h, label);
+      if (seam.label >= 0 && seam.distance * h <= seam_band) {
+        out.seam_hausdorff_mm = std::max(out.seam_hausdorff_mm, best[j]);
+      } else if (best[j] > out.outer_hausdorff_mm) {
         out.outer_hausdorff_mm = best[j];
         out.outer_hausdorff_at = probes[j];
         out.outer_hausdorff_on_input = true;
       }
+    }
   }
   out.seconds.hausdorff = std::chrono::duration<double>(Clock::now() - hausdorff_start).count();
   return out;
