@@ -106,8 +106,11 @@ TEST(Pieces, EllipsoidInFourPiecesAddsUpToTheShell) {
   // ~1.75 kerf, cut_pieces.cpp): 0.72 % here; the validator's bound is 1 %.
   EXPECT_NEAR(sum + kerf_loss, cut->shell_volume_mm3, 0.01 * cut->shell_volume_mm3);
   EXPECT_LT(sum + kerf_loss, cut->shell_volume_mm3);
-  // Input points on a seam are half a kerf from either piece by design.
-  EXPECT_LE(cut->outer_hausdorff_mm, o.voxel_mm + o.kerf_mm / 2);
+  // Away from the seams, within a voxel; input points on a seam are half a kerf (or, below a
+  // rounded edge of the cut, a little more) from either piece by design.
+  EXPECT_LE(cut->outer_hausdorff_mm, o.voxel_mm);
+  EXPECT_GT(cut->seam_hausdorff_mm, o.kerf_mm / 2);
+  EXPECT_LE(cut->seam_hausdorff_mm, o.voxel_mm + o.kerf_mm);
 }
 
 TEST(Pieces, NeighboursKeepTheKerfAndDoNotOverlap) {
@@ -155,6 +158,142 @@ TEST(Pieces, SlabThinnerThanTwiceTheThicknessIsCutSolid) {
     sum += p.volume_mm3;
   }
   EXPECT_NEAR(sum, 80.0 * 60 * 4, 0.02 * 80 * 60 * 4);  // the whole slab (edges rounded by a voxel)
+}
+
+// A plate thinner than a voxel: the level set alone keeps little of it; min_feature thickens
+// it to a printable wall.
+TEST(Pieces, ThinPlateIsThickenedToTheMinimumFeature) {
+  const TriangleMesh m = make_grid_box({0, 0, 0}, {30, 30, 0.3}, 1.0);
+  const std::vector<int> one(m.triangles.size(), 0);
+  PieceCutOptions o;
+  o.min_feature_mm = 0.8;
+  auto cut = cut_pieces(m, one, 1, o);
+  ASSERT_TRUE(cut) << cut.error().message;
+  ASSERT_EQ(cut->pieces.size(), 1u);
+  expect_solid(cut->pieces[0]);
+  // Top and bottom (the rim's inward rays run 30 mm across).
+  EXPECT_EQ(cut->thin_wall_triangles, 2u * 30 * 30 * 2);
+  EXPECT_NEAR(cut->thin_wall_area_mm2, 2 * 30 * 30, 1e-6);
+  // 30 x 30 x 0.8 mm, its rim rounded by the mesher.
+  EXPECT_NEAR(cut->pieces[0].volume_mm3, 30 * 30 * 0.8, 0.1 * 30 * 30 * 0.8);
+  // Moved by up to (0.8 - 0.3) / 2 = 0.25 mm on purpose; the untouched surface: none.
+  EXPECT_LE(cut->thin_feature_hausdorff_mm, 0.25 + o.voxel_mm);
+  EXPECT_EQ(cut->outer_hausdorff_mm, 0);
+
+  o.min_feature_mm = 0;
+  auto lost = cut_pieces(m, one, 1, o);
+  ASSERT_TRUE(lost) << lost.error().message;
+  const double kept = lost->pieces.empty() ? 0.0 : lost->pieces[0].volume_mm3;
+  EXPECT_LT(kept, 0.5 * 30 * 30 * 0.3);
+}
+
+// The boundary of the cells (i, j, k) of a rectilinear grid (coordinates xs, ys, zs) for which
+// `solid` holds: closed and outward when no two solid cells touch only along an edge.
+template <class Solid>
+TriangleMesh make_cell_solid(const std::array<std::vector<double>, 3>& c, Solid solid) {
+  TriangleMesh m;
+  std::map<std::array<int, 3>, int> index;
+  const auto vertex = [&](std::array<int, 3> g) {
+    const auto [it, fresh] = index.emplace(g, static_cast<int>(m.vertices.size()));
+    if (fresh) m.vertices.emplace_back(c[0][static_cast<std::size_t>(g[0])], c[1][static_cast<std::size_t>(g[1])], c[2][static_cast<std::size_t>(g[2])]);
+    return it->second;
+  };
+  const std::array<int, 3> n = {static_cast<int>(c[0].size()) - 1, static_cast<int>(c[1].size()) - 1, static_cast<int>(c[2].size()) - 1};
+  const auto inside = [&](std::array<int, 3> g) {
+    for (int a = 0; a < 3; ++a)
+      if (g[static_cast<std::size_t>(a)] < 0 || g[static_cast<std::size_t>(a)] >= n[static_cast<std::size_t>(a)]) return false;
+    return solid(g[0], g[1], g[2]);
+  };
+  for (int i = 0; i < n[0]; ++i)
+    for (int j = 0; j < n[1]; ++j)
+      for (int k = 0; k < n[2]; ++k) {
+        if (!inside({i, j, k})) continue;
+        for (int axis = 0; axis < 3; ++axis)
+          for (int side = 0; side < 2; ++side) {
+            std::array<int, 3> nb = {i, j, k};
+            nb[static_cast<std::size_t>(axis)] += side ? 1 : -1;
+            if (inside(nb)) continue;
+            const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+            std::array<int, 3> o = {i, j, k};
+            o[static_cast<std::size_t>(axis)] += side;
+            const auto at = [&](int du, int dv) {
+              std::array<int, 3> g = o;
+              g[static_cast<std::size_t>(u)] += du;
+              g[static_cast<std::size_t>(v)] += dv;
+              return vertex(g);
+            };
+            const int a = at(0, 0), b = at(1, 0), cc = at(1, 1), d = at(0, 1);
+            if (side) {
+              m.triangles.push_back({a, b, cc});
+              m.triangles.push_back({a, cc, d});
+            } else {
+              m.triangles.push_back({a, cc, b});
+              m.triangles.push_back({a, d, cc});
+            }
+          }
+      }
+  return m;
+}
+
+// A block with a slit 0.1 mm wide cut 7 mm into it from the top: the level set alone fills the
+// slit (no voxel centre need fall in it); min_feature keeps it open at about the minimum width.
+TEST(Pieces, NarrowSlitIsWidenedToTheMinimumFeature) {
+  // x: two prongs 2.2 mm thick (solid: under twice the shell) either side of the slit, x from
+  // 2.2 to 2.3 (no voxel centre in it: they are at multiples of 0.5 mm here), open above z = 3.
+  std::array<std::vector<double>, 3> c;
+  c[0] = {0, 1.1, 2.2, 2.3, 3.4, 4.5};
+  for (int i = 0; i <= 10; ++i) c[1].push_back(i), c[2].push_back(i);
+  const TriangleMesh m = make_cell_solid(c, [](int i, int, int k) { return !(i == 2 && k >= 3); });
+  ASSERT_TRUE(analyze_mesh(m).closed());
+  ASSERT_TRUE(analyze_mesh(m).manifold());
+  const std::vector<int> one(m.triangles.size(), 0);
+  PieceCutOptions o;
+  o.adaptivity = 0;  // vertices on every voxel face, to measure the slit
+  // Half the slit's width in its middle (y and z away from its ends).
+  const auto half_slit = [](const TriangleMesh& piece) {
+    double gap = 1e9;
+    for (const auto& v : piece.vertices)
+      if (v.x() > 1.5 && v.x() < 2.25 && v.y() > 2 && v.y() < 8 && v.z() > 5 && v.z() < 9) gap = std::min(gap, 2.25 - v.x());
+    return gap;
+  };
+  o.min_feature_mm = 0.8;
+  auto cut = cut_pieces(m, one, 1, o);
+  ASSERT_TRUE(cut) << cut.error().message;
+  ASSERT_EQ(cut->pieces.size(), 1u);
+  expect_solid(cut->pieces[0]);
+  EXPECT_EQ(cut->thin_gap_triangles, 2u * 10 * 7 * 2);  // the slit's two sides
+  EXPECT_NEAR(half_slit(cut->pieces[0].mesh), 0.4, 0.1);
+
+  o.min_feature_mm = 0;
+  auto plain = cut_pieces(m, one, 1, o);
+  ASSERT_TRUE(plain) << plain.error().message;
+  EXPECT_EQ(plain->thin_gap_triangles, 0u);
+  EXPECT_GT(half_slit(plain->pieces[0].mesh), 1e8);  // no surface in the slit: filled
+}
+
+// A cube's corners and edges come out of the level set rounded; snapping the outer face onto
+// the input's planes restores them.
+TEST(Pieces, SnappingKeepsACubesCornersSharp) {
+  const TriangleMesh m = make_grid_box({0.13, 0.21, 0.37}, {30.13, 30.21, 30.37}, 1.0);  // off the voxel grid
+  const std::vector<int> one(m.triangles.size(), 0);
+  PieceCutOptions o;
+  o.snap_to_input = false;
+  auto rounded = cut_pieces(m, one, 1, o);
+  o.snap_to_input = true;
+  auto snapped = cut_pieces(m, one, 1, o);
+  ASSERT_TRUE(rounded) << rounded.error().message;
+  ASSERT_TRUE(snapped) << snapped.error().message;
+  EXPECT_TRUE(snapped->pieces[0].closed_manifold);  // two components: outer and hollow
+  EXPECT_EQ(rounded->pieces[0].snapped_vertices, 0u);
+  EXPECT_GT(snapped->pieces[0].snapped_vertices, 0u);
+  // Measured: 0.577 mm rounded (a corner cut off), 0.289 mm snapped, with 0.5 mm voxels.
+  EXPECT_GT(rounded->outer_hausdorff_mm, o.voxel_mm);
+  EXPECT_LT(snapped->outer_hausdorff_mm, 0.6 * o.voxel_mm);
+  // The exact shell: 30^3 - 25^3 mm³; rounded 0.6 % short, snapped 0.16 %.
+  const double exact = 30.0 * 30 * 30 - 25.0 * 25 * 25;
+  EXPECT_NEAR(snapped->pieces[0].volume_mm3, exact, 0.003 * exact);
+  EXPECT_LT(std::abs(snapped->pieces[0].volume_mm3 - exact), std::abs(rounded->pieces[0].volume_mm3 - exact));
+  EXPECT_NEAR(snapped->pieces[0].volume_mm3, snapped->shell_volume_mm3, 1e-6 * exact);
 }
 
 TEST(Pieces, UnusedLabelsGiveNoPiece) {

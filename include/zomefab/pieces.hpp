@@ -34,6 +34,9 @@ struct PieceCutOptions {
   // 400 mm). There the surface moves out (thin wall) or in (narrow gap) by half the difference,
   // so the piece keeps the feature at a printable width: two 0.4 mm extrusion lines.
   double min_feature_mm = 0.8;
+  // Move the outer face's vertices onto the input's planes (sharp creases and corners kept;
+  // cut_pieces.cpp, snap_to_input).
+  bool snap_to_input = true;
 };
 
 struct CutPiece {
@@ -46,6 +49,8 @@ struct CutPiece {
   // Voxel-sized closed specks the mesher left apart from the piece (removed) and their volume.
   std::size_t dropped_specks = 0;
   double dropped_volume_mm3 = 0;
+  // Outer-face vertices moved onto the input's planes (snap_to_input).
+  std::size_t snapped_vertices = 0;
   // Zero-area triangles adaptive meshing left (T-junction fillers), removed by CGAL.
   std::size_t removed_degenerate = 0;
 };

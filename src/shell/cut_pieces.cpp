@@ -37,6 +37,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <openvdb/tools/Morphology.h>
 
 #include "mesh/cgal_cleanup.hpp"
@@ -341,6 +342,126 @@ void shift_thin_features(detail::DistanceBand& band, const std::vector<double>& 
   });
 }
 
+// The level set rounds the input's sharp creases and corners by up to about a voxel (fandisk:
+// 0.59 mm at a cube corner with 0.5 mm voxels). Each vertex of the outer face away from the cuts
+// (not in `keep`) and from moved thin features moves to the point that best fits the planes of
+// the input triangles nearest to its voxels (dual contouring's quadric error function, small
+// eigenvalues truncated: on a flat or smooth patch it is the projection onto the surface), when
+// that point is within 1.5 voxels (a cell corner is 0.87 away; a cube corner came out 1.18
+// voxels inside) and none of its triangles flips. Returns the vertices moved.
+std::size_t snap_to_input(TriangleMesh& m, const detail::DistanceBand& band, const openvdb::BoolTree& keep, const std::vector<char>& moved) {
+  const double h = band.h;
+  const auto ntri = static_cast<openvdb::Int32>(band.mesh.t->size());
+  const std::size_t nv = m.vertices.size();
+  std::vector<Eigen::Vector3d> target(m.vertices);
+  std::vector<char> moving(nv, 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
+    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(band.dist->getConstAccessor(), band.dist->transform());
+    openvdb::tree::ValueAccessor<const Int32Tree, false> cacc(band.closest->tree());
+    openvdb::tree::ValueAccessor<const openvdb::BoolTree, false> kacc(keep);
+    std::vector<openvdb::Int32> near;
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const Eigen::Vector3d& x = m.vertices[i];
+      // Not the inner face (at -thickness, >= 2 voxels); cut faces are in `keep`. Vertices cut
+      // off a corner lie up to ~0.6 voxel inside.
+      if (std::abs(sampler.wsSample(openvdb::Vec3d(x.x(), x.y(), x.z()))) > h) continue;
+      const Eigen::Vector3d p = (x - band.origin) / h;
+      const openvdb::Coord c(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.z())));
+      if (kacc.isValueOn(c)) continue;
+      near.clear();
+      bool skip = false;
+      for (int dx = -1; dx <= 1 && !skip; ++dx)
+        for (int dy = -1; dy <= 1 && !skip; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            openvdb::Int32 k;
+            if (!cacc.probeValue(c.offsetBy(dx, dy, dz), k) || k < 0 || k >= ntri) continue;
+            if (moved[static_cast<std::size_t>(k)]) {
+              skip = true;
+              break;
+            }
+            if (std::find(near.begin(), near.end(), k) == near.end()) near.push_back(k);
+          }
+      if (skip || near.empty()) continue;
+      Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d b = Eigen::Vector3d::Zero();
+      for (openvdb::Int32 k : near) {
+        const auto& tr = (*band.mesh.t)[static_cast<std::size_t>(k)];
+        const Eigen::Vector3d& a = band.mesh.v[static_cast<std::size_t>(tr[0])];
+        Eigen::Vector3d n = (band.mesh.v[static_cast<std::size_t>(tr[1])] - a).cross(band.mesh.v[static_cast<std::size_t>(tr[2])] - a);
+        if (!(n.norm() > 0)) continue;
+        n.normalize();
+        const Eigen::Vector3d q = band.mesh.closest(p, static_cast<std::size_t>(k));
+        if ((q - p).squaredNorm() > 4) continue;  // over two voxels away: another part's
+        A += n * n.transpose();
+        b += n * n.dot(q);
+      }
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(A);
+      const double top = eig.eigenvalues().maxCoeff();
+      if (!(top > 0)) continue;
+      Eigen::Vector3d step = Eigen::Vector3d::Zero();
+      const Eigen::Vector3d residual = b - A * p;
+      for (int e = 0; e < 3; ++e) {
+        const double lambda = eig.eigenvalues()[e];
+        if (lambda > 0.1 * top) step += eig.eigenvectors().col(e) * (eig.eigenvectors().col(e).dot(residual) / lambda);
+      }
+      if (step.norm() > 1.5) continue;  // farther than a cell corner: not this vertex's feature
+      target[i] = band.origin + (p + step) * h;
+      moving[i] = 1;
+    }
+  });
+  // Incident triangles (compressed rows); a move that flips one of them is halved (at a corner
+  // the vertex then stops short of it), and after three halvings undone, until none flips.
+  std::vector<std::size_t> start(nv + 1, 0);
+  for (const auto& t : m.triangles)
+    for (int v : t) ++start[static_cast<std::size_t>(v) + 1];
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  std::vector<int> around(start.back());
+  for (std::size_t f = 0; f < m.triangles.size(); ++f)
+    for (int v : m.triangles[f]) around[fill[static_cast<std::size_t>(v)]++] = static_cast<int>(f);
+  const auto position = [&](int v) -> const Eigen::Vector3d& { return moving[static_cast<std::size_t>(v)] ? target[static_cast<std::size_t>(v)] : m.vertices[static_cast<std::size_t>(v)]; };
+  std::vector<unsigned char> halvings(nv, 0);
+  // Each failure halves (at most three times) or undoes a move, so this ends; the cap is a guard.
+  for (int pass = 0;; ++pass) {
+    std::vector<char> undo(nv, 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t v = r.begin(); v != r.end(); ++v) {
+        if (!moving[v]) continue;
+        for (std::size_t j = start[v]; j < start[v + 1]; ++j) {
+          const auto& t = m.triangles[static_cast<std::size_t>(around[j])];
+          const Eigen::Vector3d& a0 = m.vertices[static_cast<std::size_t>(t[0])];
+          const Eigen::Vector3d n0 = (m.vertices[static_cast<std::size_t>(t[1])] - a0).cross(m.vertices[static_cast<std::size_t>(t[2])] - a0);
+          const Eigen::Vector3d n1 = (position(t[1]) - position(t[0])).cross(position(t[2]) - position(t[0]));
+          // Turned by more than ~84 degrees, or shrunk below a tenth (all three corners on one
+          // crease line): undone.
+          if (!(n0.dot(n1) > 0.1 * n0.norm() * n1.norm()) || n1.norm() < 0.1 * n0.norm()) {
+            undo[v] = 1;
+            break;
+          }
+        }
+      }
+    });
+    std::size_t undone = 0;
+    for (std::size_t v = 0; v < nv; ++v) {
+      if (!undo[v]) continue;
+      ++undone;
+      if (++halvings[v] > 3 || pass >= 32)
+        moving[v] = 0;
+      else
+        target[v] = (target[v] + m.vertices[v]) / 2;
+    }
+    if (undone == 0) break;
+    if (pass >= 64) {  // not reached on the shared models; keep the mesher's surface
+      std::fill(moving.begin(), moving.end(), 0);
+      break;
+    }
+  }
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < nv; ++v)
+    if (moving[v]) m.vertices[v] = target[v], ++count;
+  return count;
+}
+
 }  // namespace
 
 double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& options) {
@@ -534,6 +655,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       piece.outer_area_mm2 = patch_area[static_cast<std::size_t>(l)];
       piece.mesh = detail::mesh_level_set(*grids[static_cast<std::size_t>(l)], 0.0, options.adaptivity, nullptr, no_merge);
       grids[static_cast<std::size_t>(l)] = nullptr;
+      if (options.snap_to_input) piece.snapped_vertices = snap_to_input(piece.mesh, band, *no_merge, moved);
       // Specks: below a cube of one voxel edge... times 8 (a 2-voxel cube).
       piece.dropped_specks = drop_specks(piece.mesh, 8 * h * h * h, &piece.dropped_volume_mm3);
       MeshReport report = analyze_mesh(piece.mesh);
@@ -557,7 +679,11 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
         it.setValue(std::max(d, static_cast<float>(-t) - d));
       }
       // The background (outside) and inside tiles are both outside the shell now.
-      out.shell_volume_mm3 = detail::signed_volume(detail::mesh_level_set(*shell, 0.0, options.adaptivity));
+      // Meshed and snapped as the pieces are (the snap moves the outer face out by ~0.04 mm on
+      // a sphere of 30 mm: 1.7 % of its shell).
+      TriangleMesh shell_mesh = detail::mesh_level_set(*shell, 0.0, options.adaptivity, nullptr, no_merge);
+      if (options.snap_to_input) snap_to_input(shell_mesh, band, *no_merge, moved);
+      out.shell_volume_mm3 = detail::signed_volume(shell_mesh);
     }
 
     out.seconds.shell = lap();
