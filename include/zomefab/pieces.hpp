@@ -49,6 +49,9 @@ struct CutPiece {
   // Voxel-sized closed specks the mesher left apart from the piece (removed) and their volume.
   std::size_t dropped_specks = 0;
   double dropped_volume_mm3 = 0;
+  // Pairs of its triangles that cross (CGAL), left by adaptive meshing: sub-voxel, which
+  // slicers repair; reported, not yet removed.
+  std::size_t self_intersections = 0;
   // Outer-face vertices moved onto the input's planes (snap_to_input).
   std::size_t snapped_vertices = 0;
   // Zero-area triangles adaptive meshing left (T-junction fillers), removed by CGAL.

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <numeric>
 
 #include "zomefab/coverage.hpp"
 #include "zomefab/pipeline.hpp"
@@ -147,6 +148,8 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"outer_hausdorff_side", out.cut.outer_hausdorff_on_input ? "input point far from the pieces" : "piece vertex far from the input"},
       {"voxel_mm", out.cut.voxel_mm},
       {"min_feature_mm", co.min_feature_mm},
+      {"snapped_vertices", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.snapped_vertices; })},
+      {"self_intersecting_pairs", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.self_intersections; })},
       {"thin_walls_thickened", {{"triangles", out.cut.thin_wall_triangles}, {"area_mm2", out.cut.thin_wall_area_mm2}}},
       {"narrow_gaps_widened", {{"triangles", out.cut.thin_gap_triangles}, {"area_mm2", out.cut.thin_gap_area_mm2}}},
       {"kerf_mm", co.kerf_mm},

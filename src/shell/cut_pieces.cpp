@@ -41,6 +41,7 @@
 #include <openvdb/tools/Morphology.h>
 
 #include "mesh/cgal_cleanup.hpp"
+#include "mesh/cgal_self_intersect.hpp"
 #include "shell/shell_band.hpp"
 #include "zomefab/coverage.hpp"
 #include "zomefab/free_region.hpp"
@@ -456,9 +457,29 @@ std::size_t snap_to_input(TriangleMesh& m, const detail::DistanceBand& band, con
       break;
     }
   }
-  std::size_t count = 0;
+  const std::vector<Eigen::Vector3d> before = m.vertices;
   for (std::size_t v = 0; v < nv; ++v)
-    if (moving[v]) m.vertices[v] = target[v], ++count;
+    if (moving[v]) m.vertices[v] = target[v];
+  // No flip is not enough: at creases, snapped vertices from both sides can push triangles
+  // through others (fandisk: 896 crossing pairs over its 19 pieces, from 4). Moves of the
+  // vertices of crossing triangles, and of their neighbours, are undone until none is left that
+  // a move made.
+  for (int round = 0; round < 8; ++round) {
+    std::vector<SelfIntersection> pairs;
+    if (!count_self_intersections(m, &pairs, std::numeric_limits<std::size_t>::max()) || pairs.empty()) break;
+    std::size_t undone = 0;
+    for (const SelfIntersection& pair : pairs)
+      for (int f : pair.triangles)
+        for (int v : m.triangles[static_cast<std::size_t>(f)])
+          for (std::size_t j = start[static_cast<std::size_t>(v)]; j < start[static_cast<std::size_t>(v) + 1]; ++j)
+            for (int w : m.triangles[static_cast<std::size_t>(around[j])]) {
+              const auto wi = static_cast<std::size_t>(w);
+              if (moving[wi]) moving[wi] = 0, m.vertices[wi] = before[wi], ++undone;
+            }
+    if (undone == 0) break;  // the mesher's own crossings
+  }
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < nv; ++v) count += moving[v] ? 1 : 0;
   return count;
 }
 
@@ -653,17 +674,21 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       CutPiece piece;
       piece.label = l;
       piece.outer_area_mm2 = patch_area[static_cast<std::size_t>(l)];
-      piece.mesh = detail::mesh_level_set(*grids[static_cast<std::size_t>(l)], 0.0, options.adaptivity, nullptr, no_merge);
+      const openvdb::FloatGrid& grid = *grids[static_cast<std::size_t>(l)];
+      piece.mesh = detail::mesh_level_set(grid, 0.0, options.adaptivity, nullptr, no_merge);
       grids[static_cast<std::size_t>(l)] = nullptr;
-      if (options.snap_to_input) piece.snapped_vertices = snap_to_input(piece.mesh, band, *no_merge, moved);
       // Specks: below a cube of one voxel edge... times 8 (a 2-voxel cube).
       piece.dropped_specks = drop_specks(piece.mesh, 8 * h * h * h, &piece.dropped_volume_mm3);
       MeshReport report = analyze_mesh(piece.mesh);
       if (report.degenerate_triangles > 0) {
         piece.removed_degenerate = report.degenerate_triangles;
         remove_degenerate_triangles(piece.mesh);  // if CGAL cannot, the report below says so
-        report = analyze_mesh(piece.mesh);
       }
+      if (options.snap_to_input) piece.snapped_vertices = snap_to_input(piece.mesh, band, *no_merge, moved);
+      report = analyze_mesh(piece.mesh);
+      // Adaptive merging leaves a few triangles crossing others of the same piece (fandisk: 4
+      // pairs in 2 of its 19 pieces; none at adaptivity 0): counted and reported.
+      piece.self_intersections = count_self_intersections(piece.mesh, nullptr).value_or(0);
       piece.components = report.components;
       piece.closed_manifold = report.closed() && report.manifold() && report.consistently_oriented() && report.degenerate_triangles == 0;
       piece.volume_mm3 = report.signed_volume;
