@@ -83,7 +83,8 @@ struct ScaleOptions {
 int run_info(const std::string& path) {
   auto mesh = read_mesh(path);
   if (!mesh) return fail(mesh.error());
-  const MeshReport r = analyze_mesh(*mesh);
+  MeshReport r = analyze_mesh(*mesh);
+  check_self_intersections(*mesh, r);
   fmt::print("{}\n{}", path, format_report(r));
   return check_usable(r) ? 0 : kExitBadInput;
 }

@@ -22,6 +22,7 @@ add_library(zomefab_core STATIC
   mesh/cgal_segmentation.cpp
   mesh/cgal_intersect.cpp
   mesh/cgal_cleanup.cpp
+  mesh/cgal_self_intersect.cpp
   shell/offset_shell.cpp
   shell/cut_pieces.cpp
   io/vzome.cpp

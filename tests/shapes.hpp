@@ -55,6 +55,29 @@ inline TriangleMesh make_ellipsoid(const Eigen::Vector3d& c, const Eigen::Vector
 
 inline TriangleMesh make_cube(double side) { return make_box(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(side)); }
 
+// `b`'s vertices and triangles added to `a` (a second component; nothing is welded).
+inline void append_mesh(TriangleMesh& a, const TriangleMesh& b) {
+  const int base = static_cast<int>(a.vertices.size());
+  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (const auto& t : b.triangles) a.triangles.push_back({base + t[0], base + t[1], base + t[2]});
+}
+
+// Two outward boxes in one mesh that overlap, no two faces in one plane: each component is
+// closed, manifold and consistently wound, but the surfaces cross along a closed loop.
+inline TriangleMesh make_overlapping_boxes() {
+  TriangleMesh m = make_box(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(2));
+  append_mesh(m, make_box(Eigen::Vector3d(1, 0.5, 0.75), Eigen::Vector3d(3, 2.5, 2.75)));
+  return m;
+}
+
+// The unit cube with its corner (1, 1, 1) pushed through the bottom face (z = 0): one closed,
+// manifold, consistently wound component whose surface passes through itself.
+inline TriangleMesh make_pierced_cube() {
+  TriangleMesh m = make_cube(1);
+  m.vertices[7] = {0.6, 0.7, -0.5};
+  return m;
+}
+
 // A frame of one Zome cube with edge `part` (B0 by default), placed with its first ball at `at` mm.
 inline Frame make_cube_frame(const std::string& part = "B0", const Eigen::Vector3d& at = Eigen::Vector3d::Zero()) {
   Frame f;

@@ -173,4 +173,8 @@ TEST(Cli, InfoReportsTheMesh) {
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("triangles: 96966"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("inward"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("self-intersections: 4 triangle pairs (e.g. triangles 70670 and 70686 at ("), std::string::npos) << r.out;
+  const CliRun clean = run("info " + kSpot);
+  EXPECT_EQ(clean.code, 0) << clean.out;
+  EXPECT_NE(clean.out.find("self-intersections: none\n"), std::string::npos) << clean.out;
 }

@@ -1,9 +1,11 @@
 // Mesh intake: analysis of small generated shapes with exact expectations, reading files
 // (good and garbage), scaling, and the facts of the shared test meshes (meshes/INDEX.md).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -16,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "shapes.hpp"
 #include "zomefab/mesh.hpp"
 
 namespace zomefab {
@@ -366,6 +369,98 @@ TEST(MeshAnalysis, FormatReport) {
   EXPECT_TRUE(contains(inward, "orientation: consistent, inward (signed volume -1)\n")) << inward;
 }
 
+// ---- Self-intersections ------------------------------------------------------------------
+
+MeshReport self_intersection_report(const TriangleMesh& m) {
+  MeshReport r = analyze_mesh(m);
+  check_self_intersections(m, r);
+  return r;
+}
+
+// On the surface of the box [lo, hi]: within it and on one of its face planes.
+bool on_box_surface(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  constexpr double eps = 1e-9;
+  if (((p - lo).array() < -eps).any() || ((p - hi).array() > eps).any()) return false;
+  return ((p - lo).array().abs() < eps).any() || ((p - hi).array().abs() < eps).any();
+}
+
+TEST(MeshSelfIntersection, BoxAndSphereHaveNone) {
+  for (const TriangleMesh& m : {unit_cube(), test::make_cube(3), test::make_ellipsoid(Eigen::Vector3d::Zero(), Eigen::Vector3d(3, 2, 1))}) {
+    const MeshReport r = self_intersection_report(m);
+    EXPECT_TRUE(r.self_intersections_checked);
+    EXPECT_EQ(r.self_intersecting_pairs, 0u);
+    EXPECT_TRUE(r.self_intersection_examples.empty());
+  }
+  EXPECT_TRUE(contains(format_report(self_intersection_report(unit_cube())), "self-intersections: none\n"));
+}
+
+TEST(MeshSelfIntersection, OverlappingBoxesCrossEachOther) {
+  const TriangleMesh m = test::make_overlapping_boxes();
+  const MeshReport r = self_intersection_report(m);
+  ASSERT_TRUE(r.closed() && r.manifold() && r.consistently_oriented());
+  EXPECT_EQ(r.components, 2u);
+  ASSERT_TRUE(r.self_intersections_checked);
+  EXPECT_GT(r.self_intersecting_pairs, 0u);
+  ASSERT_EQ(r.self_intersection_examples.size(), std::min<std::size_t>(10, r.self_intersecting_pairs));
+  ASSERT_EQ(r.self_intersection_points.size(), r.self_intersection_examples.size());
+  for (std::size_t i = 0; i < r.self_intersection_examples.size(); ++i) {
+    // One triangle of each box (each box alone is clean), met where both surfaces are.
+    const auto& t = r.self_intersection_examples[i];
+    EXPECT_LT(t[0], 12);
+    EXPECT_GE(t[1], 12);
+    const Eigen::Vector3d& p = r.self_intersection_points[i];
+    EXPECT_TRUE(on_box_surface(p, Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(2))) << p.transpose();
+    EXPECT_TRUE(on_box_surface(p, Eigen::Vector3d(1, 0.5, 0.75), Eigen::Vector3d(3, 2.5, 2.75))) << p.transpose();
+  }
+  // Sorted: the first example is the smallest pair.
+  EXPECT_TRUE(std::is_sorted(r.self_intersection_examples.begin(), r.self_intersection_examples.end()));
+}
+
+TEST(MeshSelfIntersection, CornerPushedThroughTheOppositeFace) {
+  const MeshReport r = self_intersection_report(test::make_pierced_cube());
+  ASSERT_TRUE(r.closed() && r.manifold() && r.consistently_oriented());
+  EXPECT_EQ(r.components, 1u);
+  ASSERT_TRUE(r.self_intersections_checked);
+  EXPECT_GT(r.self_intersecting_pairs, 0u);
+  ASSERT_FALSE(r.self_intersection_examples.empty());
+  for (std::size_t i = 0; i < r.self_intersection_examples.size(); ++i) {
+    // Each pair holds a bottom triangle (0 or 1, z = 0) and is met on the bottom face.
+    EXPECT_LE(r.self_intersection_examples[i][0], 1);
+    const Eigen::Vector3d& p = r.self_intersection_points[i];
+    EXPECT_NEAR(p.z(), 0.0, 1e-12);
+    EXPECT_TRUE(p.x() > 0 && p.x() < 1 && p.y() > 0 && p.y() < 1) << p.transpose();
+  }
+  const std::string text = format_report(r);
+  EXPECT_TRUE(contains(text, fmt::format("self-intersections: {} triangle pairs (e.g. triangles {} and {} at (", r.self_intersecting_pairs,
+                                         r.self_intersection_examples[0][0], r.self_intersection_examples[0][1])))
+      << text;
+  EXPECT_TRUE(contains(text, "usable: yes\n")) << text;  // the pipeline repairs (or refuses) them itself
+}
+
+TEST(MeshSelfIntersection, OnlyClosedManifoldOrientedMeshesAreChecked) {
+  // Not a halfedge mesh CGAL can take (or not one the pipeline would use): not checked, 0.
+  TriangleMesh open = test::make_pierced_cube();
+  open.triangles.pop_back();
+  TriangleMesh flipped_one = test::make_pierced_cube();
+  std::swap(flipped_one.triangles[5][1], flipped_one.triangles[5][2]);
+  TriangleMesh pinched;  // two tetrahedra sharing a vertex
+  add_tetrahedron(pinched, Eigen::Vector3d::Zero());
+  add_tetrahedron(pinched, Eigen::Vector3d(1, 0, 0));
+  pinched = weld(pinched);
+  for (const TriangleMesh& m : {open, flipped_one, pinched}) {
+    const MeshReport r = self_intersection_report(m);
+    ASSERT_FALSE(r.closed() && r.manifold() && r.consistently_oriented());
+    EXPECT_FALSE(r.self_intersections_checked);
+    EXPECT_EQ(r.self_intersecting_pairs, 0u);
+    EXPECT_TRUE(contains(format_report(r), "self-intersections: not checked (needs a closed, manifold, consistently oriented mesh)\n"));
+  }
+  // analyze_mesh alone does not look.
+  const MeshReport plain = analyze_mesh(test::make_pierced_cube());
+  EXPECT_FALSE(plain.self_intersections_checked);
+  EXPECT_EQ(plain.self_intersecting_pairs, 0u);
+  EXPECT_TRUE(contains(format_report(plain), "self-intersections: not checked\n"));
+}
+
 // ---- Scaling -----------------------------------------------------------------------------
 
 TEST(MeshScale, HeightAlongUpAxisAndSize) {
@@ -682,25 +777,26 @@ struct SharedMesh {
   double volume;
   Eigen::Vector3d size;
   const char* refusal;  // nullptr: usable; else a part of the reason
+  int self_intersections;  // triangle pairs (measured); -1: not checked (open or non-manifold)
 };
 
 const SharedMesh kShared[] = {
-    {"armadillo.obj", 29170, 0, 0, 0, 1, 0.06832, {0.8376, 0.9979, 0.7528}, nullptr},
-    {"bunny.obj", 6598, 0, 0, 0, 1, 0.7493, {1.552, 1.536, 1.196}, nullptr},
-    {"cow.obj", 5804, 0, 0, 1, 1, 53.57, {10.44, 6.397, 3.403}, "1 non-manifold vertex"},
-    {"fandisk.obj", 12946, 0, 0, 0, 1, 20.24, {4.828, 5.245, 2.68}, nullptr},
-    {"homer.obj", 12000, 0, 0, 0, 1, 0.02124, {0.4733, 0.8404, 0.2731}, nullptr},
-    {"horse.ply", 96966, 0, 0, 0, 1, -0.0002634, {0.08401, 0.1833, 0.1528}, nullptr},
-    {"kitten.obj", 37128, 0, 0, 0, 1, 9.766e+04, {60.08, 92.11, 54.61}, nullptr},
-    {"max-planck.obj", 10540, 0, 0, 0, 1, 5.721e+06, {192.7, 340.1, 244.2}, nullptr},
-    {"nefertiti.obj", 70000, 0, 0, 0, 1, 1.155e+07, {238.7, 494.7, 362.6}, nullptr},
-    {"spot.obj", 5856, 0, 0, 0, 1, 0.7183, {0.9431, 1.69, 1.718}, nullptr},
+    {"armadillo.obj", 29170, 0, 0, 0, 1, 0.06832, {0.8376, 0.9979, 0.7528}, nullptr, 0},
+    {"bunny.obj", 6598, 0, 0, 0, 1, 0.7493, {1.552, 1.536, 1.196}, nullptr, 0},
+    {"cow.obj", 5804, 0, 0, 1, 1, 53.57, {10.44, 6.397, 3.403}, "1 non-manifold vertex", -1},
+    {"fandisk.obj", 12946, 0, 0, 0, 1, 20.24, {4.828, 5.245, 2.68}, nullptr, 0},
+    {"homer.obj", 12000, 0, 0, 0, 1, 0.02124, {0.4733, 0.8404, 0.2731}, nullptr, 0},
+    {"horse.ply", 96966, 0, 0, 0, 1, -0.0002634, {0.08401, 0.1833, 0.1528}, nullptr, 4},
+    {"kitten.obj", 37128, 0, 0, 0, 1, 9.766e+04, {60.08, 92.11, 54.61}, nullptr, 0},
+    {"max-planck.obj", 10540, 0, 0, 0, 1, 5.721e+06, {192.7, 340.1, 244.2}, nullptr, 0},
+    {"nefertiti.obj", 70000, 0, 0, 0, 1, 1.155e+07, {238.7, 494.7, 362.6}, nullptr, 0},
+    {"spot.obj", 5856, 0, 0, 0, 1, 0.7183, {0.9431, 1.69, 1.718}, nullptr, 0},
     {"stanford-bunny_original.obj", 69451, 223, 0, 0, 1, 0.0007701, {0.1557, 0.1543, 0.1207},
-     "open mesh: 223 open edges"},
-    {"teapot_closed.stl", 26928, 0, 0, 0, 1, 0.687, {1.822, 1.189, 0.9379}, nullptr},
+     "open mesh: 223 open edges", -1},
+    {"teapot_closed.stl", 26928, 0, 0, 0, 1, 0.687, {1.822, 1.189, 0.9379}, nullptr, 0},
     // INDEX.md says 4 components: that counts patches joined through shared vertices. Through
     // shared edges (our definition, OBJ read as-is) there are 19; see TeapotNewellComponents.
-    {"teapot_newell.obj", 6320, 1036, 0, 38, 19, 25.77, {6.434, 3.15, 4}, "open mesh: 1036 open edges"},
+    {"teapot_newell.obj", 6320, 1036, 0, 38, 19, 25.77, {6.434, 3.15, 4}, "open mesh: 1036 open edges", -1},
 };
 
 void PrintTo(const SharedMesh& m, std::ostream* os) { *os << m.file; }
@@ -712,7 +808,10 @@ TEST_P(MeshShared, MatchesIndex) {
   const fs::path path = fs::path(ZOMEFAB_SHARED_DIR) / "meshes" / e.file;
   Result<TriangleMesh> m = read_mesh(path);
   ASSERT_TRUE(m.ok()) << m.error().message;
-  const MeshReport r = analyze_mesh(*m);
+  MeshReport r = analyze_mesh(*m);
+  check_self_intersections(*m, r);
+  EXPECT_EQ(r.self_intersections_checked, e.self_intersections >= 0);
+  EXPECT_EQ(static_cast<int>(r.self_intersecting_pairs), std::max(e.self_intersections, 0));
   EXPECT_EQ(r.triangles, e.triangles);
   EXPECT_EQ(r.open_edges, e.open_edges);
   EXPECT_EQ(r.nonmanifold_edges, e.nonmanifold_edges);

@@ -35,6 +35,15 @@ struct MeshReport {
   // Up to 10 examples of each fault, as vertex index pairs / vertex indices (0-based).
   std::vector<std::array<int, 2>> open_edge_examples, nonmanifold_edge_examples;
   std::vector<int> nonmanifold_vertex_examples;
+  // Pairs of triangles that meet other than in the edge or vertex they share (CGAL, exact
+  // predicates). analyze_mesh leaves these alone (it also checks the pipeline's generated meshes
+  // of a million triangles, where the test would take about 1.5 s each): check_self_intersections
+  // fills them, and only for a closed, manifold, consistently oriented mesh with finite
+  // coordinates. Otherwise self_intersections_checked is false and the count 0.
+  bool self_intersections_checked = false;
+  std::size_t self_intersecting_pairs = 0;
+  std::vector<std::array<int, 2>> self_intersection_examples;  // up to 10 triangle index pairs (0-based)
+  std::vector<Eigen::Vector3d> self_intersection_points;       // a point where each example pair meets
 
   bool closed() const { return open_edges == 0; }
   bool manifold() const { return nonmanifold_edges == 0 && nonmanifold_vertices == 0; }
@@ -48,6 +57,11 @@ struct MeshReport {
 Result<TriangleMesh> read_mesh(const std::filesystem::path& path);
 
 MeshReport analyze_mesh(const TriangleMesh& mesh);
+
+// Adds the self-intersection figures to `report`, analyze_mesh's report of `mesh` (which it
+// needs to know whether the mesh can be tested). Measured: 0.11 s on nefertiti.obj (70k
+// triangles), 0.14 s on horse.ply (97k), one core.
+void check_self_intersections(const TriangleMesh& mesh, MeshReport& report);
 
 // Why the mesh cannot be used as it is (one line naming the faults, with example edges),
 // or OK. Checks: triangles present, finite coordinates, closed, manifold, consistently

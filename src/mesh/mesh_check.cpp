@@ -1,4 +1,5 @@
-// Mesh analysis without CGAL: edge-use counting, fans around vertices, components, volume.
+// Mesh analysis without CGAL: edge-use counting, fans around vertices, components, volume (and
+// the self-intersection figures, which come from CGAL in cgal_self_intersect.cpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -10,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "mesh/cgal_self_intersect.hpp"
 #include "zomefab/mesh.hpp"
 
 namespace zomefab {
@@ -214,6 +216,25 @@ MeshReport analyze_mesh(const TriangleMesh& mesh) {
     }
   }
   return r;
+}
+
+void check_self_intersections(const TriangleMesh& mesh, MeshReport& r) {
+  r.self_intersections_checked = false;
+  r.self_intersecting_pairs = 0;
+  r.self_intersection_examples.clear();
+  r.self_intersection_points.clear();
+  // CGAL's test needs a halfedge mesh (manifold, consistently oriented) with finite points; an
+  // open mesh would do for CGAL, but the pipeline refuses it anyway.
+  if (r.triangles == 0 || r.has_nan || !r.closed() || !r.manifold() || !r.consistently_oriented()) return;
+  std::vector<SelfIntersection> examples;
+  const std::optional<std::size_t> pairs = count_self_intersections(mesh, &examples, kMaxExamples);
+  if (!pairs) return;
+  r.self_intersections_checked = true;
+  r.self_intersecting_pairs = *pairs;
+  for (const auto& e : examples) {
+    r.self_intersection_examples.push_back(e.triangles);
+    r.self_intersection_points.push_back(e.at);
+  }
 }
 
 Status check_usable(const MeshReport& r) {

@@ -42,6 +42,16 @@ TriangleMesh without_unreferenced(TriangleMesh mesh) {
   return mesh;
 }
 
+// "4 triangle pairs (e.g. triangles 70670 and 70686 at (0.017, -0.068, 0.029))".
+std::string self_intersection_text(const MeshReport& r) {
+  std::string s = fmt::format("{} triangle {}", r.self_intersecting_pairs, r.self_intersecting_pairs == 1 ? "pair" : "pairs");
+  if (!r.self_intersection_examples.empty()) {
+    const auto& t = r.self_intersection_examples.front();
+    s += fmt::format(" (e.g. triangles {} and {} at {})", t[0], t[1], vec(r.self_intersection_points.front()));
+  }
+  return s;
+}
+
 }  // namespace
 
 TriangleMesh scaled(TriangleMesh mesh, double factor) {
@@ -131,6 +141,14 @@ std::string format_report(const MeshReport& r) {
     s += fmt::format("bounding box: {} x {} x {} (min {}, max {})\n", num(size.x()), num(size.y()), num(size.z()),
                      vec(r.bbox.min()), vec(r.bbox.max()));
   }
+  if (!r.self_intersections_checked)
+    s += r.closed() && r.manifold() && r.consistently_oriented() && !r.has_nan
+             ? "self-intersections: not checked\n"
+             : "self-intersections: not checked (needs a closed, manifold, consistently oriented mesh)\n";
+  else if (r.self_intersecting_pairs == 0)
+    s += "self-intersections: none\n";
+  else
+    s += "self-intersections: " + self_intersection_text(r) + "\n";
   if (Status u = check_usable(r); u)
     s += "usable: yes\n";
   else

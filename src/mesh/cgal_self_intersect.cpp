@@ -1,0 +1,101 @@
+// Self-intersection test of a triangle mesh with CGAL's Polygon_mesh_processing, on a
+// Surface_mesh with the filtered exact predicates of Epick. One CGAL translation unit.
+#include "mesh/cgal_self_intersect.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/intersections.h>
+
+#include <algorithm>
+#include <iterator>
+#include <utility>
+#include <vector>
+
+namespace zomefab {
+
+namespace {
+namespace PMP = CGAL::Polygon_mesh_processing;
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<K::Point_3>;
+using Face = Mesh::Face_index;
+
+// The mesh as a Surface_mesh, all vertices kept (indices unchanged); `triangle_of_face[f]` is
+// the index in mesh.triangles of face f. Triangles with a repeated or invalid vertex index have
+// no place in a halfedge mesh and are left out. False when CGAL refuses a face (non-manifold or
+// inconsistently oriented).
+bool to_surface_mesh(const TriangleMesh& mesh, Mesh& sm, std::vector<int>& triangle_of_face) {
+  const auto nv = static_cast<long long>(mesh.vertices.size());
+  std::vector<Mesh::Vertex_index> v;
+  v.reserve(mesh.vertices.size());
+  for (const auto& p : mesh.vertices) v.push_back(sm.add_vertex(K::Point_3(p.x(), p.y(), p.z())));
+  triangle_of_face.clear();
+  triangle_of_face.reserve(mesh.triangles.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    bool usable = tri[0] != tri[1] && tri[1] != tri[2] && tri[0] != tri[2];
+    for (int i : tri) usable = usable && i >= 0 && i < nv;
+    if (!usable) continue;
+    const Face f = sm.add_face(v[static_cast<std::size_t>(tri[0])], v[static_cast<std::size_t>(tri[1])],
+                               v[static_cast<std::size_t>(tri[2])]);
+    if (f == Mesh::null_face()) return false;
+    triangle_of_face.push_back(static_cast<int>(t));
+  }
+  return true;
+}
+
+// The centroid of the corners of the intersection of two triangles (a point, segment, triangle
+// or convex polygon; the centroid of a convex set's corners lies in it).
+Eigen::Vector3d meeting_point(const Mesh& sm, Face a, Face b) {
+  const auto triangle = [&](Face f) {
+    const auto h = sm.halfedge(f);
+    return K::Triangle_3(sm.point(sm.source(h)), sm.point(sm.target(h)), sm.point(sm.target(sm.next(h))));
+  };
+  const K::Triangle_3 ta = triangle(a), tb = triangle(b);
+  std::vector<K::Point_3> corners;
+  if (const auto x = CGAL::intersection(ta, tb)) {
+    if (const auto* p = boost::get<K::Point_3>(&*x)) {
+      corners = {*p};
+    } else if (const auto* s = boost::get<K::Segment_3>(&*x)) {
+      corners = {s->source(), s->target()};
+    } else if (const auto* t = boost::get<K::Triangle_3>(&*x)) {
+      corners = {t->vertex(0), t->vertex(1), t->vertex(2)};
+    } else if (const auto* poly = boost::get<std::vector<K::Point_3>>(&*x)) {
+      corners = *poly;
+    }
+  }
+  if (corners.empty())  // the exact predicate says they meet; inexact construction lost it
+    for (int i = 0; i < 3; ++i) corners.push_back(ta.vertex(i)), corners.push_back(tb.vertex(i));
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& p : corners) sum += Eigen::Vector3d(p.x(), p.y(), p.z());
+  return sum / static_cast<double>(corners.size());
+}
+}  // namespace
+
+std::optional<std::size_t> count_self_intersections(const TriangleMesh& mesh, std::vector<SelfIntersection>* examples,
+                                                    std::size_t max_examples) {
+  if (examples) examples->clear();
+  Mesh sm;
+  std::vector<int> triangle_of_face;
+  if (!to_surface_mesh(mesh, sm, triangle_of_face)) return std::nullopt;
+  std::vector<std::pair<Face, Face>> pairs;
+  PMP::self_intersections(sm, std::back_inserter(pairs));
+  // A zero-area face comes as the pair (f, f): that is a degeneracy, not an intersection.
+  std::erase_if(pairs, [](const std::pair<Face, Face>& p) { return p.first == p.second; });
+  if (examples) {
+    std::vector<std::pair<std::array<int, 2>, std::pair<Face, Face>>> indexed;
+    indexed.reserve(pairs.size());
+    for (const auto& [a, b] : pairs) {
+      const int ta = triangle_of_face[a.idx()], tb = triangle_of_face[b.idx()];
+      indexed.push_back({{std::min(ta, tb), std::max(ta, tb)}, {a, b}});
+    }
+    const std::size_t n = std::min(max_examples, indexed.size());
+    std::partial_sort(indexed.begin(), indexed.begin() + static_cast<std::ptrdiff_t>(n), indexed.end(),
+                      [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (std::size_t i = 0; i < n; ++i)
+      examples->push_back({indexed[i].first, meeting_point(sm, indexed[i].second.first, indexed[i].second.second)});
+  }
+  return pairs.size();
+}
+
+}  // namespace zomefab
