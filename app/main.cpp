@@ -166,6 +166,8 @@ void print_frame_summary(const FrameArgs& a, const FrameJobResult& r) {
   for (const auto& v : m.mesh.vertices) box.extend(v);
   fmt::print("{}: scaled by {:.6g} to {:.0f} x {:.0f} x {:.0f} mm{}\n", a.model, m.scale, box.sizes().x(), box.sizes().y(),
              box.sizes().z(), m.flipped ? " (faces flipped to point outward)" : "");
+  if (m.repaired_self_intersections)
+    fmt::print("{}: {} self-intersecting triangle pair(s) repaired (CGAL)\n", a.model, m.repaired_self_intersections);
   std::string parts;
   for (const auto& [name, n] : frame.part_counts()) parts += fmt::format("{}{}×{}", parts.empty() ? "" : " ", n, name);
   fmt::print("frame: {} balls, {} struts ({})\n", frame.balls.size(), frame.struts.size(), parts);

@@ -70,6 +70,14 @@ inline TriangleMesh make_overlapping_boxes() {
   return m;
 }
 
+// An icosphere of radius 10 (1280 triangles) with one vertex pulled through the far side, 5
+// beyond it: a spike through the opposite wall, which CGAL's repair removes.
+inline TriangleMesh make_spiked_sphere() {
+  TriangleMesh m = make_ellipsoid(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(10), 3);
+  m.vertices[0] *= -1.5;
+  return m;
+}
+
 // The unit cube with its corner (1, 1, 1) pushed through the bottom face (z = 0): one closed,
 // manifold, consistently wound component whose surface passes through itself.
 inline TriangleMesh make_pierced_cube() {

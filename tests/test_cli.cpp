@@ -145,13 +145,21 @@ TEST(Cli, BadInputGetsAOneLineReason) {
     std::ofstream flat(d / "flat.obj");
     flat << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 3 2\n";
   }
-  for (const std::string f : {"missing.obj", "empty.obj", "garbage.stl", "nan.obj", "flat.obj"}) {
+  {
+    // The unit cube with corner (1, 1, 1) pushed through its bottom: the repair cannot fix it.
+    std::ofstream pierced(d / "pierced.obj");
+    pierced << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 0.6 0.7 -0.5\n"
+               "f 1 3 2\nf 2 3 4\nf 5 6 7\nf 6 8 7\nf 1 2 5\nf 2 6 5\nf 3 7 4\nf 4 7 8\nf 1 5 3\nf 3 5 7\nf 2 4 6\nf 4 8 6\n";
+  }
+  for (const std::string f : {"missing.obj", "empty.obj", "garbage.stl", "nan.obj", "flat.obj", "pierced.obj"}) {
     const CliRun r = run("frame " + (d / f).string() + " --height 400 -o " + (d / ("out-" + f)).string());
     EXPECT_EQ(r.code, 2) << f << ": " << r.out;
     EXPECT_EQ(r.out.rfind("zomefab: ", 0), 0u) << f << ": " << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << f << ": " << r.out;
     EXPECT_FALSE(fs::exists(d / ("out-" + f)));
   }
+  const CliRun pierced = run("frame " + (d / "pierced.obj").string() + " --height 400 -o " + (d / "x").string());
+  EXPECT_NE(pierced.out.find("pierced.obj: self-intersections: 3 triangle pairs"), std::string::npos) << pierced.out;
   EXPECT_EQ(run("frame " + kSpot + " -o " + (d / "x").string()).code, 2);                // no size
   EXPECT_EQ(run("frame " + kSpot + " --height -5 -o " + (d / "x").string()).code, 2);    // negative
   EXPECT_EQ(run("frame " + kSpot + " --height 400 --cube R1 -o " + (d / "x").string()).code, 2);

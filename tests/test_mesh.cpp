@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <random>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "shapes.hpp"
+#include "zomefab/free_region.hpp"
 #include "zomefab/mesh.hpp"
 
 namespace zomefab {
@@ -769,6 +771,79 @@ TEST_F(MeshFiles, PrepareModelOrientsAndScales) {
   EXPECT_EQ(pm.error().code, ErrorCode::kIo);
 }
 
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST_F(MeshFiles, PrepareModelRepairsASelfIntersectingSpike) {
+  const TriangleMesh spiked = test::make_spiked_sphere();
+  const fs::path p = write("spike.obj", obj_text(spiked));
+  const std::string before = slurp(p);
+  ScaleRequest req;
+  req.height_mm = 100;
+  Result<PreparedModel> pm = prepare_model(p, req);
+  ASSERT_TRUE(pm.ok()) << pm.error().message;
+  EXPECT_TRUE(pm->input_report.self_intersections_checked);
+  EXPECT_GT(pm->input_report.self_intersecting_pairs, 0u);
+  EXPECT_EQ(pm->repaired_self_intersections, pm->input_report.self_intersecting_pairs);
+  // The examples are the file's triangles: each pair holds one of the spike's (vertex 0).
+  ASSERT_FALSE(pm->input_report.self_intersection_examples.empty());
+  for (const auto& t : pm->input_report.self_intersection_examples) {
+    const auto has_vertex_0 = [&](int tri) {
+      const auto& v = spiked.triangles[static_cast<std::size_t>(tri)];
+      return v[0] == 0 || v[1] == 0 || v[2] == 0;
+    };
+    EXPECT_TRUE(has_vertex_0(t[0]) || has_vertex_0(t[1])) << t[0] << " " << t[1];
+  }
+  // The repaired mesh: a closed, manifold, outward solid without self-intersections, the sphere
+  // without its spike (the unspiked icosphere's volume within 1 %).
+  const MeshReport r = self_intersection_report(pm->mesh);
+  EXPECT_TRUE(r.closed() && r.manifold() && r.consistently_oriented() && r.outward());
+  EXPECT_EQ(r.components, 1u);
+  EXPECT_EQ(r.unreferenced_vertices, 0u);
+  EXPECT_TRUE(r.self_intersections_checked);
+  EXPECT_EQ(r.self_intersecting_pairs, 0u);
+  const double sphere = analyze_mesh(test::make_ellipsoid(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(10), 3)).signed_volume;
+  EXPECT_NEAR(r.signed_volume / std::pow(pm->scale, 3), sphere, 0.01 * sphere);
+  EXPECT_TRUE(slurp(p) == before) << "the input was modified";
+
+  // A clean mesh is left as it is.
+  pm = prepare_model(write("sphere.obj", obj_text(test::make_ellipsoid(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(10), 3))), req);
+  ASSERT_TRUE(pm.ok()) << pm.error().message;
+  EXPECT_TRUE(pm->input_report.self_intersections_checked);
+  EXPECT_EQ(pm->input_report.self_intersecting_pairs, 0u);
+  EXPECT_EQ(pm->repaired_self_intersections, 0u);
+  EXPECT_EQ(pm->mesh.triangles.size(), 1280u);
+}
+
+TEST_F(MeshFiles, PrepareModelRefusesWhatTheRepairLeaves) {
+  // CGAL 5.5's repair works on small patches of a fine mesh: it leaves a cube's corner through
+  // its bottom and two crossing boxes as they were. The reason names the fault and a place.
+  ScaleRequest req;
+  req.height_mm = 100;
+  for (const auto& [name, mesh] : std::vector<std::pair<std::string, TriangleMesh>>{
+           {"pierced.obj", test::make_pierced_cube()}, {"boxes.obj", test::make_overlapping_boxes()}}) {
+    SCOPED_TRACE(name);
+    const fs::path p = write(name, obj_text(mesh));
+    const std::string before = slurp(p);
+    const MeshReport input = self_intersection_report(*read_mesh(p));
+    ASSERT_GT(input.self_intersecting_pairs, 0u);
+    Result<PreparedModel> pm = prepare_model(p, req);
+    ASSERT_FALSE(pm.ok());
+    EXPECT_EQ(pm.error().code, ErrorCode::kInvalidMesh);
+    const std::string& msg = pm.error().message;
+    EXPECT_TRUE(contains(msg, fmt::format("{}: self-intersections: {} triangle pairs (e.g. triangles {} and {} at (", name,
+                                          input.self_intersecting_pairs, input.self_intersection_examples[0][0],
+                                          input.self_intersection_examples[0][1])))
+        << msg;
+    EXPECT_TRUE(contains(msg, "CGAL's repair left")) << msg;
+    EXPECT_TRUE(contains(msg, "repair it first")) << msg;
+    EXPECT_FALSE(contains(msg, "\n")) << msg;
+    EXPECT_TRUE(slurp(p) == before) << "the input was modified";
+  }
+}
+
 // ---- The shared meshes (facts from meshes/INDEX.md) --------------------------------------
 
 struct SharedMesh {
@@ -831,7 +906,11 @@ TEST_P(MeshShared, MatchesIndex) {
     Result<PreparedModel> pm = prepare_model(path, req);
     ASSERT_TRUE(pm.ok()) << pm.error().message;
     EXPECT_EQ(pm->flipped, e.volume < 0);
-    const MeshReport pr = analyze_mesh(pm->mesh);
+    EXPECT_EQ(static_cast<int>(pm->repaired_self_intersections), e.self_intersections);
+    const MeshReport pr = self_intersection_report(pm->mesh);
+    EXPECT_TRUE(pr.closed() && pr.manifold() && pr.consistently_oriented());
+    EXPECT_TRUE(pr.self_intersections_checked);
+    EXPECT_EQ(pr.self_intersecting_pairs, 0u);
     EXPECT_GT(pr.signed_volume, 0);
     EXPECT_NEAR(pr.bbox.sizes().y(), 100.0, 1e-9);
     EXPECT_EQ(pr.unreferenced_vertices, 0u);
@@ -878,6 +957,40 @@ std::size_t vertex_connected_components(const TriangleMesh& m) {
       ++n;
     }
   return n;
+}
+
+// The four pairs found when the horse was built at 400 mm (the pieces missed the input by 1.7 mm
+// there): all with triangle 70686, where the surface folds through itself.
+TEST(MeshSharedExtra, HorseSelfIntersectionsAreRepairedLocally) {
+  const fs::path path = fs::path(ZOMEFAB_SHARED_DIR) / "meshes" / "horse.ply";
+  ScaleRequest req;
+  req.height_mm = 400;
+  Result<PreparedModel> pm = prepare_model(path, req);
+  ASSERT_TRUE(pm.ok()) << pm.error().message;
+  const MeshReport& in = pm->input_report;
+  EXPECT_EQ(in.self_intersecting_pairs, 4u);
+  const std::vector<std::array<int, 2>> pairs = {{70670, 70686}, {70686, 71143}, {70686, 71145}, {70686, 71399}};
+  EXPECT_EQ(in.self_intersection_examples, pairs);
+  ASSERT_EQ(in.self_intersection_points.size(), 4u);
+  for (const Eigen::Vector3d& p : in.self_intersection_points)  // file units; in mm near (37, -148, 64)
+    EXPECT_LT((pm->scale * p - Eigen::Vector3d(37.3, -148.4, 63.9)).norm(), 1.0) << (pm->scale * p).transpose();
+  EXPECT_EQ(pm->repaired_self_intersections, 4u);
+
+  const MeshReport r = self_intersection_report(pm->mesh);
+  EXPECT_TRUE(r.closed() && r.manifold() && r.consistently_oriented() && r.outward());
+  EXPECT_EQ(r.components, 1u);
+  EXPECT_EQ(r.self_intersecting_pairs, 0u);
+  // Local: the repaired surface and the input (scaled) are within 1 mm of each other, vertices
+  // both ways (measured 0.47 mm, at the fold).
+  Result<TriangleMesh> file = read_mesh(path);
+  ASSERT_TRUE(file.ok());
+  const TriangleMesh input = scaled(*file, pm->scale);
+  const SurfaceDistance to_input(input), to_repaired(pm->mesh);
+  double worst = 0;
+  for (const auto& v : pm->mesh.vertices) worst = std::max(worst, to_input.unsigned_distance(v));
+  for (const auto& v : input.vertices) worst = std::max(worst, to_repaired.unsigned_distance(v));
+  EXPECT_LT(worst, 1.0);
+  EXPECT_GT(worst, 0.0);  // it did change something
 }
 
 TEST(MeshSharedExtra, TeapotNewellComponents) {

@@ -88,12 +88,15 @@ Result<double> scale_factor(const MeshReport& report, const ScaleRequest& reques
 // Every vertex multiplied by `factor` (about the origin: the input's coordinates, scaled).
 TriangleMesh scaled(TriangleMesh mesh, double factor);
 
-// A mesh ready for the pipeline: read, checked, oriented outward, scaled to millimetres.
+// A mesh ready for the pipeline: read, checked, oriented outward, scaled to millimetres, free of
+// self-intersections (repaired with CGAL if needed; an error if the repair does not leave a
+// closed, manifold, consistently oriented mesh without them).
 struct PreparedModel {
   TriangleMesh mesh;  // millimetres, outward
-  MeshReport input_report;
+  MeshReport input_report;  // of the file; self-intersections of `mesh` before repair, points in file units
   double scale = 1;   // millimetres per file unit
   bool flipped = false;
+  std::size_t repaired_self_intersections = 0;  // triangle pairs of the input the repair removed
   Axis up = Axis::kY;
 };
 Result<PreparedModel> prepare_model(const std::filesystem::path& path, const ScaleRequest& request);

@@ -1,8 +1,9 @@
-// Self-intersection test of a triangle mesh with CGAL's Polygon_mesh_processing, on a
+// Self-intersection test and repair of a triangle mesh with CGAL's Polygon_mesh_processing, on a
 // Surface_mesh with the filtered exact predicates of Epick. One CGAL translation unit.
 #include "mesh/cgal_self_intersect.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/intersections.h>
@@ -96,6 +97,33 @@ std::optional<std::size_t> count_self_intersections(const TriangleMesh& mesh, st
       examples->push_back({indexed[i].first, meeting_point(sm, indexed[i].second.first, indexed[i].second.second)});
   }
   return pairs.size();
+}
+
+bool remove_self_intersections(TriangleMesh& mesh) {
+  Mesh sm;
+  std::vector<int> triangle_of_face;
+  if (!to_surface_mesh(mesh, sm, triangle_of_face)) return false;
+  PMP::experimental::remove_self_intersections(sm);
+  sm.collect_garbage();
+  TriangleMesh out;
+  out.vertices.reserve(sm.number_of_vertices());
+  for (const auto vi : sm.vertices()) {
+    const K::Point_3& p = sm.point(vi);
+    out.vertices.emplace_back(p.x(), p.y(), p.z());
+  }
+  out.triangles.reserve(sm.number_of_faces());
+  for (const auto f : sm.faces()) {
+    std::array<int, 3> tri{};
+    std::size_t k = 0;
+    for (const auto vi : CGAL::vertices_around_face(sm.halfedge(f), sm)) {
+      if (k < 3) tri[k] = static_cast<int>(vi.idx());
+      ++k;
+    }
+    if (k != 3) return false;  // CGAL fills holes with triangles; anything else is not ours to guess
+    out.triangles.push_back(tri);
+  }
+  mesh = std::move(out);
+  return true;
 }
 
 }  // namespace zomefab

@@ -1,4 +1,4 @@
-// Self-intersections of a triangle mesh, found by CGAL (private to the library).
+// Self-intersections of a triangle mesh, found and removed by CGAL (private to the library).
 // CGAL lives in cgal_self_intersect.cpp only.
 #pragma once
 #include <Eigen/Core>
@@ -24,5 +24,12 @@ struct SelfIntersection {
 // meshes are not).
 std::optional<std::size_t> count_self_intersections(const TriangleMesh& mesh, std::vector<SelfIntersection>* examples,
                                                     std::size_t max_examples = 10);
+
+// CGAL's Polygon_mesh_processing::experimental::remove_self_intersections: the triangles
+// involved are smoothed, or removed with a neighbourhood (grown over up to 7 rounds) and the
+// hole filled, keeping the genus. The mesh is replaced (re-indexed) by CGAL's result; the
+// caller re-checks it (CGAL's own verdict also counts zero-area triangles as intersections).
+// False, and the mesh unchanged, when it is not a valid halfedge mesh (or CGAL left a non-triangle).
+bool remove_self_intersections(TriangleMesh& mesh);
 
 }  // namespace zomefab

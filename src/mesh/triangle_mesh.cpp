@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "mesh/cgal_self_intersect.hpp"
 #include "zomefab/mesh.hpp"
 
 namespace zomefab {
@@ -42,12 +43,15 @@ TriangleMesh without_unreferenced(TriangleMesh mesh) {
   return mesh;
 }
 
-// "4 triangle pairs (e.g. triangles 70670 and 70686 at (0.017, -0.068, 0.029))".
-std::string self_intersection_text(const MeshReport& r) {
+// "4 triangle pairs (e.g. triangles 70670 and 70686 at (0.017, -0.068, 0.029))"; without the
+// triangles' indices for a repaired mesh (they are not the file's); the point multiplied by
+// `unit` (to give it in file units).
+std::string self_intersection_text(const MeshReport& r, bool name_triangles = true, double unit = 1) {
   std::string s = fmt::format("{} triangle {}", r.self_intersecting_pairs, r.self_intersecting_pairs == 1 ? "pair" : "pairs");
   if (!r.self_intersection_examples.empty()) {
     const auto& t = r.self_intersection_examples.front();
-    s += fmt::format(" (e.g. triangles {} and {} at {})", t[0], t[1], vec(r.self_intersection_points.front()));
+    const std::string at = vec(unit * r.self_intersection_points.front());
+    s += name_triangles ? fmt::format(" (e.g. triangles {} and {} at {})", t[0], t[1], at) : fmt::format(" (e.g. at {})", at);
   }
   return s;
 }
@@ -114,6 +118,32 @@ Result<PreparedModel> prepare_model(const std::filesystem::path& path, const Sca
   model.flipped = model.input_report.signed_volume < 0;
   model.up = request.up;
   model.mesh = scaled(without_unreferenced(oriented_outward(std::move(*mesh), model.input_report)), model.scale);
+
+  // Self-intersections are looked for in the mesh the pipeline uses (millimetres: rounding the
+  // scaled coordinates could make or break a pair that barely touches; triangle indices are the
+  // file's) and reported in file units. Where the surface passes through itself the shell and the
+  // pieces follow neither sheet (horse.ply: the pieces missed the input by 1.7 mm there).
+  check_self_intersections(model.mesh, model.input_report);
+  for (auto& p : model.input_report.self_intersection_points) p /= model.scale;
+  if (model.input_report.self_intersecting_pairs == 0) return model;
+  const std::string found = path.filename().string() + ": self-intersections: " + self_intersection_text(model.input_report);
+  TriangleMesh repaired = model.mesh;
+  if (!remove_self_intersections(repaired))
+    return make_error(ErrorCode::kInvalidMesh, found + "; CGAL could not take the mesh for repair");
+  repaired = without_unreferenced(std::move(repaired));
+  MeshReport after = analyze_mesh(repaired);
+  check_self_intersections(repaired, after);
+  if (Status s = check_usable(after); !s)
+    return make_error(ErrorCode::kInvalidMesh, found + "; CGAL's repair left a mesh that cannot be used: " + s.error().message);
+  if (!after.outward())
+    return make_error(ErrorCode::kInvalidMesh, found + "; CGAL's repair turned the mesh inside out");
+  if (!after.self_intersections_checked)
+    return make_error(ErrorCode::kInvalidMesh, found + "; the repaired mesh could not be re-checked");
+  if (after.self_intersecting_pairs > 0)
+    return make_error(ErrorCode::kInvalidMesh, found + "; CGAL's repair left " + self_intersection_text(after, false, 1 / model.scale) +
+                                                   "; repair it first");
+  model.mesh = std::move(repaired);
+  model.repaired_self_intersections = model.input_report.self_intersecting_pairs;
   return model;
 }
 
@@ -148,7 +178,7 @@ std::string format_report(const MeshReport& r) {
   else if (r.self_intersecting_pairs == 0)
     s += "self-intersections: none\n";
   else
-    s += "self-intersections: " + self_intersection_text(r) + "\n";
+    s += "self-intersections: " + self_intersection_text(r) + "; frame and build repair them (CGAL) or refuse the mesh\n";
   if (Status u = check_usable(r); u)
     s += "usable: yes\n";
   else

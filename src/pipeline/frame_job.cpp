@@ -33,6 +33,8 @@ nlohmann::json mesh_json(const MeshReport& r) {
           {"nonmanifold_edges", r.nonmanifold_edges},
           {"nonmanifold_vertices", r.nonmanifold_vertices},
           {"signed_volume", r.signed_volume},
+          // null: not checked (the mesh is not a closed, manifold, consistently oriented one)
+          {"self_intersecting_pairs", r.self_intersections_checked ? nlohmann::json(r.self_intersecting_pairs) : nlohmann::json(nullptr)},
           {"bbox_min", vec3(r.bbox.min())},
           {"bbox_max", vec3(r.bbox.max())}};
 }
@@ -265,7 +267,8 @@ Result<FrameJobResult> run_frame_job(const FrameJobOptions& o, const ProgressFn&
                  {"file", "model.stl"},
                  {"scale_mm_per_file_unit", out.model.scale},
                  {"up", axis_name(out.model.up)},
-                 {"flipped_to_outward", out.model.flipped}};
+                 {"flipped_to_outward", out.model.flipped},
+                 {"repaired_self_intersections", out.model.repaired_self_intersections}};
   fj["optimization"] = frame_report;  // deterministic: no timings in frame.json
 
   nlohmann::json timing = {{"intake", t_intake}, {"distance_field", t_field}, {"placement", t_place},
@@ -286,6 +289,7 @@ Result<FrameJobResult> run_frame_job(const FrameJobOptions& o, const ProgressFn&
                  {"requested_height_mm", o.scale.height_mm ? nlohmann::json(*o.scale.height_mm) : nlohmann::json(nullptr)},
                  {"requested_size_mm", o.scale.size_mm ? nlohmann::json(*o.scale.size_mm) : nlohmann::json(nullptr)},
                  {"flipped_to_outward", out.model.flipped},
+                 {"repaired_self_intersections", out.model.repaired_self_intersections},
                  {"size_mm", vec3(box_mm.sizes())}}},
       {"settings", {{"cube", lattice.cube_part},
                     {"shell_thickness_mm", lattice.free_region.shell_thickness_mm},
