@@ -314,7 +314,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
 
     std::string info_path;
-    auto* info = app.add_subcommand("info", "Report a mesh's triangles, edges, orientation, volume, size and whether it is usable");
+    auto* info = app.add_subcommand("info", "Report a mesh's triangles, edges, orientation, self-intersections, volume, size and whether it is usable");
     info->add_option("MODEL", info_path, "Mesh file (OBJ, STL, PLY, OFF)")->required();
 
     FrameArgs fa;
