@@ -2,6 +2,10 @@
 // Surface_mesh with the filtered exact predicates of Epick. One CGAL translation unit.
 #include "mesh/cgal_self_intersect.hpp"
 
+// The repair's containment check against a polyhedral envelope runs only for a non-zero
+// polyhedral_envelope_epsilon, which is not used here; leaving it out of the build changes
+// nothing and takes this TU from 54 to 45 s and 2.3 to 2.0 GB (GCC 12, -O3).
+#define CGAL_PMP_REMOVE_SELF_INTERSECTION_NO_POLYHEDRAL_ENVELOPE_CHECK
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
