@@ -21,6 +21,9 @@
 // (The bisector alone is not a distance near a seam: at depth z its kerf level set lies
 // sqrt(kerf^2 + 2 kerf z) from the seam, a 1 mm gap for a 0.2 mm kerf; measured in the tests.
 // A fast-sweeping redistance of it was tried: neighbours then overlapped by up to 0.5 mm on bunny.)
+// Before the fields, d moves where the model is thinner than min_feature (thin_feature_shift);
+// each piece is then meshed (no adaptive merging near the cuts), cleaned of specks and
+// zero-area triangles, and its outer face snapped onto the input's planes (snap_to_input).
 #include "zomefab/pieces.hpp"
 
 #include <algorithm>
