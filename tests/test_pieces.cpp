@@ -320,6 +320,13 @@ TEST(Pieces, BadInputIsAnError) {
   o.voxel_mm = 2;
   EXPECT_FALSE(cut_pieces(m, good, 1, o));
   o = {};
+  o.min_feature_mm = -0.1;
+  EXPECT_FALSE(cut_pieces(m, good, 1, o));
+  o.min_feature_mm = std::nan("");
+  EXPECT_FALSE(cut_pieces(m, good, 1, o));
+  o.min_feature_mm = 3;  // above the 2.5 mm thickness
+  EXPECT_FALSE(cut_pieces(m, good, 1, o));
+  o = {};
   o.max_voxels = 1000;
   auto r = cut_pieces(m, good, 1, o);
   ASSERT_FALSE(r);

@@ -6,11 +6,11 @@
 // polyhedral_envelope_epsilon, which is not used here; leaving it out of the build changes
 // nothing and takes this TU from 54 to 45 s and 2.3 to 2.0 GB (GCC 12, -O3).
 #define CGAL_PMP_REMOVE_SELF_INTERSECTION_NO_POLYHEDRAL_ENVELOPE_CHECK
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
-#include <CGAL/Surface_mesh.h>
 #include <CGAL/intersections.h>
+
+#include "mesh/cgal_surface_mesh.hpp"
 
 #include <algorithm>
 #include <iterator>
@@ -21,33 +21,9 @@ namespace zomefab {
 
 namespace {
 namespace PMP = CGAL::Polygon_mesh_processing;
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Mesh = CGAL::Surface_mesh<K::Point_3>;
+using K = cgal::Kernel;
+using Mesh = cgal::SurfaceMesh;
 using Face = Mesh::Face_index;
-
-// The mesh as a Surface_mesh, all vertices kept (indices unchanged); `triangle_of_face[f]` is
-// the index in mesh.triangles of face f. Triangles with a repeated or invalid vertex index have
-// no place in a halfedge mesh and are left out. False when CGAL refuses a face (non-manifold or
-// inconsistently oriented).
-bool to_surface_mesh(const TriangleMesh& mesh, Mesh& sm, std::vector<int>& triangle_of_face) {
-  const auto nv = static_cast<long long>(mesh.vertices.size());
-  std::vector<Mesh::Vertex_index> v;
-  v.reserve(mesh.vertices.size());
-  for (const auto& p : mesh.vertices) v.push_back(sm.add_vertex(K::Point_3(p.x(), p.y(), p.z())));
-  triangle_of_face.clear();
-  triangle_of_face.reserve(mesh.triangles.size());
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const auto& tri = mesh.triangles[t];
-    bool usable = tri[0] != tri[1] && tri[1] != tri[2] && tri[0] != tri[2];
-    for (int i : tri) usable = usable && i >= 0 && i < nv;
-    if (!usable) continue;
-    const Face f = sm.add_face(v[static_cast<std::size_t>(tri[0])], v[static_cast<std::size_t>(tri[1])],
-                               v[static_cast<std::size_t>(tri[2])]);
-    if (f == Mesh::null_face()) return false;
-    triangle_of_face.push_back(static_cast<int>(t));
-  }
-  return true;
-}
 
 // The centroid of the corners of the intersection of two triangles (a point, segment, triangle
 // or convex polygon; the centroid of a convex set's corners lies in it).
@@ -82,7 +58,7 @@ std::optional<std::size_t> count_self_intersections(const TriangleMesh& mesh, st
   if (examples) examples->clear();
   Mesh sm;
   std::vector<int> triangle_of_face;
-  if (!to_surface_mesh(mesh, sm, triangle_of_face)) return std::nullopt;
+  if (!cgal::to_surface_mesh(mesh, sm, &triangle_of_face)) return std::nullopt;
   std::vector<std::pair<Face, Face>> pairs;
   PMP::self_intersections(sm, std::back_inserter(pairs));
   // A zero-area face comes as the pair (f, f): that is a degeneracy, not an intersection.
@@ -105,29 +81,10 @@ std::optional<std::size_t> count_self_intersections(const TriangleMesh& mesh, st
 
 bool remove_self_intersections(TriangleMesh& mesh) {
   Mesh sm;
-  std::vector<int> triangle_of_face;
-  if (!to_surface_mesh(mesh, sm, triangle_of_face)) return false;
+  if (!cgal::to_surface_mesh(mesh, sm)) return false;
   PMP::experimental::remove_self_intersections(sm);
-  sm.collect_garbage();
-  TriangleMesh out;
-  out.vertices.reserve(sm.number_of_vertices());
-  for (const auto vi : sm.vertices()) {
-    const K::Point_3& p = sm.point(vi);
-    out.vertices.emplace_back(p.x(), p.y(), p.z());
-  }
-  out.triangles.reserve(sm.number_of_faces());
-  for (const auto f : sm.faces()) {
-    std::array<int, 3> tri{};
-    std::size_t k = 0;
-    for (const auto vi : CGAL::vertices_around_face(sm.halfedge(f), sm)) {
-      if (k < 3) tri[k] = static_cast<int>(vi.idx());
-      ++k;
-    }
-    if (k != 3) return false;  // CGAL fills holes with triangles; anything else is not ours to guess
-    out.triangles.push_back(tri);
-  }
-  mesh = std::move(out);
-  return true;
+  // CGAL fills holes with triangles; anything else is not ours to guess.
+  return cgal::from_surface_mesh(sm, mesh);
 }
 
 }  // namespace zomefab

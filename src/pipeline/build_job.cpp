@@ -155,6 +155,11 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"kerf_mm", co.kerf_mm},
       {"thickness_mm", thickness},
       {"timing_s", {{"frame", t_frame}, {"partition", t_partition}, {"cut", t_cut}, {"orientation", t_orient}, {"write", t_write}, {"total", since(t0)}}},
+      // The cut's parts: distance band (and thin features), other-label propagation, fields,
+      // meshing (with cleanup, snap and crossing checks), the uncut shell, the Hausdorff measure.
+      {"cut_timing_s",
+       {{"band", out.cut.seconds.band}, {"other_label", out.cut.seconds.other_label}, {"fields", out.cut.seconds.fields},
+        {"meshing", out.cut.seconds.meshing}, {"shell", out.cut.seconds.shell}, {"hausdorff", out.cut.seconds.hausdorff}}},
       {"peak_memory_mb", {{"frame", mem_frame}, {"partition", mem_partition}, {"cut", mem_cut}, {"total", peak_memory_mb()}}},
   };
   for (auto& [name, text] : out.files)

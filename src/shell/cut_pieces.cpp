@@ -352,8 +352,13 @@ void shift_thin_features(detail::DistanceBand& band, const std::vector<double>& 
 // the input triangles nearest to its voxels (dual contouring's quadric error function, small
 // eigenvalues truncated: on a flat or smooth patch it is the projection onto the surface), when
 // that point is within 1.5 voxels (a cell corner is 0.87 away; a cube corner came out 1.18
-// voxels inside) and none of its triangles flips. Returns the vertices moved.
-std::size_t snap_to_input(TriangleMesh& m, const detail::DistanceBand& band, const openvdb::BoolTree& keep, const std::vector<char>& moved) {
+// voxels inside) and none of its triangles flips and (if `undo_crossings`) none crosses another.
+struct SnapResult {
+  std::size_t moved = 0;                      // vertices snapped
+  std::optional<std::size_t> crossing_pairs;  // left after the undo (when asked for and countable)
+};
+SnapResult snap_to_input(TriangleMesh& m, const detail::DistanceBand& band, const openvdb::BoolTree& keep, const std::vector<char>& moved,
+                         bool undo_crossings) {
   const double h = band.h;
   const auto ntri = static_cast<openvdb::Int32>(band.mesh.t->size());
   const std::size_t nv = m.vertices.size();
@@ -464,12 +469,15 @@ std::size_t snap_to_input(TriangleMesh& m, const detail::DistanceBand& band, con
   for (std::size_t v = 0; v < nv; ++v)
     if (moving[v]) m.vertices[v] = target[v];
   // No flip is not enough: at creases, snapped vertices from both sides can push triangles
-  // through others (fandisk: 896 crossing pairs over its 19 pieces, from 4). Moves of the
-  // vertices of crossing triangles, and of their neighbours, are undone until none is left that
-  // a move made.
-  for (int round = 0; round < 8; ++round) {
+  // through others (fandisk: 36 crossing pairs over its 19 pieces without this undo, 2 with it). Moves of the vertices of crossing triangles, and of their neighbours, are
+  // undone until none is left that a move made (at most 8 rounds).
+  SnapResult out;
+  for (int round = 0;; ++round) {
+    if (!undo_crossings) break;
     std::vector<SelfIntersection> pairs;
-    if (!count_self_intersections(m, &pairs, std::numeric_limits<std::size_t>::max()) || pairs.empty()) break;
+    const std::optional<std::size_t> crossing = count_self_intersections(m, &pairs, std::numeric_limits<std::size_t>::max());
+    out.crossing_pairs = crossing;
+    if (!crossing || pairs.empty() || round == 8) break;
     std::size_t undone = 0;
     for (const SelfIntersection& pair : pairs)
       for (int f : pair.triangles)
@@ -481,9 +489,8 @@ std::size_t snap_to_input(TriangleMesh& m, const detail::DistanceBand& band, con
             }
     if (undone == 0) break;  // the mesher's own crossings
   }
-  std::size_t count = 0;
-  for (std::size_t v = 0; v < nv; ++v) count += moving[v] ? 1 : 0;
-  return count;
+  for (std::size_t v = 0; v < nv; ++v) out.moved += moving[v] ? 1 : 0;
+  return out;
 }
 
 }  // namespace
@@ -687,11 +694,19 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
         piece.removed_degenerate = report.degenerate_triangles;
         remove_degenerate_triangles(piece.mesh);  // if CGAL cannot, the report below says so
       }
-      if (options.snap_to_input) piece.snapped_vertices = snap_to_input(piece.mesh, band, *no_merge, moved);
+      // Adaptive merging leaves a few triangles crossing others of the same piece (fandisk's STLs
+      // before the snap: 4 pairs in 2 of its 19 pieces; none at adaptivity 0): counted (by the
+      // snap when it runs) and reported.
+      std::optional<std::size_t> crossing;
+      if (options.snap_to_input) {
+        const SnapResult snap = snap_to_input(piece.mesh, band, *no_merge, moved, true);
+        piece.snapped_vertices = snap.moved;
+        crossing = snap.crossing_pairs;
+      } else {
+        crossing = count_self_intersections(piece.mesh, nullptr);
+      }
+      piece.self_intersections = crossing.value_or(0);
       report = analyze_mesh(piece.mesh);
-      // Adaptive merging leaves a few triangles crossing others of the same piece (fandisk: 4
-      // pairs in 2 of its 19 pieces; none at adaptivity 0): counted and reported.
-      piece.self_intersections = count_self_intersections(piece.mesh, nullptr).value_or(0);
       piece.components = report.components;
       piece.closed_manifold = report.closed() && report.manifold() && report.consistently_oriented() && report.degenerate_triangles == 0;
       piece.volume_mm3 = report.signed_volume;
@@ -710,7 +725,9 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       // Meshed and snapped as the pieces are (the snap moves the outer face out by ~0.04 mm on
       // a sphere of 30 mm: 1.7 % of its shell).
       TriangleMesh shell_mesh = detail::mesh_level_set(*shell, 0.0, options.adaptivity, nullptr, no_merge);
-      if (options.snap_to_input) snap_to_input(shell_mesh, band, *no_merge, moved);
+      // Without the crossing undo: fandisk's shell differs by 3.8 mm³ of 860,789 and the cut
+      // takes 32.8 s instead of 37.2.
+      if (options.snap_to_input) snap_to_input(shell_mesh, band, *no_merge, moved, false);
       out.shell_volume_mm3 = detail::signed_volume(shell_mesh);
     }
 
