@@ -285,7 +285,12 @@ int run_build(BuildArgs& b) {
                bj["volume_mm3"]["shell"].get<double>() / 1000, 100 * bj["shell_fraction_of_model"].get<double>(),
                bj["volume_mm3"]["model"].get<double>() / 1000, 100 * bj["pieces_fraction_of_shell"].get<double>(),
                bj["outer_hausdorff_mm"].get<double>());
-    fmt::print("valid: {} balls, {} struts, {} pieces\n", check->balls, check->struts, check->pieces);
+    const auto& cj = bj["connectors"];
+    fmt::print("pegs: {} ({} to {} per piece, median {}; longest {:.0f} mm); assembly order of {} pieces checked by sweeping each in\n",
+               cj["pegs"].get<int>(), cj["pegs_per_piece_min"].get<int>(),
+               cj["pegs_per_piece_max"].get<int>(),
+               cj["pegs_per_piece_median"].get<int>(), cj["longest_peg_mm"].get<double>(), cj["pieces_in_order"].get<std::size_t>());
+    fmt::print("valid: {} balls, {} struts, {} pieces, {} pegs\n", check->balls, check->struts, check->pieces, check->pegs);
     fmt::print("wrote {} in {:.1f} s (peak memory {:.0f} MB)\n", a.out, bj["timing_s"]["total"].get<double>(), peak_memory_mb());
   }
   return 0;
@@ -335,6 +340,16 @@ int main(int argc, char** argv) {
     build->add_option("--adaptivity", ba.job.cut.adaptivity, "Mesh adaptivity of the pieces, 0..1 (0: every voxel face; more: fewer triangles)")
         ->capture_default_str();
     build->add_option("--min-piece-area", ba.job.partition.min_piece_area_mm2, "Smallest piece kept (outer area, mm²)")->capture_default_str();
+    build->add_option("--peg-clearance", ba.job.connect.shape.clearance_mm,
+                      "Gap between a peg's nub and the ball's hole, per side, mm (print `zomefab coupon` to find yours)")
+        ->check(CLI::Range(0.0, 0.5))
+        ->capture_default_str();
+    build->add_option("--peg-max-length", ba.job.connect.max_length_mm, "Longest peg, hole mouth to the shell's inside, mm")
+        ->check(CLI::Range(5.0, 200.0))
+        ->capture_default_str();
+    build->add_option("--max-pegs", ba.job.connect.max_pegs_per_piece, "Most pegs per piece (all parallel)")
+        ->check(CLI::Range(1, 12))
+        ->capture_default_str();
 
     std::string vdir;
     bool vquiet = false;

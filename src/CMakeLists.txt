@@ -23,6 +23,7 @@ add_library(zomefab_core STATIC
   mesh/cgal_intersect.cpp
   mesh/cgal_cleanup.cpp
   mesh/cgal_self_intersect.cpp
+  mesh/cgal_boolean.cpp
   shell/offset_shell.cpp
   shell/cut_pieces.cpp
   io/vzome.cpp
@@ -33,12 +34,18 @@ add_library(zomefab_core STATIC
   io/stl.cpp
   io/output_folder.cpp
   io/pieces_io.cpp
+  io/assembly_io.cpp
   validate/validate.cpp
+  validate/assembly_checks.cpp
   pipeline/frame_job.cpp
   pipeline/build_job.cpp
   fab/print_orientation.cpp
   partition/alpha_expansion.cpp
   partition/surface_partition.cpp
+  connect/peg_placement.cpp
+  connect/sweep.cpp
+  connect/assembly_order.cpp
+  connect/assembly_plan.cpp
 )
 target_include_directories(zomefab_core
   PUBLIC ${PROJECT_SOURCE_DIR}/include

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "zomefab/connect.hpp"
 #include "zomefab/coverage.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/printer.hpp"
@@ -23,6 +24,10 @@ struct PrintedPiece {
   PrintOrientation print;   // assembled -> printer frame (printer.hpp)
   double volume_mm3 = 0;    // 0: computed from `assembled`
   double outer_area_mm2 = 0;  // of the model surface the piece carries
+  PieceConnectors connectors;  // its direction and pegs (fused into `assembled`)
+  double pegs_volume_mm3 = 0;  // what the pegs add to the cut solid's volume
+  // Angle between the pegs' tips and the printer's +z (0: standing up), degrees; -1 without pegs.
+  double peg_angle_deg = -1;
 };
 
 struct PiecesSummary {
@@ -31,6 +36,7 @@ struct PiecesSummary {
   double model_volume_mm3 = 0, shell_volume_mm3 = 0, outer_hausdorff_mm = 0;
   // The kerf's share of the shell, removed on purpose: kerf × thickness × seam length.
   double kerf_volume_mm3 = 0;
+  double pegs_volume_mm3 = 0;  // all pieces' pegs: the pieces hold the shell's volume plus this
 };
 
 // "piece_01" for index 0 of `count` pieces ("piece_001" when count > 99).

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "zomefab/connect.hpp"
 #include "zomefab/coverage.hpp"
 #include "zomefab/cube_lattice.hpp"
 #include "zomefab/mesh.hpp"
@@ -65,13 +66,19 @@ struct BuildJobOptions {
   PartitionOptions partition;     // printer and solid growth are set from the above
   PieceCutOptions cut;            // thickness is set from the frame's shell; voxel 0 = automatic
   OrientationOptions orientation;
+  ConnectOptions connect;         // pegs and their directions
+  int max_direction_changes = 12; // pieces given another direction to complete the order
 };
 
 struct BuildJobResult {
   FrameJobResult frame;
   SurfacePartition partition;
   CutResult cut;                      // piece meshes moved into `pieces`
-  std::vector<PrintedPiece> pieces;
+  std::vector<PrintedPiece> pieces;  // with their pegs fused in
+  AssemblyOrder order;
+  // What the connectors could not do (pieces with one peg or none, a sweep that touches the
+  // frame, pieces left out of the order), one line each; written to report.json.
+  std::vector<std::string> connect_problems;
   PiecesSummary summary;
   nlohmann::json report;                                  // report.json (frame + build)
   std::vector<std::pair<std::string, std::string>> files;  // frame files + pieces

@@ -29,6 +29,13 @@ struct OrientationOptions {
   double margin_mm = 2.0;          // kept free at the edges of the bed and under the top
   int up_directions = 100;         // candidate "up" directions (plus the 6 axes and face normals)
   int yaw_steps = 36;              // turns about the vertical tried for the footprint
+  // The piece's pegs (connect.hpp), all parallel: `peg_up` is the way their tips point (unit,
+  // the piece's own frame; zero when it has none). A peg prints best standing up (its section
+  // in the printer's XY plane: the most accurate plane, no support): that direction is tried as
+  // "up", and an orientation pays peg_tilt_weight mm² × (1 - cos(angle between peg_up and +z)),
+  // i.e. that weight lying sideways and twice it upside down.
+  Eigen::Vector3d peg_up = Eigen::Vector3d::Zero();
+  double peg_tilt_weight = 400.0;
 };
 
 struct PrintOrientation {

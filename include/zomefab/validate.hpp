@@ -20,6 +20,8 @@ struct ValidationReport {
   int pieces = 0;
   int checked_piece_pairs = 0;   // piece pairs whose boxes overlap, tested solid against solid
   int checked_frame_parts = 0;   // (piece, ball or strut) pairs whose boxes overlap, tested
+  int pegs = 0;                  // pegs listed in assembly.json
+  int checked_sweeps = 0;        // (piece, frame or earlier piece) pairs swept in the order's replay
   double pieces_seconds = 0;     // time the pieces' checks took
   bool ok() const { return problems.empty(); }
 };

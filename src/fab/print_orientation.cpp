@@ -105,6 +105,8 @@ double support_area(const TriangleMesh& piece, const Eigen::Vector3d& up_in, dou
 PrintOrientation best_print_orientation(const TriangleMesh& piece, const Printer& printer, const OrientationOptions& o) {
   // Candidate up directions: the axes, the largest flat faces (lying on the bed), a spread.
   std::vector<Eigen::Vector3d> ups;
+  const bool pegs = o.peg_up.norm() > 0.5;
+  if (pegs) ups.push_back(o.peg_up.normalized());
   for (int a = 0; a < 3; ++a)
     for (double s : {1.0, -1.0}) ups.push_back(s * Eigen::Vector3d::Unit(a));
   std::vector<std::pair<double, Eigen::Vector3d>> faces;
@@ -139,6 +141,7 @@ PrintOrientation best_print_orientation(const TriangleMesh& piece, const Printer
     const double height = zmax - zmin;
     const auto h = hull(std::move(flat));
     const double support = support_area(piece, up, o.overhang_angle_deg);
+    const double tilt = pegs ? o.peg_tilt_weight * (1 - up.normalized().dot(o.peg_up.normalized())) : 0.0;
     for (int k = 0; k < o.yaw_steps; ++k) {
       const double yaw = std::numbers::pi * k / o.yaw_steps;  // 0..180°: the swap of x and y is covered
       const double c = std::cos(yaw), s = std::sin(yaw);
@@ -150,7 +153,7 @@ PrintOrientation best_print_orientation(const TriangleMesh& piece, const Printer
       const Eigen::Vector3d ext(x1 - x0, y1 - y0, height);
       const bool fits = ext.x() <= room.x() && ext.y() <= room.y() && ext.z() <= room.z();
       const double overflow = std::max({ext.x() / room.x(), ext.y() / room.y(), ext.z() / room.z()});
-      const double score = support + o.height_weight * height;
+      const double score = support + o.height_weight * height + tilt;
       const bool better = fits ? (!best.fits || score < best_score - 1e-9)
                                : (!best.fits && overflow < best_overflow - 1e-12);
       if (!better) continue;

@@ -188,6 +188,10 @@ nlohmann::json pieces_json(const std::vector<PrintedPiece>& pieces, const Pieces
           {"note", "printer_mm = rotation * assembled_mm + translation_mm"}}},
         {"support_area_mm2", p.print.support_area_mm2},
         {"fits", fits},
+        {"pegs", p.connectors.pegs.size()},
+        {"pegs_volume_mm3", p.pegs_volume_mm3},
+        {"direction", vec(p.connectors.direction)},
+        {"peg_angle_to_printer_z_deg", p.peg_angle_deg},
     });
   }
   return {
@@ -203,6 +207,12 @@ nlohmann::json pieces_json(const std::vector<PrintedPiece>& pieces, const Pieces
         {"model_volume_mm3", summary.model_volume_mm3},
         {"shell_volume_mm3", summary.shell_volume_mm3},
         {"kerf_volume_mm3", summary.kerf_volume_mm3},
+        {"pegs_volume_mm3", summary.pegs_volume_mm3},
+        {"pegs", [&] {
+           std::size_t n = 0;
+           for (const PrintedPiece& p : pieces) n += p.connectors.pegs.size();
+           return n;
+         }()},
         {"pieces_volume_mm3", total},
         {"outer_hausdorff_mm", summary.outer_hausdorff_mm}}},
       {"pieces", list},

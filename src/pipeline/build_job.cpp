@@ -3,10 +3,16 @@
 #include <fmt/format.h>
 #include <sys/resource.h>
 
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <numeric>
 
+#include "zomefab/assembly_io.hpp"
+#include "zomefab/connect.hpp"
 #include "zomefab/coverage.hpp"
 #include "zomefab/pipeline.hpp"
 
@@ -70,33 +76,90 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   out.cut = std::move(*cut);
   const double t_cut = since(t2), mem_cut = peak_memory_mb();
 
-  const auto t3 = Clock::now();
-  say("placing the pieces on the printer");
+  // Connectors (connect.hpp): every piece's direction and pegs, fused with the piece by an exact
+  // boolean; then the order the pieces go on, checked by sweeping each one in.
   const int n = static_cast<int>(out.cut.pieces.size());
   std::vector<std::string> bad;
   for (int i = 0; i < n; ++i) {
-    CutPiece& c = out.cut.pieces[static_cast<std::size_t>(i)];
-    PrintedPiece p;
-    p.name = piece_name(i, n);
-    p.label = c.label;
-    p.landing = out.partition.labels[static_cast<std::size_t>(c.label)];
-    p.volume_mm3 = c.volume_mm3;
-    p.outer_area_mm2 = c.outer_area_mm2;
-    p.print = best_print_orientation(c.mesh, o.printer, o.orientation);
+    const CutPiece& c = out.cut.pieces[static_cast<std::size_t>(i)];
     if (!c.closed_manifold || c.components != 1)
-      bad.push_back(fmt::format("{}: the cut solid is not one closed manifold ({} components)", p.name, c.components));
-    if (!p.print.fits)
-      bad.push_back(fmt::format("{}: {:.1f} x {:.1f} x {:.1f} mm does not fit {}", p.name, p.print.extent_mm.x(), p.print.extent_mm.y(),
-                                p.print.extent_mm.z(), o.printer.name));
-    p.assembled = std::move(c.mesh);
-    out.pieces.push_back(std::move(p));
-    report(progress, "orientation", static_cast<double>(i + 1) / n);
+      bad.push_back(fmt::format("{}: the cut solid is not one closed manifold ({} components)", piece_name(i, n), c.components));
   }
   if (!bad.empty()) {
     std::string list;
     for (const auto& b : bad) list += "\n  " + b;
     return make_error(ErrorCode::kInvalidMesh, fmt::format("{} piece(s) failed:{}", bad.size(), list));
   }
+  say(fmt::format("pegs for {} pieces: directions among the 62 holes, exact booleans, the assembly order", n));
+  std::vector<TriangleMesh> solids;
+  solids.reserve(out.cut.pieces.size());
+  for (const CutPiece& c : out.cut.pieces) solids.push_back(c.mesh);
+  const Eigen::Vector3d up = Eigen::Vector3d::Unit(static_cast<int>(out.frame.model.up));
+  auto plan = plan_assembly(out.frame.frame, solids, up, o.connect, o.max_direction_changes,
+                            [&](std::string_view s, double f) { report(progress, s, f); });
+  if (!plan) return plan.error();
+  std::vector<PieceConnectors>* connectors = &plan->connectors;
+  solids = std::move(plan->solids);
+  out.order = plan->order;
+  const double t_pegs = plan->seconds_place, t_fuse = plan->seconds_fuse;
+  const auto t_order0 = Clock::now();
+  // The pieces that have pegs, swept in along them against the frame with every vertex (place_pegs
+  // compared directions on a sample).
+  std::vector<std::vector<int>> frame_hits(static_cast<std::size_t>(n));
+  tbb::parallel_for(0, n, [&](int i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const PieceConnectors& pc = (*connectors)[ui];
+    if (pc.pegs.empty()) return;
+    std::vector<int> own;
+    for (const Peg& g : pc.pegs) own.push_back(g.ball);
+    frame_hits[ui] = sweep_frame_hits(out.frame.frame, solids[ui], pc.direction, own, o.connect.frame_clearance_mm);
+  });
+  const double t_order = plan->seconds_order + since(t_order0);
+
+  const auto t3 = Clock::now();
+  say("placing the pieces on the printer");
+  std::atomic<int> oriented{0};
+  out.pieces.resize(static_cast<std::size_t>(n));
+  tbb::parallel_for(0, n, [&](int i) {
+    const auto ui = static_cast<std::size_t>(i);
+    CutPiece& c = out.cut.pieces[ui];
+    PrintedPiece& p = out.pieces[ui];
+    p.name = piece_name(i, n);
+    p.label = c.label;
+    p.landing = out.partition.labels[static_cast<std::size_t>(c.label)];
+    p.connectors = (*connectors)[ui];
+    p.assembled = std::move(solids[ui]);
+    p.volume_mm3 = analyze_mesh(p.assembled).signed_volume;
+    p.pegs_volume_mm3 = p.connectors.pegs.empty() ? 0.0 : p.volume_mm3 - c.volume_mm3;
+    p.outer_area_mm2 = c.outer_area_mm2;
+    OrientationOptions oo = o.orientation;
+    if (!p.connectors.pegs.empty()) oo.peg_up = -p.connectors.direction;
+    p.print = best_print_orientation(p.assembled, o.printer, oo);
+    if (!p.connectors.pegs.empty())
+      p.peg_angle_deg = std::acos(std::clamp((p.print.rotation * oo.peg_up).z(), -1.0, 1.0)) * 180 / 3.14159265358979323846;
+    c.mesh = TriangleMesh{};
+    report(progress, "orientation", static_cast<double>(++oriented) / n);
+  });
+  for (const PrintedPiece& p : out.pieces)
+    if (!p.print.fits)
+      bad.push_back(fmt::format("{}: {:.1f} x {:.1f} x {:.1f} mm does not fit {}", p.name, p.print.extent_mm.x(), p.print.extent_mm.y(),
+                                p.print.extent_mm.z(), o.printer.name));
+  if (!bad.empty()) {
+    std::string list;
+    for (const auto& b : bad) list += "\n  " + b;
+    return make_error(ErrorCode::kInvalidMesh, fmt::format("{} piece(s) failed:{}", bad.size(), list));
+  }
+  // What the connectors could not do is reported, not fatal: the folder says it (assembly.md,
+  // report.json) and `zomefab validate` refuses it.
+  for (int i = 0; i < n; ++i) {
+    const PrintedPiece& p = out.pieces[static_cast<std::size_t>(i)];
+    if (!p.connectors.problem.empty()) out.connect_problems.push_back(fmt::format("{}: {}", p.name, p.connectors.problem));
+    if (!frame_hits[static_cast<std::size_t>(i)].empty())
+      out.connect_problems.push_back(fmt::format("{}: moving in along its pegs it touches {} frame part(s)", p.name, frame_hits[static_cast<std::size_t>(i)].size()));
+  }
+  for (int i : out.order.unplaced)
+    out.connect_problems.push_back(fmt::format("{}: no collision-free place in the assembly order (pieces block each other in a cycle)",
+                                               out.pieces[static_cast<std::size_t>(i)].name));
   const double t_orient = since(t3);
 
   out.summary.printer = o.printer;
@@ -107,6 +170,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   out.summary.shell_volume_mm3 = out.cut.shell_volume_mm3;
   out.summary.outer_hausdorff_mm = out.cut.outer_hausdorff_mm;
   out.summary.kerf_volume_mm3 = co.kerf_mm * thickness * out.partition.seam_length_mm;
+  for (const PrintedPiece& p : out.pieces) out.summary.pegs_volume_mm3 += p.pegs_volume_mm3;
 
   const auto t4 = Clock::now();
   say("writing the pieces");
@@ -117,15 +181,37 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   const std::string three_mf = assembled_3mf(out.pieces);
   if (three_mf.empty()) return make_error(ErrorCode::kIo, "could not write the 3MF (libzip failed)");
   out.files.emplace_back("assembled.3mf", three_mf);
+  AssemblyDoc doc;  // (assembly.json, assembly.md)
+  doc.frame = &out.frame.frame;
+  doc.pieces = &out.pieces;
+  doc.order = &out.order;
+  doc.up = up;
+  doc.peg_shape = o.connect.shape;
+  doc.model_name = o.frame.model.filename().string();
+  out.files.emplace_back("assembly.json", assembly_json(doc).dump(1));
+  out.files.emplace_back("assembly.md", assembly_markdown(doc));
   const double t_write = since(t4);
 
   double largest = 0, support = 0, pieces_volume = 0;
   Eigen::Vector3d largest_extent = Eigen::Vector3d::Zero();
   for (const PrintedPiece& p : out.pieces) {
     support += p.print.support_area_mm2;
-    pieces_volume += p.volume_mm3;
+    pieces_volume += p.volume_mm3 - p.pegs_volume_mm3;
     if (p.print.extent_mm.maxCoeff() > largest) largest = p.print.extent_mm.maxCoeff(), largest_extent = p.print.extent_mm;
   }
+  std::vector<int> peg_counts;
+  double longest_peg = 0, max_peg_angle = 0, fuse_max = 0;
+  int one_peg = 0, no_peg = 0;
+  for (const PrintedPiece& p : out.pieces) {
+    peg_counts.push_back(static_cast<int>(p.connectors.pegs.size()));
+    one_peg += p.connectors.pegs.size() == 1;
+    no_peg += p.connectors.pegs.empty();
+    for (const Peg& g : p.connectors.pegs) longest_peg = std::max(longest_peg, g.length_mm);
+    max_peg_angle = std::max(max_peg_angle, p.peg_angle_deg);
+  }
+  fuse_max = plan->fuse_max_piece_seconds;
+  std::vector<int> sorted_counts = peg_counts;
+  std::sort(sorted_counts.begin(), sorted_counts.end());
   out.report = out.frame.report;
   out.report["command"] = "build";
   out.report["build"] = {
@@ -154,7 +240,24 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"narrow_gaps_widened", {{"triangles", out.cut.thin_gap_triangles}, {"area_mm2", out.cut.thin_gap_area_mm2}}},
       {"kerf_mm", co.kerf_mm},
       {"thickness_mm", thickness},
-      {"timing_s", {{"frame", t_frame}, {"partition", t_partition}, {"cut", t_cut}, {"orientation", t_orient}, {"write", t_write}, {"total", since(t0)}}},
+      {"connectors",
+       {{"pegs", std::accumulate(peg_counts.begin(), peg_counts.end(), 0)},
+        {"pegs_per_piece_min", sorted_counts.empty() ? 0 : sorted_counts.front()},
+        {"pegs_per_piece_median", sorted_counts.empty() ? 0 : sorted_counts[sorted_counts.size() / 2]},
+        {"pegs_per_piece_max", sorted_counts.empty() ? 0 : sorted_counts.back()},
+        {"pieces_with_one_peg", one_peg},
+        {"pieces_without_pegs", no_peg},
+        {"longest_peg_mm", longest_peg},
+        {"largest_peg_angle_to_printer_z_deg", max_peg_angle},
+        {"pegs_volume_mm3", out.summary.pegs_volume_mm3},
+        {"order_complete", out.order.complete()},
+        {"pieces_in_order", out.order.order.size()},
+        {"blocking_pairs", out.order.before.size()},
+        {"problems", out.connect_problems},
+        {"direction_changes", plan->direction_changes},
+        {"fuse_seconds_max_piece", fuse_max}}},
+      {"timing_s", {{"frame", t_frame}, {"partition", t_partition}, {"cut", t_cut}, {"pegs", t_pegs}, {"fuse", t_fuse}, {"order", t_order},
+                    {"orientation", t_orient}, {"write", t_write}, {"total", since(t0)}}},
       // The cut's parts: distance band (and thin features), other-label propagation, fields,
       // meshing (with cleanup, snap and crossing checks), the uncut shell, the Hausdorff measure.
       {"cut_timing_s",

@@ -16,6 +16,7 @@
 #include "zomefab/collision.hpp"
 #include "zomefab/io.hpp"
 #include "mesh/cgal_intersect.hpp"
+#include "validate/assembly_checks.hpp"
 #include "zomefab/mesh.hpp"
 
 namespace zomefab {
@@ -203,6 +204,8 @@ struct PieceUnderTest {
   bool solid = false;  // closed, manifold, oriented, outward: the solid tests are meaningful
   double volume = 0;
   TriangleMesh assembled;  // brought back into model millimetres
+  double pegs_volume = 0;  // pieces.json: what its pegs add to the shell's share
+  std::vector<int> peg_balls;  // assembly.json: the balls its pegs plug into
   Eigen::AlignedBox3d box;
   std::vector<std::pair<std::string, std::string>> problems;  // (kind, text)
 };
@@ -317,7 +320,12 @@ bool segment_nearer(const SurfaceDistance& sd, const Eigen::Vector3d& a, const E
 // the axis out of the piece (to enter it the axis would cross the surface).
 void check_piece_frame(const Frame& f, PieceUnderTest& p, int& tested) {
   const SurfaceDistance sd(p.assembled);
+  // A ball a peg of this piece plugs into holds the nub: not an obstacle. Its struts leave it
+  // beside the peg (as struts of one ball leave it beside each other): tested from 15 mm out.
+  constexpr double kPegBallReach = 15.0;
+  const auto peg_ball = [&](int b) { return std::find(p.peg_balls.begin(), p.peg_balls.end(), b) != p.peg_balls.end(); };
   for (int i = 0; i < static_cast<int>(f.balls.size()); ++i) {
+    if (peg_ball(i)) continue;
     const PartShape s = ball_shape(f, i);
     if (p.box.exteriorDistance(s.a) > s.radius) continue;
     ++tested;
@@ -333,7 +341,13 @@ void check_piece_frame(const Frame& f, PieceUnderTest& p, int& tested) {
   for (int k = 0; k < static_cast<int>(f.struts.size()); ++k) {
     const Strut& st = f.struts[static_cast<std::size_t>(k)];
     if (st.ball_a < 0 || st.ball_a >= nb || st.ball_b < 0 || st.ball_b >= nb) continue;  // reported by validate_frame
-    const PartShape s = strut_shape(f, k);
+    PartShape s = strut_shape(f, k);
+    const double len = (s.b - s.a).norm();
+    const bool pa = peg_ball(st.ball_a), pb = peg_ball(st.ball_b);
+    if ((pa ? kPegBallReach : 0) + (pb ? kPegBallReach : 0) >= len) continue;
+    const Eigen::Vector3d u = (s.b - s.a) / len;
+    if (pa) s.a += kPegBallReach * u;
+    if (pb) s.b -= kPegBallReach * u;
     Eigen::AlignedBox3d sb(s.a.cwiseMin(s.b), s.a.cwiseMax(s.b));
     sb.min().array() -= s.radius;
     sb.max().array() += s.radius;
@@ -358,6 +372,7 @@ void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationRe
   Eigen::Vector3d build;
   std::string printer;
   double shell_volume = 0, kerf_volume = 0;
+  int listed_pegs = 0;
   try {
     const auto j = nlohmann::json::parse(*text);
     if (j.value("format", std::string()) != "zomefab-pieces")
@@ -366,11 +381,13 @@ void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationRe
     build = json_vec3(j.at("printer").at("build_mm"));
     shell_volume = j.at("summary").at("shell_volume_mm3").get<double>();
     kerf_volume = j.at("summary").value("kerf_volume_mm3", 0.0);
+    listed_pegs = j.at("summary").value("pegs", 0);
     for (const auto& jp : j.at("pieces")) {
       PieceUnderTest p;
       p.name = jp.at("name").get<std::string>();
       p.file = jp.at("file").get<std::string>();
       p.listed_volume = jp.at("volume_mm3").get<double>();
+      p.pegs_volume = jp.value("pegs_volume_mm3", 0.0);
       const auto& o = jp.at("orientation");
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) p.rotation(r, c) = o.at("rotation").at(r).at(c).get<double>();
@@ -402,7 +419,7 @@ void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationRe
 
   // The volumes add up (the measured ones where the file was read, else the listed ones).
   double total = 0;
-  for (const PieceUnderTest& p : pieces) total += p.read || p.volume != 0 ? p.volume : p.listed_volume;
+  for (const PieceUnderTest& p : pieces) total += (p.read || p.volume != 0 ? p.volume : p.listed_volume) - p.pegs_volume;
   if (!(shell_volume > 0))
     problems.add("piece volumes", "pieces.json: summary.shell_volume_mm3 is not a positive volume");
   else if (!(kerf_volume >= 0 && kerf_volume < 0.1 * shell_volume))
@@ -423,12 +440,32 @@ void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationRe
   });
   rep.checked_piece_pairs = static_cast<int>(pairs.size());
 
+  // The pegs and the order (assembly.json), read before the frame check, which leaves a peg's
+  // ball to the peg checks.
+  // A folder of pieces without pegs (pieces.json lists none and there is no assembly.json) is
+  // checked as pieces alone.
+  std::error_code aec;
+  const bool want_assembly = listed_pegs > 0 || std::filesystem::exists(dir / "assembly.json", aec);
+  auto assembly = want_assembly ? read_assembly(dir) : Result<ListedAssembly>(make_error(ErrorCode::kIo, "no pegs"));
+  if (want_assembly && !assembly) problems.add("assembly", assembly.error().message);
+  if (assembly)
+    for (PieceUnderTest& p : pieces)
+      if (const auto it = assembly->pieces.find(p.name); it != assembly->pieces.end())
+        for (const ListedPeg& g : it->second.pegs) p.peg_balls.push_back(g.ball);
+
   // Against the frame, one task per piece (each builds its own distance tree).
   std::vector<int> tested(pieces.size(), 0);
   tbb::parallel_for(std::size_t{0}, pieces.size(), [&](std::size_t i) {
     if (pieces[i].read) check_piece_frame(f, pieces[i], tested[i]);
   });
   for (int t : tested) rep.checked_frame_parts += t;
+  if (assembly) {
+    std::vector<AssembledPiece> placed;
+    for (const PieceUnderTest& p : pieces) placed.push_back({p.name, p.read ? &p.assembled : nullptr});
+    const AssemblyCheckCounts c = check_assembly(f, *assembly, placed, [&](const std::string& kind, const std::string& text) { problems.add(kind, text); });
+    rep.pegs = c.pegs;
+    rep.checked_sweeps = c.sweeps;
+  }
 
   for (const PieceUnderTest& p : pieces)
     for (const auto& [kind, msg] : p.problems) problems.add(kind, msg);

@@ -1,0 +1,33 @@
+// The assembly files (docs/outputs.md, "Assembly"): assembly.json (the order, every piece's
+// direction and pegs, the frame in layers) and assembly.md, the same as steps a person follows.
+// Pure functions that return the text; the caller writes it through StagedOutput (io.hpp).
+#pragma once
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "zomefab/connect.hpp"
+#include "zomefab/frame.hpp"
+#include "zomefab/pieces_io.hpp"
+
+namespace zomefab {
+
+// The frame in build layers: layer 0 is the lowest ball along `up`, layer k the balls one strut
+// away from layer k-1 (breadth first). Balls of a kit are identical: the layer and the struts a
+// ball holds are how a builder finds the one a peg goes into.
+std::vector<int> frame_layers(const Frame& frame, const Eigen::Vector3d& up);
+
+struct AssemblyDoc {
+  const Frame* frame = nullptr;
+  const std::vector<PrintedPiece>* pieces = nullptr;  // with connectors
+  const AssemblyOrder* order = nullptr;
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  PegShapeOptions peg_shape;
+  std::string model_name;
+};
+
+nlohmann::json assembly_json(const AssemblyDoc& doc);
+std::string assembly_markdown(const AssemblyDoc& doc);
+
+}  // namespace zomefab

@@ -1,0 +1,143 @@
+// Connectors and assembly (paper §5.2 and what it left out): every shell piece gets printed
+// pegs that plug into free holes of frame balls, all parallel so the piece goes on in one push,
+// and the pieces get an order in which each one slides on along its pegs without touching the
+// frame or a piece already placed. src/connect/ holds the implementation: peg_placement.cpp
+// (directions and pegs), sweep.cpp (the swept-motion tests), assembly_order.cpp (the order).
+#pragma once
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "zomefab/frame.hpp"
+#include "zomefab/mesh.hpp"
+#include "zomefab/peg.hpp"
+#include "zomefab/status.hpp"
+
+namespace zomefab {
+
+struct ConnectOptions {
+  PegShapeOptions shape;
+  // Longest peg, mouth of the hole to the shell's inner surface, mm. A printed shaft of a
+  // strut's section (5.46 × 3.38 mm blue) is stiff to about ten times its width.
+  double max_length_mm = 60.0;
+  int max_pegs_per_piece = 4;
+  // Pegs of one piece at least this far apart (landing points), so they hold against turning.
+  double min_spacing_mm = 25.0;
+  // Shell left between a peg's root and the outer surface, measured along the surface normal.
+  double min_wall_mm = 0.8;
+  // Largest angle between a peg and the inner surface's inward normal where it lands: a peg
+  // meeting the shell at a grazing angle leaves a boss half outside the piece.
+  double max_landing_angle_deg = 60.0;
+  // Gap a peg keeps from every frame part it does not plug into and from other pegs, mm.
+  double frame_clearance_mm = 0.5;
+  // Piece vertices used per direction when directions are compared (all are used for the
+  // final check): enough that no frame part (radius >= 2.9 mm) slips between them.
+  int sweep_samples = 6000;
+};
+
+struct Peg {
+  int ball = -1, hole = -1;
+  Color color = Color::kBlue;
+  double root_mm = 0;    // ball centre to the shaft's end inside the shell, along the axis
+  double length_mm = 0;  // hole mouth to the shell's inner surface along the axis
+  double landing_angle_deg = 0;  // between the axis and the inner surface's inward normal
+  Eigen::Vector3d landing_mm = Eigen::Vector3d::Zero();  // where the axis meets the inner surface
+};
+
+struct PieceConnectors {
+  int direction_hole = -1;          // the hole every peg of the piece uses (one direction)
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();  // unit, model frame: from the ball out
+  std::vector<Peg> pegs;
+  // Directions that had at least one valid peg and a sweep free of the frame, best first
+  // (the order search falls back on them).
+  std::vector<int> alternatives;
+  std::string problem;              // empty, or why the piece has fewer than two pegs / none
+};
+
+// Chooses every piece's direction among the 62 holes and its pegs. `pieces` are the cut
+// solids as assembled (closed, outward, model mm). For each direction: candidate pegs are the
+// free holes of that direction (no strut, no peg of an earlier piece) whose axis first meets
+// this piece's inner surface (no other piece in between) within max_length, at an angle within
+// max_landing_angle, with the boss landing on the piece and leaving min_wall of shell; the
+// peg's capsules are clear of every frame part but its own ball and that ball's struts, and of
+// the pegs already placed; and the piece, moved out along the direction, meets no frame part.
+// The direction with the most pegs (up to max_pegs_per_piece, spread at least min_spacing
+// apart, farthest-point order) wins, then the widest spread, then the shortest mean shaft.
+// Pieces are served largest first; a piece gets a problem line when it has fewer than two.
+Result<std::vector<PieceConnectors>> place_pegs(const Frame& frame, const std::vector<TriangleMesh>& pieces,
+                                                const ConnectOptions& options = {});
+
+// place_pegs in steps, for the order search that changes a piece's direction: the candidates
+// of every (piece, direction) are found once (the rays, the frame tests, the sweeps), then
+// chosen from as often as needed. The pieces and frame must outlive it.
+class PegPlanner {
+ public:
+  PegPlanner(const Frame& frame, const std::vector<TriangleMesh>& pieces, const ConnectOptions& options = {});
+  ~PegPlanner();
+  PegPlanner(const PegPlanner&) = delete;
+  PegPlanner& operator=(const PegPlanner&) = delete;
+  std::vector<PieceConnectors> place_all() const;  // what place_pegs returns
+  // Piece `piece`'s pegs chosen anew in `direction_hole`, every other piece keeping its pegs in
+  // `current`; nullopt when no peg fits that way or the piece cannot come in along it.
+  std::optional<PieceConnectors> repick(int piece, int direction_hole, const std::vector<PieceConnectors>& current) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The peg solids of one piece, model mm (peg_mesh for each peg).
+std::vector<TriangleMesh> peg_solids(const Frame& frame, const PieceConnectors& connectors, const PegShapeOptions& shape);
+
+// Whether `moving`, coming in from far along +dir to where it is, passes through `still`:
+// rays from every vertex of `moving` along +dir against `still`, and from every vertex of
+// `still` along -dir against `moving` (pieces' vertices are at most a voxel apart, so a
+// collision deeper than that cannot hide between them). Counts the blocking rays.
+struct SweepHit {
+  std::size_t rays = 0;    // rays that hit
+  Eigen::Vector3d at = Eigen::Vector3d::Zero();  // one vertex whose ray hits
+};
+SweepHit sweep_blocked(const TriangleMesh& moving, const Eigen::Vector3d& dir, const TriangleMesh& still);
+
+// The frame parts a piece moving in along +dir would touch (ball and strut indices as in
+// `frame`; struts offset by balls.size()). The balls its pegs plug into and their struts are
+// not obstacles within 15 mm of such a ball's centre (where the peg's nub and shaft start),
+// only farther out. `stride` > 1 tests every stride-th vertex only.
+std::vector<int> sweep_frame_hits(const Frame& frame, const TriangleMesh& moving, const Eigen::Vector3d& dir,
+                                  const std::vector<int>& own_balls, double clearance_mm, int stride = 1);
+
+struct AssemblyOrder {
+  std::vector<int> order;  // piece indices in the order they go on (all pieces when complete)
+  // Pairs (a, b): a must go on before b (b, seated, stands in a's way).
+  std::vector<std::pair<int, int>> before;
+  std::vector<int> unplaced;  // pieces no order could place (a cycle or a frame collision)
+  std::vector<std::string> problems;
+  bool complete() const { return unplaced.empty(); }
+};
+
+// An order in which the pieces (with their pegs, as assembled) go on one at a time, each moving
+// in along its direction (`directions[i]`, unit, from outside) without touching a piece already
+// placed; the frame is up first. From the pairwise blocking relation (sweep_blocked), a
+// topological order; ties go to the piece lowest along `up`, then the lowest index.
+AssemblyOrder assembly_order(const std::vector<TriangleMesh>& pieces, const std::vector<Eigen::Vector3d>& directions,
+                             const Eigen::Vector3d& up);
+
+// Everything connectors do for a build: pegs placed (PegPlanner), fused with their pieces by an
+// exact union (boolean.hpp), the order found; while pieces are left out of the order, one of
+// them at a time gets the alternative direction that leaves it the fewest pieces in its way
+// (its pegs chosen anew, fused again), at most max_direction_changes times.
+struct AssemblyPlan {
+  std::vector<PieceConnectors> connectors;  // per piece
+  std::vector<TriangleMesh> solids;         // per piece, with its pegs fused in
+  AssemblyOrder order;
+  int direction_changes = 0;
+  double seconds_place = 0, seconds_fuse = 0, seconds_order = 0, fuse_max_piece_seconds = 0;
+};
+Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<TriangleMesh>& pieces, const Eigen::Vector3d& up,
+                                   const ConnectOptions& options = {}, int max_direction_changes = 12,
+                                   const std::function<void(std::string_view, double)>& progress = {});
+
+}  // namespace zomefab

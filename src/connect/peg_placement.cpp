@@ -1,0 +1,359 @@
+// Every piece's insertion direction and pegs (connect.hpp, place_pegs). The paper's authors cast
+// rays from the balls along 29 of the 30 blue directions and kept the one hit from the most
+// balls; here all 62 holes are tried, and a peg counts only when it fits: it lands squarely on
+// this piece's inner surface with room for its boss, stays clear of the frame and of other
+// pegs, and the piece can come in along it without touching the frame.
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "connect/sweep_grid.hpp"
+#include "zomefab/collision.hpp"
+#include "zomefab/connect.hpp"
+#include "zomefab/coverage.hpp"
+
+namespace zomefab {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct AllPieces {
+  TriangleMesh mesh;                // every piece, one mesh
+  std::vector<int> piece_of_triangle;
+};
+
+AllPieces concatenate(const std::vector<TriangleMesh>& pieces) {
+  AllPieces all;
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    const int base = static_cast<int>(all.mesh.vertices.size());
+    all.mesh.vertices.insert(all.mesh.vertices.end(), pieces[p].vertices.begin(), pieces[p].vertices.end());
+    for (const auto& t : pieces[p].triangles) {
+      all.mesh.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+      all.piece_of_triangle.push_back(static_cast<int>(p));
+    }
+  }
+  return all;
+}
+
+// A peg as two capsules for collision tests: the shaft and the boss. The second ball id is a
+// unique negative number, so two pegs are never taken to share a ball through it.
+std::array<PartShape, 2> peg_capsules(const Frame& frame, const Peg& peg, int unique, const PegShapeOptions& shape) {
+  const Eigen::Vector3d c = frame.ball_mm(peg.ball);
+  const Eigen::Vector3d u = frame.transform.direction_to_mm(hole(peg.hole).unit);
+  const double start = hole_section(peg.color).mouth_mm + shape.ball_gap_mm;
+  const double boss_start = std::max(start, peg.root_mm - shape.boss_length_mm);
+  PartShape shaft{c + start * u, c + boss_start * u, peg_shaft_radius(peg.color, shape), peg.ball, -(10 + 2 * unique)};
+  PartShape boss{c + boss_start * u, c + peg.root_mm * u, peg_boss_radius(peg.color, shape), peg.ball, -(11 + 2 * unique)};
+  return {shaft, boss};
+}
+
+struct Context {
+  const Frame& frame;
+  const std::vector<TriangleMesh>& pieces;
+  const ConnectOptions& o;
+  AllPieces all;
+  SurfaceRaycaster all_rays;
+  std::vector<SurfaceRaycaster> piece_rays;
+  CollisionIndex frame_parts;
+  std::vector<std::uint64_t> used;  // per ball: holes taken by struts
+  std::vector<std::vector<int>> struts_of_ball;
+  Context(const Frame& f, const std::vector<TriangleMesh>& p, const ConnectOptions& opt)
+      : frame(f), pieces(p), o(opt), all(concatenate(p)), all_rays(all.mesh), frame_parts(24.0, opt.frame_clearance_mm) {
+    for (const auto& m : p) piece_rays.emplace_back(m);
+    const int nb = static_cast<int>(f.balls.size());
+    for (int i = 0; i < nb; ++i) frame_parts.insert(i, ball_shape(f, i));
+    for (int s = 0; s < static_cast<int>(f.struts.size()); ++s) frame_parts.insert(nb + s, strut_shape(f, s));
+    used.assign(f.balls.size(), 0);
+    struts_of_ball.resize(f.balls.size());
+    for (int k = 0; k < static_cast<int>(f.struts.size()); ++k) {
+      struts_of_ball[static_cast<std::size_t>(f.struts[static_cast<std::size_t>(k)].ball_a)].push_back(k);
+      struts_of_ball[static_cast<std::size_t>(f.struts[static_cast<std::size_t>(k)].ball_b)].push_back(k);
+    }
+    for (const Strut& s : f.struts) {
+      used[static_cast<std::size_t>(s.ball_a)] |= std::uint64_t{1} << s.hole_a;
+      used[static_cast<std::size_t>(s.ball_b)] |= std::uint64_t{1} << s.hole_b;
+    }
+  }
+};
+
+// The peg of `ball` through `hole` into piece `piece`, if it fits (without the other pegs).
+std::optional<Peg> try_peg(const Context& cx, int piece, int ball, int hole_index) {
+  const Hole& h = hole(hole_index);
+  const Eigen::Vector3d c = cx.frame.ball_mm(ball);
+  const Eigen::Vector3d u = cx.frame.transform.direction_to_mm(h.unit);
+  const HoleSection sec = hole_section(h.color);
+  const PegShapeOptions& shape = cx.o.shape;
+  const auto first = cx.all_rays.first_hit(c, u);
+  if (!first || cx.all.piece_of_triangle[static_cast<std::size_t>(first->triangle)] != piece) return std::nullopt;
+  if (first->normal.dot(u) >= 0) return std::nullopt;  // met from inside: the ball is not under this piece
+  const double cosine = -first->normal.dot(u);
+  if (cosine < std::cos(cx.o.max_landing_angle_deg * kPi / 180)) return std::nullopt;
+  const double length = first->t - sec.mouth_mm;
+  const double root = first->t + shape.sink_mm;
+  if (length > cx.o.max_length_mm) return std::nullopt;
+  if (root < sec.mouth_mm + shape.ball_gap_mm + shape.boss_length_mm + 0.5) return std::nullopt;  // too near: no room for a shaft
+  // The shell beyond the root: the axis and the boss's rim must all stay inside this piece with
+  // min_wall left before the outer surface.
+  const SurfaceRaycaster& own = cx.piece_rays[static_cast<std::size_t>(piece)];
+  const auto wall_ok = [&](const Eigen::Vector3d& origin, double entry_t) {
+    const auto exit = own.first_hit(origin + (entry_t + 1e-4) * u, u);
+    if (!exit || exit->normal.dot(u) <= 0) return false;
+    const double beyond = entry_t + 1e-4 + exit->t - root;
+    return beyond * cosine >= cx.o.min_wall_mm;
+  };
+  if (!wall_ok(c, first->t)) return std::nullopt;
+  const SweepBasis basis(u);
+  const double rim = peg_boss_radius(h.color, shape);
+  for (int k = 0; k < 8; ++k) {
+    const double a = 2 * kPi * k / 8;
+    const Eigen::Vector3d origin = c + rim * (std::cos(a) * basis.e1 + std::sin(a) * basis.e2);
+    const auto hit = cx.all_rays.first_hit(origin, u);
+    if (!hit || cx.all.piece_of_triangle[static_cast<std::size_t>(hit->triangle)] != piece || hit->normal.dot(u) >= 0) return std::nullopt;
+    if (hit->t > root) continue;  // the boss's rim ends below the inner surface there: fused through the shaft
+    if (!wall_ok(origin, hit->t)) return std::nullopt;
+  }
+  Peg peg;
+  peg.ball = ball;
+  peg.hole = hole_index;
+  peg.color = h.color;
+  peg.root_mm = root;
+  peg.length_mm = length;
+  peg.landing_angle_deg = std::acos(std::min(1.0, cosine)) * 180 / kPi;
+  peg.landing_mm = first->point;
+  const auto caps = peg_capsules(cx.frame, peg, 0, shape);
+  for (const PartShape& s : caps)
+    if (!cx.frame_parts.is_free(s)) return std::nullopt;
+  // The collision model lets struts of one ball crowd each other at the ball (each sits in its
+  // own hole); the boss is wider than a strut, so it must clear the struts of its own ball too.
+  for (int s : cx.struts_of_ball[static_cast<std::size_t>(ball)]) {
+    const PartShape st = strut_shape(cx.frame, s);
+    if (segment_segment_distance(caps[1].a, caps[1].b, st.a, st.b) < caps[1].radius + st.radius + cx.o.frame_clearance_mm) return std::nullopt;
+  }
+  return peg;
+}
+
+// Farthest-point choice among a direction's valid pegs.
+std::vector<Peg> choose_spread(std::vector<Peg> cands, const ConnectOptions& o) {
+  std::vector<Peg> out;
+  if (cands.empty()) return out;
+  // Deterministic start: the pair farthest apart (or the shortest single peg).
+  std::sort(cands.begin(), cands.end(), [](const Peg& a, const Peg& b) {
+    return a.length_mm != b.length_mm ? a.length_mm < b.length_mm : std::tie(a.ball, a.hole) < std::tie(b.ball, b.hole);
+  });
+  std::size_t bi = 0, bj = 0;
+  double best = -1;
+  for (std::size_t i = 0; i < cands.size(); ++i)
+    for (std::size_t j = i + 1; j < cands.size(); ++j) {
+      const double d = (cands[i].landing_mm - cands[j].landing_mm).norm();
+      if (d > best + 1e-9) best = d, bi = i, bj = j;
+    }
+  out.push_back(cands[bi]);
+  if (best >= o.min_spacing_mm) out.push_back(cands[bj]);
+  while (static_cast<int>(out.size()) < o.max_pegs_per_piece) {
+    double far = -1;
+    std::size_t fk = 0;
+    for (std::size_t k = 0; k < cands.size(); ++k) {
+      double d = std::numeric_limits<double>::infinity();
+      for (const Peg& p : out) d = std::min(d, (p.landing_mm - cands[k].landing_mm).norm());
+      if (d > far + 1e-9) far = d, fk = k;
+    }
+    if (far < o.min_spacing_mm) break;
+    out.push_back(cands[fk]);
+  }
+  return out;
+}
+
+double spread_of(const std::vector<Peg>& pegs) {
+  double s = 0;
+  for (std::size_t i = 0; i < pegs.size(); ++i)
+    for (std::size_t j = i + 1; j < pegs.size(); ++j) s = std::max(s, (pegs[i].landing_mm - pegs[j].landing_mm).norm());
+  return s;
+}
+
+double mean_length(const std::vector<Peg>& pegs) {
+  double s = 0;
+  for (const Peg& p : pegs) s += p.length_mm;
+  return pegs.empty() ? 0 : s / static_cast<double>(pegs.size());
+}
+
+}  // namespace
+
+struct PegPlanner::Impl {
+  Context cx;
+  int n = 0, nb = 0;
+  // fits[piece][hole]: the pegs of that direction that fit the piece, ignoring other pegs.
+  std::vector<std::vector<std::vector<Peg>>> fits;
+  // sweep_free[piece][hole]: the piece can come in along that direction without touching the frame.
+  std::vector<std::vector<char>> sweep_free;
+  std::vector<double> area;
+  Impl(const Frame& f, const std::vector<TriangleMesh>& p, const ConnectOptions& o) : cx(f, p, o) {}
+
+  // The best pegs of `piece` in direction `d`, given the holes and capsules others took.
+  std::vector<Peg> choose(int piece, int d, const std::vector<std::uint64_t>& taken, const CollisionIndex& placed) const {
+    std::vector<Peg> ok;
+    for (const Peg& g : fits[static_cast<std::size_t>(piece)][static_cast<std::size_t>(d)]) {
+      if ((taken[static_cast<std::size_t>(g.ball)] >> g.hole) & 1) continue;
+      bool clear = true;
+      for (const PartShape& s : peg_capsules(cx.frame, g, 1 << 20, cx.o.shape)) clear = clear && placed.is_free(s);
+      if (clear) ok.push_back(g);
+    }
+    return choose_spread(std::move(ok), cx.o);
+  }
+  static double score(const std::vector<Peg>& pegs) {
+    if (pegs.empty()) return -1e18;
+    return 1000.0 * std::min<int>(static_cast<int>(pegs.size()), 3) + spread_of(pegs) - mean_length(pegs);
+  }
+  // Holes and capsules of every piece's pegs but `skip`'s.
+  void occupied(const std::vector<PieceConnectors>& current, int skip, std::vector<std::uint64_t>& taken, CollisionIndex& placed) const {
+    taken.assign(static_cast<std::size_t>(nb), 0);
+    int unique = 0;
+    for (int q = 0; q < static_cast<int>(current.size()); ++q) {
+      if (q == skip) continue;
+      for (const Peg& g : current[static_cast<std::size_t>(q)].pegs) {
+        taken[static_cast<std::size_t>(g.ball)] |= std::uint64_t{1} << g.hole;
+        const auto caps = peg_capsules(cx.frame, g, unique, cx.o.shape);
+        placed.insert(2 * unique, caps[0]);
+        placed.insert(2 * unique + 1, caps[1]);
+        ++unique;
+      }
+    }
+  }
+  void finish(PieceConnectors& pc, int d, std::vector<Peg> pegs) const {
+    pc.direction_hole = d;
+    pc.direction = cx.frame.transform.direction_to_mm(hole(d).unit);
+    pc.pegs = std::move(pegs);
+    std::sort(pc.pegs.begin(), pc.pegs.end(), [](const Peg& a, const Peg& b) { return std::tie(a.ball, a.hole) < std::tie(b.ball, b.hole); });
+    pc.problem.clear();
+    if (pc.pegs.empty())
+      pc.problem = "no peg fits: no free hole of any direction reaches this piece squarely with the piece free to come in";
+    else if (pc.pegs.size() < 2)
+      pc.problem = fmt::format("one peg only: no direction has two free holes {:.0f} mm apart that reach this piece", cx.o.min_spacing_mm);
+  }
+};
+
+PegPlanner::PegPlanner(const Frame& frame, const std::vector<TriangleMesh>& pieces, const ConnectOptions& o)
+    : impl_(std::make_unique<Impl>(frame, pieces, o)) {
+  Impl& m = *impl_;
+  const Context& cx = m.cx;
+  m.n = static_cast<int>(pieces.size());
+  m.nb = static_cast<int>(frame.balls.size());
+  const int n = m.n, nb = m.nb;
+  // Every (piece, ball, hole) that fits, ignoring the other pegs: the expensive part, in parallel.
+  m.fits.assign(static_cast<std::size_t>(n), std::vector<std::vector<Peg>>(kHoleCount));
+  {
+    std::vector<std::vector<std::pair<int, Peg>>> per_ball(static_cast<std::size_t>(nb));
+    tbb::parallel_for(0, nb, [&](int b) {
+      for (const Hole& h : holes()) {
+        if ((cx.used[static_cast<std::size_t>(b)] >> h.index) & 1) continue;
+        const auto hit = cx.all_rays.first_hit(frame.ball_mm(b), frame.transform.direction_to_mm(h.unit));
+        if (!hit) continue;
+        const int piece = cx.all.piece_of_triangle[static_cast<std::size_t>(hit->triangle)];
+        if (auto peg = try_peg(cx, piece, b, h.index)) per_ball[static_cast<std::size_t>(b)].emplace_back(piece, *peg);
+      }
+    });
+    for (int b = 0; b < nb; ++b)
+      for (const auto& [piece, p] : per_ball[static_cast<std::size_t>(b)])
+        m.fits[static_cast<std::size_t>(piece)][static_cast<std::size_t>(p.hole)].push_back(p);
+  }
+  // Which directions let each piece come in without touching the frame (sampled vertices).
+  m.sweep_free.assign(static_cast<std::size_t>(n), std::vector<char>(kHoleCount, 0));
+  tbb::parallel_for(0, kHoleCount, [&](int d) {
+    bool any = false;
+    for (int p = 0; p < n; ++p) any = any || !m.fits[static_cast<std::size_t>(p)][static_cast<std::size_t>(d)].empty();
+    if (!any) return;
+    const FrameSweepGrid grid(frame, frame.transform.direction_to_mm(hole(d).unit), o.frame_clearance_mm);
+    for (int p = 0; p < n; ++p) {
+      const auto& f = m.fits[static_cast<std::size_t>(p)][static_cast<std::size_t>(d)];
+      if (f.empty()) continue;
+      std::vector<int> own;
+      for (const Peg& g : f) own.push_back(g.ball);
+      const int stride = std::max<int>(1, static_cast<int>(pieces[static_cast<std::size_t>(p)].vertices.size()) / std::max(1, o.sweep_samples));
+      m.sweep_free[static_cast<std::size_t>(p)][static_cast<std::size_t>(d)] =
+          grid.hits(pieces[static_cast<std::size_t>(p)], own, stride).empty() ? 1 : 0;
+    }
+  });
+  m.area.assign(static_cast<std::size_t>(n), 0);
+  for (int p = 0; p < n; ++p) {
+    const auto& mesh = pieces[static_cast<std::size_t>(p)];
+    for (const auto& t : mesh.triangles)
+      m.area[static_cast<std::size_t>(p)] +=
+          0.5 * (mesh.vertices[static_cast<std::size_t>(t[1])] - mesh.vertices[static_cast<std::size_t>(t[0])])
+                    .cross(mesh.vertices[static_cast<std::size_t>(t[2])] - mesh.vertices[static_cast<std::size_t>(t[0])])
+                    .norm();
+  }
+}
+
+PegPlanner::~PegPlanner() = default;
+
+std::vector<PieceConnectors> PegPlanner::place_all() const {
+  const Impl& m = *impl_;
+  const int n = m.n;
+  // Pieces in order of size (the largest choose first), each its best direction given the pegs
+  // already placed.
+  std::vector<int> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return m.area[static_cast<std::size_t>(a)] > m.area[static_cast<std::size_t>(b)]; });
+  std::vector<PieceConnectors> out(static_cast<std::size_t>(n));
+  for (int p : order) {
+    std::vector<std::uint64_t> taken;
+    CollisionIndex placed(24.0, m.cx.o.frame_clearance_mm);
+    m.occupied(out, p, taken, placed);
+    struct Option {
+      int dir;
+      std::vector<Peg> pegs;
+      double score;
+    };
+    std::vector<Option> options;
+    for (int d = 0; d < kHoleCount; ++d) {
+      if (!m.sweep_free[static_cast<std::size_t>(p)][static_cast<std::size_t>(d)]) continue;
+      std::vector<Peg> chosen = m.choose(p, d, taken, placed);
+      if (chosen.empty()) continue;
+      const double score = Impl::score(chosen);
+      options.push_back({d, std::move(chosen), score});
+    }
+    std::stable_sort(options.begin(), options.end(), [](const Option& a, const Option& b) { return a.score > b.score; });
+    PieceConnectors& pc = out[static_cast<std::size_t>(p)];
+    for (const Option& opt : options) pc.alternatives.push_back(opt.dir);
+    if (options.empty()) {
+      m.finish(pc, 0, {});  // sets the problem
+      pc.direction_hole = -1;
+      pc.direction = Eigen::Vector3d::Zero();
+      continue;
+    }
+    m.finish(pc, options.front().dir, options.front().pegs);
+  }
+  return out;
+}
+
+std::optional<PieceConnectors> PegPlanner::repick(int piece, int direction_hole, const std::vector<PieceConnectors>& current) const {
+  const Impl& m = *impl_;
+  if (piece < 0 || piece >= m.n || direction_hole < 0 || direction_hole >= kHoleCount) return std::nullopt;
+  if (!m.sweep_free[static_cast<std::size_t>(piece)][static_cast<std::size_t>(direction_hole)]) return std::nullopt;
+  std::vector<std::uint64_t> taken;
+  CollisionIndex placed(24.0, m.cx.o.frame_clearance_mm);
+  m.occupied(current, piece, taken, placed);
+  std::vector<Peg> chosen = m.choose(piece, direction_hole, taken, placed);
+  if (chosen.empty()) return std::nullopt;
+  PieceConnectors pc = current[static_cast<std::size_t>(piece)];
+  m.finish(pc, direction_hole, std::move(chosen));
+  return pc;
+}
+
+Result<std::vector<PieceConnectors>> place_pegs(const Frame& frame, const std::vector<TriangleMesh>& pieces, const ConnectOptions& o) {
+  if (o.max_pegs_per_piece < 1) return make_error(ErrorCode::kInvalidArgument, "at least one peg per piece is needed");
+  if (!(o.max_length_mm > 0)) return make_error(ErrorCode::kInvalidArgument, "the longest peg must be a positive length");
+  return PegPlanner(frame, pieces, o).place_all();
+}
+
+std::vector<TriangleMesh> peg_solids(const Frame& frame, const PieceConnectors& connectors, const PegShapeOptions& shape) {
+  std::vector<TriangleMesh> out;
+  for (const Peg& g : connectors.pegs) out.push_back(peg_mesh(frame, g.ball, g.hole, g.root_mm, shape));
+  return out;
+}
+
+}  // namespace zomefab

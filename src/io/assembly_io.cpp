@@ -1,0 +1,185 @@
+// assembly.json and assembly.md (assembly_io.hpp).
+#include "zomefab/assembly_io.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+
+namespace zomefab {
+
+namespace {
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Words for a direction relative to the model's up: "up", "down", or "sideways, 35° above level".
+std::string direction_words(const Eigen::Vector3d& d, const Eigen::Vector3d& up) {
+  const double elev = std::asin(std::clamp(d.normalized().dot(up.normalized()), -1.0, 1.0)) * 180 / kPi;
+  if (elev > 80) return "straight up";
+  if (elev < -80) return "straight down";
+  if (std::abs(elev) < 10) return "level";
+  return fmt::format("{:.0f}° {} level", std::abs(elev), elev > 0 ? "above" : "below");
+}
+
+}  // namespace
+
+std::vector<int> frame_layers(const Frame& frame, const Eigen::Vector3d& up) {
+  const int n = static_cast<int>(frame.balls.size());
+  std::vector<int> layer(static_cast<std::size_t>(n), -1);
+  std::vector<std::vector<int>> nbr(static_cast<std::size_t>(n));
+  for (const Strut& s : frame.struts) {
+    nbr[static_cast<std::size_t>(s.ball_a)].push_back(s.ball_b);
+    nbr[static_cast<std::size_t>(s.ball_b)].push_back(s.ball_a);
+  }
+  for (;;) {  // one breadth-first pass per connected part, each from its lowest ball
+    int start = -1;
+    double lo = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i)
+      if (layer[static_cast<std::size_t>(i)] < 0 && frame.ball_mm(i).dot(up) < lo) lo = frame.ball_mm(i).dot(up), start = i;
+    if (start < 0) break;
+    std::deque<int> q{start};
+    layer[static_cast<std::size_t>(start)] = 0;
+    while (!q.empty()) {
+      const int b = q.front();
+      q.pop_front();
+      for (int c : nbr[static_cast<std::size_t>(b)])
+        if (layer[static_cast<std::size_t>(c)] < 0) layer[static_cast<std::size_t>(c)] = layer[static_cast<std::size_t>(b)] + 1, q.push_back(c);
+    }
+  }
+  return layer;
+}
+
+nlohmann::json assembly_json(const AssemblyDoc& doc) {
+  const Frame& f = *doc.frame;
+  const auto& pieces = *doc.pieces;
+  const AssemblyOrder& ord = *doc.order;
+  const std::vector<int> layer = frame_layers(f, doc.up);
+  nlohmann::json order = nlohmann::json::array(), list = nlohmann::json::array(), unplaced = nlohmann::json::array();
+  for (int i : ord.order) order.push_back(pieces[static_cast<std::size_t>(i)].name);
+  for (int i : ord.unplaced) unplaced.push_back(pieces[static_cast<std::size_t>(i)].name);
+  std::vector<int> step(pieces.size(), -1);
+  for (std::size_t k = 0; k < ord.order.size(); ++k) step[static_cast<std::size_t>(ord.order[k])] = static_cast<int>(k + 1);
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const PrintedPiece& p = pieces[i];
+    nlohmann::json pegs = nlohmann::json::array();
+    for (const Peg& g : p.connectors.pegs)
+      pegs.push_back({{"ball", g.ball},
+                      {"hole", g.hole},
+                      {"color", color_name(g.color)},
+                      {"length_mm", g.length_mm},
+                      {"root_mm", g.root_mm},
+                      {"landing_mm", vec(g.landing_mm)},
+                      {"landing_angle_deg", g.landing_angle_deg},
+                      {"ball_mm", vec(f.ball_mm(g.ball))},
+                      {"ball_layer", layer[static_cast<std::size_t>(g.ball)]}});
+    nlohmann::json before = nlohmann::json::array();
+    for (const auto& [a, b] : ord.before)
+      if (b == static_cast<int>(i)) before.push_back(pieces[static_cast<std::size_t>(a)].name);
+    list.push_back({{"name", p.name},
+                    {"step", step[i]},
+                    {"direction", vec(p.connectors.direction)},
+                    {"direction_hole", p.connectors.direction_hole},
+                    {"pegs", pegs},
+                    {"after", before},
+                    {"peg_angle_to_printer_z_deg", p.peg_angle_deg},
+                    {"problem", p.connectors.problem}});
+  }
+  nlohmann::json layers = nlohmann::json::array();
+  for (int b = 0; b < static_cast<int>(f.balls.size()); ++b) {
+    const int l = layer[static_cast<std::size_t>(b)];
+    while (static_cast<int>(layers.size()) <= l) layers.push_back(nlohmann::json::array());
+    layers[static_cast<std::size_t>(l)].push_back(b);
+  }
+  return {{"format", "zomefab-assembly"},
+          {"version", 1},
+          {"up", vec(doc.up)},
+          {"complete", ord.complete()},
+          {"order", order},
+          {"unplaced", unplaced},
+          {"frame_layers", layers},
+          {"peg_shape",
+           {{"clearance_mm", doc.peg_shape.clearance_mm},
+            {"nub_length_mm", doc.peg_shape.nub_length_mm},
+            {"chamfer_mm", doc.peg_shape.chamfer_mm},
+            {"ball_gap_mm", doc.peg_shape.ball_gap_mm},
+            {"boss_scale", doc.peg_shape.boss_scale},
+            {"boss_length_mm", doc.peg_shape.boss_length_mm},
+            {"sink_mm", doc.peg_shape.sink_mm}}},
+          {"pieces", list}};
+}
+
+std::string assembly_markdown(const AssemblyDoc& doc) {
+  const Frame& f = *doc.frame;
+  const auto& pieces = *doc.pieces;
+  const AssemblyOrder& ord = *doc.order;
+  const std::vector<int> layer = frame_layers(f, doc.up);
+  int layers = 0;
+  for (int l : layer) layers = std::max(layers, l + 1);
+  fmt::memory_buffer out;
+  auto it = std::back_inserter(out);
+  fmt::format_to(it, "# Assembling {}\n\n", doc.model_name.empty() ? std::string("the model") : doc.model_name);
+  fmt::format_to(it,
+                 "{} balls, {} struts, {} printed pieces. Open `frame.vZome` in vZome to see the frame; "
+                 "`assembled.3mf` shows the pieces in place.\n\n",
+                 f.balls.size(), f.struts.size(), pieces.size());
+  fmt::format_to(it, "## 1. The frame, in {} layers\n\n", layers);
+  fmt::format_to(it,
+                 "Start from ball 0 of layer 0, the lowest ball (the model's up is ({:.2f}, {:.2f}, {:.2f})). "
+                 "Each later layer's balls hang one strut off the layer before. Positions are millimetres in "
+                 "the model's frame (the same as `model.stl`), measured from the lowest ball.\n\n",
+                 doc.up.x(), doc.up.y(), doc.up.z());
+  const Eigen::Vector3d origin = [&] {
+    for (int b = 0; b < static_cast<int>(f.balls.size()); ++b)
+      if (layer[static_cast<std::size_t>(b)] == 0) return f.ball_mm(b);
+    return Eigen::Vector3d(Eigen::Vector3d::Zero());
+  }();
+  std::vector<std::vector<std::string>> ball_struts(f.balls.size());
+  for (const Strut& s : f.struts) {
+    ball_struts[static_cast<std::size_t>(s.ball_a)].push_back(fmt::format("{} to ball {}", s.part_name(), s.ball_b));
+    ball_struts[static_cast<std::size_t>(s.ball_b)].push_back(fmt::format("{} to ball {}", s.part_name(), s.ball_a));
+  }
+  fmt::format_to(it, "| layer | balls |\n|---|---|\n");
+  for (int l = 0; l < layers; ++l) {
+    std::string list;
+    for (int b = 0; b < static_cast<int>(f.balls.size()); ++b)
+      if (layer[static_cast<std::size_t>(b)] == l) list += fmt::format("{}{}", list.empty() ? "" : ", ", b);
+    fmt::format_to(it, "| {} | {} |\n", l, list);
+  }
+  fmt::format_to(it, "\n## 2. The pieces, in this order\n\n");
+  fmt::format_to(it,
+                 "Each piece's pegs are parallel: hold the piece so its pegs line up with their holes and push "
+                 "it straight in along them. The order was checked in geometry: every piece slides on without "
+                 "touching the frame or a piece already on.\n\n");
+  int step = 0;
+  for (int i : ord.order) {
+    const PrintedPiece& p = pieces[static_cast<std::size_t>(i)];
+    fmt::format_to(it, "### Step {}: {}\n\n", ++step, p.name);
+    fmt::format_to(it, "Pegs point {} (direction ({:.3f}, {:.3f}, {:.3f})); push the piece in against that direction.\n\n",
+                   direction_words(-p.connectors.direction, doc.up), p.connectors.direction.x(), p.connectors.direction.y(),
+                   p.connectors.direction.z());
+    fmt::format_to(it, "| peg | into ball | ball layer | ball at (mm, from ball {}) | hole | length (mm) | the ball's struts |\n|---|---|---|---|---|---|---|\n",
+                   0);
+    int k = 0;
+    for (const Peg& g : p.connectors.pegs) {
+      const Eigen::Vector3d at = f.ball_mm(g.ball) - origin;
+      std::string struts;
+      for (const auto& s : ball_struts[static_cast<std::size_t>(g.ball)]) struts += (struts.empty() ? "" : ", ") + s;
+      fmt::format_to(it, "| {} | {} | {} | ({:.0f}, {:.0f}, {:.0f}) | {} | {:.1f} | {} |\n", ++k, g.ball, layer[static_cast<std::size_t>(g.ball)],
+                     at.x(), at.y(), at.z(), color_name(g.color), g.length_mm, struts);
+    }
+    if (!p.connectors.problem.empty()) fmt::format_to(it, "\nNote: {}.\n", p.connectors.problem);
+    fmt::format_to(it, "\n");
+  }
+  if (!ord.unplaced.empty()) {
+    fmt::format_to(it, "## Pieces without a checked order\n\n");
+    for (int i : ord.unplaced) fmt::format_to(it, "- {}\n", pieces[static_cast<std::size_t>(i)].name);
+    fmt::format_to(it, "\n");
+  }
+  return fmt::to_string(out);
+}
+
+}  // namespace zomefab

@@ -1,0 +1,193 @@
+// assembly.json against the frame and the pieces (assembly_checks.hpp). The nub is checked in
+// the piece's own mesh, by points: the hole's outline (a hair outside it) must be outside the
+// solid at the nub's depths, so the nub fits the hole; the nub's core must be inside the solid,
+// so it is there and reaches its depth; the hole's bottom must be outside, so it does not
+// bottom out.
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "validate/assembly_checks.hpp"
+#include "zomefab/connect.hpp"
+#include "zomefab/free_region.hpp"
+#include "zomefab/peg.hpp"
+
+namespace zomefab {
+
+namespace {
+Eigen::Vector3d vec3(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+}  // namespace
+
+Result<ListedAssembly> read_assembly(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "assembly.json", std::ios::binary);
+  if (!in) return make_error(ErrorCode::kIo, "assembly.json is missing");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  ListedAssembly a;
+  try {
+    const auto j = nlohmann::json::parse(ss.str());
+    if (j.value("format", std::string()) != "zomefab-assembly")
+      return make_error(ErrorCode::kFormat, "assembly.json: \"format\" is not \"zomefab-assembly\"");
+    for (const auto& n : j.at("order")) a.order.push_back(n.get<std::string>());
+    const auto& shape = j.at("peg_shape");
+    a.clearance_mm = shape.at("clearance_mm").get<double>();
+    a.nub_length_mm = shape.at("nub_length_mm").get<double>();
+    a.chamfer_mm = shape.at("chamfer_mm").get<double>();
+    for (const auto& jp : j.at("pieces")) {
+      ListedPiece p;
+      p.name = jp.at("name").get<std::string>();
+      p.direction = vec3(jp.at("direction"));
+      for (const auto& g : jp.at("pegs"))
+        p.pegs.push_back({g.at("ball").get<int>(), g.at("hole").get<int>(), g.at("color").get<std::string>(), g.at("length_mm").get<double>(),
+                          g.at("root_mm").get<double>()});
+      if (!a.pieces.emplace(p.name, p).second) return make_error(ErrorCode::kFormat, fmt::format("assembly.json lists {} twice", p.name));
+    }
+  } catch (const std::exception& e) {
+    return make_error(ErrorCode::kFormat, fmt::format("assembly.json is malformed: {}", e.what()));
+  }
+  return a;
+}
+
+AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, const std::vector<AssembledPiece>& pieces,
+                                   const std::function<void(const std::string&, const std::string&)>& add) {
+  AssemblyCheckCounts counts;
+  const int nb = static_cast<int>(f.balls.size());
+  std::vector<std::uint64_t> strut_holes(static_cast<std::size_t>(std::max(nb, 0)), 0);
+  for (const Strut& s : f.struts) {
+    if (s.ball_a < 0 || s.ball_a >= nb || s.ball_b < 0 || s.ball_b >= nb || s.hole_a < 0 || s.hole_a >= kHoleCount || s.hole_b < 0 ||
+        s.hole_b >= kHoleCount)
+      continue;  // reported by validate_frame
+    strut_holes[static_cast<std::size_t>(s.ball_a)] |= std::uint64_t{1} << s.hole_a;
+    strut_holes[static_cast<std::size_t>(s.ball_b)] |= std::uint64_t{1} << s.hole_b;
+  }
+  std::map<std::string, const TriangleMesh*> mesh_of;
+  for (const AssembledPiece& p : pieces) mesh_of[p.name] = p.mesh;
+
+  // Every piece listed, and in the order once.
+  for (const AssembledPiece& p : pieces)
+    if (!a.pieces.count(p.name)) add("assembly", fmt::format("assembly.json does not list {}", p.name));
+  {
+    std::set<std::string> seen;
+    for (const std::string& n : a.order) {
+      if (!mesh_of.count(n)) add("assembly", fmt::format("assembly.json's order names {}, which pieces.json does not list", n));
+      if (!seen.insert(n).second) add("assembly", fmt::format("assembly.json's order lists {} twice", n));
+    }
+    for (const AssembledPiece& p : pieces)
+      if (!seen.count(p.name)) add("assembly order", fmt::format("{} has no place in the assembly order", p.name));
+  }
+
+  // Pegs: real holes, free, the right colour, used once, parallel per piece, and the nub where
+  // it belongs in the piece's mesh.
+  std::set<std::pair<int, int>> used;
+  struct NubTask {
+    const ListedPiece* piece;
+    const ListedPeg* peg;
+  };
+  std::vector<NubTask> nubs;
+  for (const auto& [name, p] : a.pieces) {
+    if (p.pegs.empty()) add("pegs", fmt::format("{} has no peg: nothing holds it on the frame", name));
+    if (!(std::abs(p.direction.norm() - 1) < 1e-6)) add("pegs", fmt::format("{}: its direction is not a unit vector", name));
+    for (const ListedPeg& g : p.pegs) {
+      ++counts.pegs;
+      const std::string where = fmt::format("{}: the peg into ball {} hole {}", name, g.ball, g.hole);
+      if (g.ball < 0 || g.ball >= nb || g.hole < 0 || g.hole >= kHoleCount) {
+        add("pegs", where + " names no ball or hole of the frame");
+        continue;
+      }
+      const Hole& h = hole(g.hole);
+      if (g.color != color_name(h.color)) add("pegs", fmt::format("{} says {}, but that hole is {}", where, g.color, color_name(h.color)));
+      if ((strut_holes[static_cast<std::size_t>(g.ball)] >> g.hole) & 1) add("pegs", where + " goes into a hole a strut already uses");
+      if (!used.emplace(g.ball, g.hole).second) add("pegs", where + " goes into a hole another peg uses");
+      const Eigen::Vector3d u = f.transform.direction_to_mm(h.unit);
+      if (u.dot(p.direction) < 1 - 1e-9) add("pegs", fmt::format("{} is not parallel to the piece's direction ({:.2f}° apart)", where,
+                                                                 std::acos(std::clamp(u.dot(p.direction), -1.0, 1.0)) * 180 / 3.14159265358979));
+      if (mesh_of.count(name) && mesh_of[name]) nubs.push_back({&p, &g});
+    }
+  }
+  std::vector<std::string> nub_problems(nubs.size());
+  std::map<std::string, std::unique_ptr<SurfaceDistance>> distance;
+  for (const NubTask& t : nubs)
+    if (!distance.count(t.piece->name)) distance[t.piece->name] = std::make_unique<SurfaceDistance>(*mesh_of[t.piece->name]);
+  tbb::parallel_for(std::size_t{0}, nubs.size(), [&](std::size_t k) {
+    const ListedPeg& g = *nubs[k].peg;
+    const SurfaceDistance& sd = *distance.at(nubs[k].piece->name);
+    const Hole& h = hole(g.hole);
+    const HoleFrame hf = hole_frame(g.hole);
+    const Eigen::Matrix3d& R = f.transform.rotation;
+    const Eigen::Vector3d c = f.ball_mm(g.ball), z = R * hf.axis, x = R * hf.ref, y = z.cross(x);
+    const HoleSection sec = hole_section(h.color);
+    const auto at = [&](const Eigen::Vector2d& q, double depth) { return c + (sec.mouth_mm - depth) * z + q.x() * x + q.y() * y; };
+    std::string msg;
+    // The outline, a hair outside, over the nub's straight length: outside the solid.
+    const std::vector<Eigen::Vector2d> outline = hole_outline(h.color);
+    for (double depth : {0.3, a.nub_length_mm / 2, a.nub_length_mm - a.chamfer_mm - 0.05})
+      for (std::size_t i = 0; i < outline.size() && msg.empty(); ++i) {
+        const Eigen::Vector2d v = outline[i], w = outline[(i + 1) % outline.size()];
+        for (const Eigen::Vector2d& q : {v, Eigen::Vector2d((v + w) / 2)}) {
+          const Eigen::Vector2d out = q + 0.01 * q.normalized();
+          if (sd.inside(at(out, depth)))
+            msg = fmt::format("the nub reaches past the hole's outline {:.1f} mm below the mouth", depth);
+        }
+      }
+    // The core: inside at the nub's straight part; the socket's bottom: outside.
+    if (msg.empty())
+      for (double depth : {0.3, a.nub_length_mm - a.chamfer_mm - 0.05})
+        if (!sd.inside(at(Eigen::Vector2d::Zero(), depth))) msg = fmt::format("no nub {:.1f} mm below the hole's mouth", depth);
+    if (msg.empty() && sd.inside(at(Eigen::Vector2d::Zero(), sec.depth_mm + 0.05)))
+      msg = "the nub is longer than the socket is deep";
+    if (msg.empty()) {
+      // Filling the hole: the outline shrunk by the clearance and a little more is inside.
+      for (const Eigen::Vector2d& q : outline) {
+        const Eigen::Vector2d in = q - (a.clearance_mm + 0.1) * q.normalized() / std::max(1e-9, std::cos(3.14159265358979 / static_cast<double>(outline.size())));
+        if (!sd.inside(at(in, a.nub_length_mm / 2))) {
+          msg = fmt::format("the nub is thinner than the hole less {:.2f} mm clearance", a.clearance_mm);
+          break;
+        }
+      }
+    }
+    if (!msg.empty()) nub_problems[k] = fmt::format("{}: the peg into ball {} hole {}: {}", nubs[k].piece->name, g.ball, g.hole, msg);
+  });
+  for (const std::string& m : nub_problems)
+    if (!m.empty()) add("peg nubs", m);
+
+  // The order replayed: each piece swept in along its direction against the frame (but the
+  // balls its pegs plug into) and every piece before it.
+  std::vector<std::string> placed;
+  std::vector<std::pair<std::string, std::string>> sweep_pairs;  // (moving, still or "" for the frame)
+  for (const std::string& n : a.order) {
+    if (!mesh_of.count(n) || !mesh_of[n] || !a.pieces.count(n)) continue;
+    sweep_pairs.emplace_back(n, "");
+    for (const std::string& q : placed) sweep_pairs.emplace_back(n, q);
+    placed.push_back(n);
+  }
+  std::vector<std::string> sweep_problems(sweep_pairs.size());
+  tbb::parallel_for(std::size_t{0}, sweep_pairs.size(), [&](std::size_t k) {
+    const auto& [n, q] = sweep_pairs[k];
+    const ListedPiece& lp = a.pieces.at(n);
+    if (q.empty()) {
+      std::vector<int> own;
+      for (const ListedPeg& g : lp.pegs) own.push_back(g.ball);
+      const auto hits = sweep_frame_hits(f, *mesh_of.at(n), lp.direction, own, 0.0);
+      if (!hits.empty())
+        sweep_problems[k] = fmt::format("{} touches {} frame part(s) on its way in (e.g. {} {})", n, hits.size(),
+                                        hits.front() < nb ? "ball" : "strut", hits.front() < nb ? hits.front() : hits.front() - nb);
+      return;
+    }
+    const SweepHit hit = sweep_blocked(*mesh_of.at(n), lp.direction, *mesh_of.at(q));
+    if (hit.rays > 0)
+      sweep_problems[k] = fmt::format("{} runs into {} (placed before it) on its way in, near ({:.1f}, {:.1f}, {:.1f}) mm", n, q, hit.at.x(),
+                                      hit.at.y(), hit.at.z());
+  });
+  counts.sweeps = static_cast<int>(sweep_pairs.size());
+  for (const std::string& m : sweep_problems)
+    if (!m.empty()) add("assembly order", m);
+  return counts;
+}
+
+}  // namespace zomefab

@@ -1,0 +1,54 @@
+// The validator's checks of assembly.json (private to src/validate): pegs in free holes of the
+// right shape at the right depth, parallel per piece, and the order replayed by sweeping every
+// piece in against the frame and the pieces already on.
+#pragma once
+#include <Eigen/Core>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "zomefab/frame.hpp"
+#include "zomefab/mesh.hpp"
+#include "zomefab/status.hpp"
+
+namespace zomefab {
+
+struct ListedPeg {
+  int ball = -1, hole = -1;
+  std::string color;
+  double length_mm = 0, root_mm = 0;
+};
+
+struct ListedPiece {
+  std::string name;
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();
+  std::vector<ListedPeg> pegs;
+};
+
+struct ListedAssembly {
+  std::vector<std::string> order;
+  std::map<std::string, ListedPiece> pieces;
+  double clearance_mm = 0, nub_length_mm = 0, chamfer_mm = 0;
+};
+
+// DIR/assembly.json, read; an error when it is missing or malformed.
+Result<ListedAssembly> read_assembly(const std::filesystem::path& dir);
+
+// A piece as the validator read it: model millimetres, null when it could not be read.
+struct AssembledPiece {
+  std::string name;
+  const TriangleMesh* mesh = nullptr;
+};
+
+struct AssemblyCheckCounts {
+  int pegs = 0;
+  int sweeps = 0;  // (piece, obstacle) pairs swept
+};
+
+// Every check of the file against the frame and the pieces; problems go to `add(kind, text)`.
+AssemblyCheckCounts check_assembly(const Frame& frame, const ListedAssembly& assembly, const std::vector<AssembledPiece>& pieces,
+                                   const std::function<void(const std::string&, const std::string&)>& add);
+
+}  // namespace zomefab

@@ -1,0 +1,101 @@
+// Swept motion and the assembly order (connect.hpp): boxes whose blocking relation is known.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+
+#include "shapes.hpp"
+#include "zomefab/connect.hpp"
+
+namespace zomefab {
+namespace {
+
+using test::make_box;
+
+// A box whose faces are n × n grids (welded, closed): vertices close enough for the sweep's
+// vertex rays to meet the frame's balls and struts.
+TriangleMesh make_fine_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int n) {
+  TriangleMesh m;
+  std::map<std::array<long long, 3>, int> index;
+  const auto vertex = [&](const Eigen::Vector3d& p) {
+    const std::array<long long, 3> k{std::llround(p.x() * 1e6), std::llround(p.y() * 1e6), std::llround(p.z() * 1e6)};
+    const auto it = index.find(k);
+    if (it != index.end()) return it->second;
+    m.vertices.push_back(p);
+    return index[k] = static_cast<int>(m.vertices.size() - 1);
+  };
+  const Eigen::Vector3d size = hi - lo;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      const auto at = [&](int i, int j) {
+        Eigen::Vector3d p = lo;
+        p[axis] += side * size[axis];
+        p[u] += size[u] * i / n;
+        p[v] += size[v] * j / n;
+        return vertex(p);
+      };
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          const int a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+          if (side == 1) m.triangles.push_back({a, b, c}), m.triangles.push_back({a, c, d});
+          else m.triangles.push_back({a, c, b}), m.triangles.push_back({a, d, c});
+        }
+    }
+  return m;
+}
+
+TEST(Sweep, SideBySideBoxesSlideAlongTheirWall) {
+  // Two slabs side by side with a 0.3 mm kerf: moving along the wall passes; tilted towards the
+  // neighbour it runs into it.
+  const TriangleMesh a = make_box({0, 0, 0}, {10, 10, 2.5});
+  const TriangleMesh b = make_box({10.3, 0, 0}, {20, 10, 2.5});
+  EXPECT_EQ(sweep_blocked(b, Eigen::Vector3d::UnitZ(), a).rays, 0u);
+  EXPECT_EQ(sweep_blocked(b, Eigen::Vector3d(1, 0, 1).normalized(), a).rays, 0u);  // tilted away
+  EXPECT_GT(sweep_blocked(b, Eigen::Vector3d(-1, 0, 1).normalized(), a).rays, 0u);  // tilted towards
+}
+
+TEST(AssemblyOrder, APieceThatStandsInAnothersWayGoesOnAfterIt) {
+  // b lies under a's overhang: coming in from +z, b would pass through a, so b goes first,
+  // although the tie-break (lowest along `up` = -z first) would put a first.
+  const std::vector<TriangleMesh> pieces{make_box({0, 0, 10}, {10, 10, 12}), make_box({5, 0, 0}, {15, 10, 2})};
+  const std::vector<Eigen::Vector3d> dirs{Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ()};
+  const AssemblyOrder o = assembly_order(pieces, dirs, -Eigen::Vector3d::UnitZ());
+  ASSERT_TRUE(o.complete());
+  EXPECT_EQ(o.order, (std::vector<int>{1, 0}));
+  ASSERT_EQ(o.before.size(), 1u);
+  EXPECT_EQ(o.before.front(), std::make_pair(1, 0));
+  // Without the overhang the tie-break decides.
+  const std::vector<TriangleMesh> apart{make_box({0, 0, 10}, {10, 10, 12}), make_box({20, 0, 0}, {30, 10, 2})};
+  EXPECT_EQ(assembly_order(apart, dirs, -Eigen::Vector3d::UnitZ()).order, (std::vector<int>{0, 1}));
+}
+
+TEST(AssemblyOrder, PiecesThatBlockEachOtherAreReported) {
+  // a comes in from +z under b; b comes in from -z over a: each needs the other gone.
+  const std::vector<TriangleMesh> pieces{make_box({0, 0, 0}, {10, 10, 2}), make_box({5, 0, 10}, {15, 10, 12})};
+  const std::vector<Eigen::Vector3d> dirs{Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()};
+  const AssemblyOrder o = assembly_order(pieces, dirs, Eigen::Vector3d::UnitZ());
+  EXPECT_FALSE(o.complete());
+  EXPECT_EQ(o.unplaced, (std::vector<int>{0, 1}));
+  EXPECT_TRUE(o.order.empty());
+  EXPECT_EQ(o.problems.size(), 1u);
+}
+
+TEST(Sweep, FrameHitsAreTheBallsInTheWay) {
+  // A cube frame; a plate over it moving in from +z (the frame's +z side) touches nothing, a
+  // plate under the frame coming in from +z must pass through it.
+  const Frame f = test::make_cube_frame();
+  const double e = f.ball_mm(7).z();  // the cube's edge, mm
+  const TriangleMesh above = make_fine_box({-20, -20, e + 15}, {e + 20, e + 20, e + 17.5}, 60);
+  const TriangleMesh below = make_fine_box({-20, -20, -17.5}, {e + 20, e + 20, -15}, 60);
+  ASSERT_GT(analyze_mesh(below).signed_volume, 0);
+  ASSERT_TRUE(analyze_mesh(below).closed());
+  EXPECT_TRUE(sweep_frame_hits(f, above, Eigen::Vector3d::UnitZ(), {}, 0.5).empty());
+  EXPECT_FALSE(sweep_frame_hits(f, below, Eigen::Vector3d::UnitZ(), {}, 0.5).empty());
+  EXPECT_TRUE(sweep_frame_hits(f, below, -Eigen::Vector3d::UnitZ(), {}, 0.5).empty());
+}
+
+}  // namespace
+}  // namespace zomefab

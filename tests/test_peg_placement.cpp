@@ -1,0 +1,109 @@
+// Peg directions and pegs (connect.hpp, place_pegs) on frames and plates whose answer is known.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "shapes.hpp"
+#include "zomefab/boolean.hpp"
+#include "zomefab/connect.hpp"
+
+namespace zomefab {
+namespace {
+
+using test::make_box;
+
+int hole_towards(const Eigen::Vector3d& d) {
+  for (const Hole& h : holes())
+    if (h.unit.dot(d.normalized()) > 1 - 1e-12) return h.index;
+  return -1;
+}
+
+// Two balls one B0 apart along x, at z = 0; a 2.5 mm plate over them at z = 30.
+struct TwoBalls {
+  Frame frame;
+  TriangleMesh plate = make_box({-60, -60, 30}, {110, 60, 32.5});
+  TwoBalls() {
+    frame.add_ball(GVec3{});
+    frame.add_ball(strut_vector(0, *find_part("B0")));
+    EXPECT_TRUE(frame.add_strut(0, 1).has_value());
+  }
+};
+
+TEST(PegPlacement, TwoBallsUnderAPlateGiveTwoParallelPegsStraightUp) {
+  TwoBalls t;
+  const auto r = place_pegs(t.frame, {t.plate});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->size(), 1u);
+  const PieceConnectors& c = r->front();
+  EXPECT_TRUE(c.problem.empty()) << c.problem;
+  EXPECT_EQ(c.direction_hole, hole_towards(Eigen::Vector3d::UnitZ()));  // the shortest pegs
+  ASSERT_EQ(c.pegs.size(), 2u);
+  const double mouth = hole_section(Color::kBlue).mouth_mm;
+  for (const Peg& g : c.pegs) {
+    EXPECT_EQ(g.hole, c.direction_hole);  // parallel: one hole direction for the piece
+    EXPECT_NEAR(g.length_mm, 30 - mouth, 1e-9);
+    EXPECT_NEAR(g.root_mm, 30 + ConnectOptions{}.shape.sink_mm, 1e-9);
+    EXPECT_NEAR(g.landing_angle_deg, 0, 1e-9);
+  }
+  EXPECT_NE(c.pegs[0].ball, c.pegs[1].ball);
+}
+
+TEST(PegPlacement, APieceThatCanGetOnlyOnePegIsReported) {
+  Frame one;
+  one.add_ball(GVec3{});
+  const auto r = place_pegs(one, {make_box({-60, -60, 30}, {60, 60, 32.5})});
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->front().pegs.size(), 1u);
+  EXPECT_NE(r->front().problem.find("one peg"), std::string::npos);
+}
+
+TEST(PegPlacement, APlateOutOfReachGetsNoPegAndSaysWhy) {
+  TwoBalls t;
+  ConnectOptions o;
+  o.max_length_mm = 15;  // the plate is 21 mm from the holes' mouths
+  const auto r = place_pegs(t.frame, {t.plate}, o);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->front().pegs.empty());
+  EXPECT_NE(r->front().problem.find("no peg"), std::string::npos);
+}
+
+TEST(PegPlacement, AHoleIsUsedOnceAndOnlyWhenFree) {
+  // Two plates, one over the other side: every peg in its own free hole.
+  TwoBalls t;
+  const TriangleMesh under = make_box({-60, -60, -32.5}, {110, 60, -30});
+  const auto r = place_pegs(t.frame, {t.plate, under});
+  ASSERT_TRUE(r.ok());
+  std::set<std::pair<int, int>> used;
+  for (const PieceConnectors& c : *r)
+    for (const Peg& g : c.pegs) {
+      EXPECT_TRUE(used.emplace(g.ball, g.hole).second);
+      for (const Strut& s : t.frame.struts) EXPECT_FALSE((s.ball_a == g.ball && s.hole_a == g.hole) || (s.ball_b == g.ball && s.hole_b == g.hole));
+    }
+  EXPECT_EQ(used.size(), 4u);
+  EXPECT_EQ((*r)[1].direction_hole, hole_towards(-Eigen::Vector3d::UnitZ()));
+}
+
+TEST(PegPlacement, PegsFuseIntoOneSolidWithThePiece) {
+  TwoBalls t;
+  const auto r = place_pegs(t.frame, {t.plate});
+  ASSERT_TRUE(r.ok());
+  std::vector<TriangleMesh> parts{t.plate};
+  for (TriangleMesh& m : peg_solids(t.frame, r->front(), ConnectOptions{}.shape)) parts.push_back(std::move(m));
+  ASSERT_EQ(parts.size(), 3u);
+  const auto fused = mesh_union(parts);
+  ASSERT_TRUE(fused.ok()) << fused.error().message;
+  const MeshReport rep = analyze_mesh(*fused);
+  EXPECT_EQ(rep.components, 1u);
+  EXPECT_TRUE(rep.closed() && rep.manifold());
+  // The pegs add their volume outside the plate: more than the shafts alone, less than if the
+  // plate were not there.
+  double pegs = 0;
+  for (std::size_t i = 1; i < parts.size(); ++i) pegs += analyze_mesh(parts[i]).signed_volume;
+  const double added = rep.signed_volume - analyze_mesh(t.plate).signed_volume;
+  EXPECT_GT(added, 0.5 * pegs);
+  EXPECT_LT(added, pegs);
+}
+
+}  // namespace
+}  // namespace zomefab
