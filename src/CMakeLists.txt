@@ -46,6 +46,7 @@ add_library(zomefab_core STATIC
   connect/sweep.cpp
   connect/assembly_order.cpp
   connect/assembly_plan.cpp
+  connect/piece_label.cpp
 )
 target_include_directories(zomefab_core
   PUBLIC ${PROJECT_SOURCE_DIR}/include

@@ -41,7 +41,10 @@ struct ConnectOptions {
 struct Peg {
   int ball = -1, hole = -1;
   Color color = Color::kBlue;
-  double root_mm = 0;    // ball centre to the shaft's end inside the shell, along the axis
+  double root_mm = 0;    // ball centre to the boss's last ring (its lowest corner), along the axis
+  // Each corner of the boss's last ring raised to sink_mm into the shell along its own line
+  // (a tilted inner surface), ball centre to corner along the axis, in hole_outline's order.
+  std::vector<double> boss_top_mm;
   double length_mm = 0;  // hole mouth to the shell's inner surface along the axis
   double landing_angle_deg = 0;  // between the axis and the inner surface's inward normal
   Eigen::Vector3d landing_mm = Eigen::Vector3d::Zero();  // where the axis meets the inner surface
@@ -139,5 +142,28 @@ struct AssemblyPlan {
 Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<TriangleMesh>& pieces, const Eigen::Vector3d& up,
                                    const ConnectOptions& options = {}, int max_direction_changes = 12,
                                    const std::function<void(std::string_view, double)>& progress = {});
+
+// Piece labels: the piece's number engraved in its inner face (it faces the frame, unseen once
+// assembled), where that face is flattest and farthest from the piece's edges and its pegs.
+// Engraved rather than embossed: a groove prints without support whichever way the piece lies.
+struct LabelOptions {
+  double height_mm = 8.0;   // glyph height (strokes label_stroke_width(height))
+  double depth_mm = 0.6;    // groove depth, of a 2.5 mm shell
+  double max_tilt_deg = 15;  // the inner face under the label stays within this of flat
+  double margin_mm = 2.0;   // from the piece's edges and the pegs' bosses
+};
+struct LabelPlacement {
+  bool placed = false;
+  std::string text;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();   // on the inner face, model mm
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();   // out of the solid (towards the frame)
+  Eigen::Vector3d reading = Eigen::Vector3d::Zero();  // the text's +x
+};
+// `model` is the scaled input surface and `thickness_mm` the shell's: the inner face is where
+// the piece is that deep. Not placed when no spot is flat and wide enough.
+LabelPlacement place_label(const TriangleMesh& piece, const TriangleMesh& model, double thickness_mm, const std::string& text,
+                           const PieceConnectors& connectors, const Frame& frame, const LabelOptions& options = {});
+// The piece with the label engraved (mesh_difference); the piece unchanged when not placed.
+Result<TriangleMesh> engrave_label(const TriangleMesh& piece, const LabelPlacement& label, const LabelOptions& options = {});
 
 }  // namespace zomefab

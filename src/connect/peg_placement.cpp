@@ -9,6 +9,10 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <array>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
 #include <numeric>
 
 #include "connect/sweep_grid.hpp"
@@ -81,58 +85,77 @@ struct Context {
   }
 };
 
+// Why candidate pegs were turned down (counted for the report).
+enum Reject { kOtherPiece, kFromInside, kGrazing, kTooLong, kTooShort, kWall, kRim, kRimWall, kFrame, kOwnStruts, kRejectKinds };
+std::array<std::atomic<long>, kRejectKinds> g_rejects{};
+
 // The peg of `ball` through `hole` into piece `piece`, if it fits (without the other pegs).
 std::optional<Peg> try_peg(const Context& cx, int piece, int ball, int hole_index) {
+  const auto no = [](Reject r) {
+    ++g_rejects[r];
+    return std::nullopt;
+  };
   const Hole& h = hole(hole_index);
   const Eigen::Vector3d c = cx.frame.ball_mm(ball);
   const Eigen::Vector3d u = cx.frame.transform.direction_to_mm(h.unit);
   const HoleSection sec = hole_section(h.color);
   const PegShapeOptions& shape = cx.o.shape;
   const auto first = cx.all_rays.first_hit(c, u);
-  if (!first || cx.all.piece_of_triangle[static_cast<std::size_t>(first->triangle)] != piece) return std::nullopt;
-  if (first->normal.dot(u) >= 0) return std::nullopt;  // met from inside: the ball is not under this piece
+  if (!first || cx.all.piece_of_triangle[static_cast<std::size_t>(first->triangle)] != piece) return no(kOtherPiece);
+  if (first->normal.dot(u) >= 0) return no(kFromInside);  // met from inside: the ball is not under this piece
   const double cosine = -first->normal.dot(u);
-  if (cosine < std::cos(cx.o.max_landing_angle_deg * kPi / 180)) return std::nullopt;
+  if (cosine < std::cos(cx.o.max_landing_angle_deg * kPi / 180)) return no(kGrazing);
   const double length = first->t - sec.mouth_mm;
   const double root = first->t + shape.sink_mm;
-  if (length > cx.o.max_length_mm) return std::nullopt;
-  if (root < sec.mouth_mm + shape.ball_gap_mm + shape.boss_length_mm + 0.5) return std::nullopt;  // too near: no room for a shaft
-  // The shell beyond the root: the axis and the boss's rim must all stay inside this piece with
-  // min_wall left before the outer surface.
+  if (length > cx.o.max_length_mm) return no(kTooLong);
+  if (root < sec.mouth_mm + shape.ball_gap_mm + shape.boss_length_mm + 0.5) return no(kTooShort);  // too near: no room for a shaft
+  // The shell beyond the root: the axis and the boss's corners must stay inside this piece with
+  // min_wall left before the outer surface. On a tilted inner surface a flat root would either
+  // stop short of the shell on one side or break through it on the other, so each corner of the
+  // boss's last ring gets its own height: sink_mm into the shell where its own line meets it
+  // (less where the shell is thin).
   const SurfaceRaycaster& own = cx.piece_rays[static_cast<std::size_t>(piece)];
-  const auto wall_ok = [&](const Eigen::Vector3d& origin, double entry_t) {
+  const auto exit_at = [&](const Eigen::Vector3d& origin, double entry_t) -> std::optional<double> {
     const auto exit = own.first_hit(origin + (entry_t + 1e-4) * u, u);
-    if (!exit || exit->normal.dot(u) <= 0) return false;
-    const double beyond = entry_t + 1e-4 + exit->t - root;
-    return beyond * cosine >= cx.o.min_wall_mm;
+    if (!exit || exit->normal.dot(u) <= 0) return std::nullopt;
+    return entry_t + 1e-4 + exit->t;
   };
-  if (!wall_ok(c, first->t)) return std::nullopt;
-  const SweepBasis basis(u);
-  const double rim = peg_boss_radius(h.color, shape);
-  for (int k = 0; k < 8; ++k) {
-    const double a = 2 * kPi * k / 8;
-    const Eigen::Vector3d origin = c + rim * (std::cos(a) * basis.e1 + std::sin(a) * basis.e2);
+  const auto axis_exit = exit_at(c, first->t);
+  if (!axis_exit || (*axis_exit - root) * cosine < cx.o.min_wall_mm) return no(kWall);
+  const TriangleMesh probe = peg_mesh(cx.frame, ball, hole_index, root, shape);
+  const std::size_t corners = hole_outline(h.color).size();
+  std::vector<double> heights;
+  for (std::size_t k = probe.vertices.size() - corners; k < probe.vertices.size(); ++k) {
+    const Eigen::Vector3d& v = probe.vertices[k];
+    const Eigen::Vector3d origin = v - (v - c).dot(u) * u;  // the corner's line, from the ball's plane
     const auto hit = cx.all_rays.first_hit(origin, u);
-    if (!hit || cx.all.piece_of_triangle[static_cast<std::size_t>(hit->triangle)] != piece || hit->normal.dot(u) >= 0) return std::nullopt;
-    if (hit->t > root) continue;  // the boss's rim ends below the inner surface there: fused through the shaft
-    if (!wall_ok(origin, hit->t)) return std::nullopt;
+    if (!hit || cx.all.piece_of_triangle[static_cast<std::size_t>(hit->triangle)] != piece || hit->normal.dot(u) >= 0) return no(kRim);
+    const auto out = exit_at(origin, hit->t);
+    if (!out) return no(kRimWall);
+    const double cos_k = std::max(0.2, -hit->normal.dot(u));
+    const double height = std::min(hit->t + shape.sink_mm, *out - cx.o.min_wall_mm / cos_k);
+    if (height < hit->t + 0.3) return no(kRimWall);  // the shell is too thin there to hold the boss
+    heights.push_back(height);
   }
+  const double nominal = std::min(root, *std::min_element(heights.begin(), heights.end()));
+  if (nominal < sec.mouth_mm + shape.ball_gap_mm + shape.boss_length_mm + 0.5) return no(kTooShort);
   Peg peg;
   peg.ball = ball;
   peg.hole = hole_index;
   peg.color = h.color;
-  peg.root_mm = root;
+  peg.root_mm = nominal;
+  peg.boss_top_mm = std::move(heights);
   peg.length_mm = length;
   peg.landing_angle_deg = std::acos(std::min(1.0, cosine)) * 180 / kPi;
   peg.landing_mm = first->point;
   const auto caps = peg_capsules(cx.frame, peg, 0, shape);
   for (const PartShape& s : caps)
-    if (!cx.frame_parts.is_free(s)) return std::nullopt;
+    if (!cx.frame_parts.is_free(s)) return no(kFrame);
   // The collision model lets struts of one ball crowd each other at the ball (each sits in its
   // own hole); the boss is wider than a strut, so it must clear the struts of its own ball too.
   for (int s : cx.struts_of_ball[static_cast<std::size_t>(ball)]) {
     const PartShape st = strut_shape(cx.frame, s);
-    if (segment_segment_distance(caps[1].a, caps[1].b, st.a, st.b) < caps[1].radius + st.radius + cx.o.frame_clearance_mm) return std::nullopt;
+    if (segment_segment_distance(caps[1].a, caps[1].b, st.a, st.b) < caps[1].radius + st.radius + cx.o.frame_clearance_mm) return no(kOwnStruts);
   }
   return peg;
 }
@@ -291,6 +314,17 @@ PegPlanner::PegPlanner(const Frame& frame, const std::vector<TriangleMesh>& piec
 PegPlanner::~PegPlanner() = default;
 
 std::vector<PieceConnectors> PegPlanner::place_all() const {
+  if (std::getenv("ZOMEFAB_DEBUG_PEGS")) {
+    const char* names[] = {"other piece", "from inside", "grazing", "too long", "too short", "wall", "rim", "rim wall", "frame", "own struts"};
+    for (int r = 0; r < kRejectKinds; ++r) std::fprintf(stderr, "peg rejects: %s %ld\n", names[r], g_rejects[r].load());
+    int free_dirs = 0, fit_dirs = 0;
+    for (int p = 0; p < impl_->n; ++p)
+      for (int d = 0; d < kHoleCount; ++d) {
+        fit_dirs += !impl_->fits[static_cast<std::size_t>(p)][static_cast<std::size_t>(d)].empty();
+        free_dirs += impl_->sweep_free[static_cast<std::size_t>(p)][static_cast<std::size_t>(d)];
+      }
+    std::fprintf(stderr, "piece directions with pegs %d, of which sweep-free %d\n", fit_dirs, free_dirs);
+  }
   const Impl& m = *impl_;
   const int n = m.n;
   // Pieces in order of size (the largest choose first), each its best direction given the pegs
@@ -352,7 +386,16 @@ Result<std::vector<PieceConnectors>> place_pegs(const Frame& frame, const std::v
 
 std::vector<TriangleMesh> peg_solids(const Frame& frame, const PieceConnectors& connectors, const PegShapeOptions& shape) {
   std::vector<TriangleMesh> out;
-  for (const Peg& g : connectors.pegs) out.push_back(peg_mesh(frame, g.ball, g.hole, g.root_mm, shape));
+  for (const Peg& g : connectors.pegs) {
+    TriangleMesh m = peg_mesh(frame, g.ball, g.hole, g.root_mm, shape);
+    // The boss's last ring (peg_mesh_local's last ring: the mesh's last vertices, in outline
+    // order) raised corner by corner to where the shell is.
+    const Eigen::Vector3d u = frame.transform.direction_to_mm(hole(g.hole).unit);
+    const std::size_t n = g.boss_top_mm.size();
+    for (std::size_t k = 0; k < n && n <= m.vertices.size(); ++k)
+      m.vertices[m.vertices.size() - n + k] += (g.boss_top_mm[k] - g.root_mm) * u;
+    out.push_back(std::move(m));
+  }
   return out;
 }
 

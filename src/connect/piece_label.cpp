@@ -1,0 +1,143 @@
+// Piece labels (connect.hpp): where on the inner face, and the engraving.
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <unordered_map>
+
+#include "zomefab/boolean.hpp"
+#include "zomefab/connect.hpp"
+#include "zomefab/free_region.hpp"
+#include "zomefab/label_text.hpp"
+
+namespace zomefab {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A hash grid of points for radius queries.
+class PointGrid {
+ public:
+  explicit PointGrid(double cell) : cell_(cell) {}
+  void add(const Eigen::Vector3d& p, int id) { cells_[key(p)].push_back({p, id}); }
+  template <class F>
+  void near(const Eigen::Vector3d& p, double r, F&& f) const {
+    const int k = static_cast<int>(std::ceil(r / cell_));
+    const auto c = cell(p);
+    for (int i = -k; i <= k; ++i)
+      for (int j = -k; j <= k; ++j)
+        for (int l = -k; l <= k; ++l) {
+          const auto it = cells_.find(pack(c[0] + i, c[1] + j, c[2] + l));
+          if (it == cells_.end()) continue;
+          for (const auto& [q, id] : it->second)
+            if ((q - p).squaredNorm() <= r * r) f(q, id);
+        }
+  }
+
+ private:
+  std::array<long long, 3> cell(const Eigen::Vector3d& p) const {
+    return {static_cast<long long>(std::floor(p.x() / cell_)), static_cast<long long>(std::floor(p.y() / cell_)),
+            static_cast<long long>(std::floor(p.z() / cell_))};
+  }
+  static std::uint64_t pack(long long i, long long j, long long k) {
+    return (static_cast<std::uint64_t>(i & 0x1FFFFF) << 42) | (static_cast<std::uint64_t>(j & 0x1FFFFF) << 21) |
+           static_cast<std::uint64_t>(k & 0x1FFFFF);
+  }
+  std::uint64_t key(const Eigen::Vector3d& p) const {
+    const auto c = cell(p);
+    return pack(c[0], c[1], c[2]);
+  }
+  double cell_;
+  std::unordered_map<std::uint64_t, std::vector<std::pair<Eigen::Vector3d, int>>> cells_;
+};
+
+}  // namespace
+
+LabelPlacement place_label(const TriangleMesh& piece, const TriangleMesh& model, double thickness, const std::string& text,
+                           const PieceConnectors& pc, const Frame& frame, const LabelOptions& o) {
+  LabelPlacement out;
+  out.text = text;
+  const double width = text_width(text, o.height_mm);
+  const double reach = 0.5 * std::hypot(width, o.height_mm) + o.margin_mm;  // the label's disc
+  const SurfaceDistance sd(model);
+  const std::size_t nt = piece.triangles.size();
+  std::vector<Eigen::Vector3d> centroid(nt), normal(nt);
+  std::vector<char> inner(nt, 0);
+  tbb::parallel_for(std::size_t{0}, nt, [&](std::size_t t) {
+    const auto& tri = piece.triangles[t];
+    const Eigen::Vector3d a = piece.vertices[static_cast<std::size_t>(tri[0])], b = piece.vertices[static_cast<std::size_t>(tri[1])],
+                          c = piece.vertices[static_cast<std::size_t>(tri[2])];
+    centroid[t] = (a + b + c) / 3;
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    if (n.norm() <= 0) return;
+    normal[t] = n.normalized();
+    // The inner face: a shell thickness deep, facing away from the surface.
+    const double d = sd.unsigned_distance(centroid[t]);
+    if (std::abs(d - thickness) > 0.3 || !sd.inside(centroid[t])) return;
+    const Eigen::Vector3d away = centroid[t] - sd.closest_point(centroid[t]);
+    inner[t] = away.norm() > 0 && normal[t].dot(away.normalized()) > 0.8;
+  });
+  PointGrid edges(4.0), face(4.0);
+  for (std::size_t t = 0; t < nt; ++t) (inner[t] ? face : edges).add(centroid[t], static_cast<int>(t));
+  std::vector<Eigen::Vector3d> bosses;
+  for (const Peg& g : pc.pegs) bosses.push_back(g.landing_mm);
+  const double boss_reach = peg_boss_radius(Color::kBlue) + 1.0;  // the widest boss
+  // Candidates: inner-face triangles, best clearance from the edges first.
+  double best = -1;
+  std::size_t step = std::max<std::size_t>(1, nt / 4000);
+  for (std::size_t t = 0; t < nt; t += step) {
+    if (!inner[t]) continue;
+    const Eigen::Vector3d& p = centroid[t];
+    bool ok = true;
+    for (const auto& q : bosses) ok = ok && (q - p).norm() > reach + boss_reach;
+    if (!ok) continue;
+    double clear = std::numeric_limits<double>::infinity();
+    edges.near(p, 3 * reach, [&](const Eigen::Vector3d& q, int) { clear = std::min(clear, (q - p).norm()); });
+    if (clear < reach || clear <= best) continue;
+    bool flat = true;
+    const double cos_tilt = std::cos(o.max_tilt_deg * kPi / 180);
+    face.near(p, reach, [&](const Eigen::Vector3d&, int id) { flat = flat && normal[static_cast<std::size_t>(id)].dot(normal[t]) >= cos_tilt; });
+    if (!flat) continue;
+    best = clear;
+    out.placed = true;
+    out.centre = p;
+    out.normal = normal[t];
+  }
+  if (!out.placed) return out;
+  // Reading along the model's horizontal, as seen from the frame.
+  const Eigen::Vector3d up = frame.transform.rotation.col(1);
+  Eigen::Vector3d x = up.cross(out.normal);
+  if (x.norm() < 0.2) x = Eigen::Vector3d::UnitX().cross(out.normal);
+  out.reading = x.normalized();
+  return out;
+}
+
+Result<TriangleMesh> engrave_label(const TriangleMesh& piece, const LabelPlacement& label, const LabelOptions& o) {
+  if (!label.placed) return piece;
+  constexpr double kAbove = 2.0;  // the tool stands this far out of the face
+  const TriangleMesh strokes = text_mesh(label.text, o.height_mm, o.depth_mm + kAbove);
+  const double width = text_width(label.text, o.height_mm);
+  const Eigen::Vector3d x = label.reading, z = label.normal, y = z.cross(x);
+  std::vector<TriangleMesh> boxes;
+  // text_mesh's strokes: closed boxes of 8 vertices and 12 triangles each, in order.
+  for (std::size_t b = 0; b * 8 < strokes.vertices.size(); ++b) {
+    TriangleMesh box;
+    for (std::size_t v = 0; v < 8; ++v) {
+      const Eigen::Vector3d& p = strokes.vertices[8 * b + v];
+      box.vertices.push_back(label.centre + (p.x() - width / 2) * x + (p.y() - o.height_mm / 2) * y + (p.z() - o.depth_mm) * z);
+    }
+    for (std::size_t t = 0; t < 12; ++t) {
+      auto tri = strokes.triangles[12 * b + t];
+      for (int& i : tri) i -= static_cast<int>(8 * b);
+      box.triangles.push_back(tri);
+    }
+    boxes.push_back(std::move(box));
+  }
+  if (boxes.empty()) return piece;
+  auto tool = mesh_union(boxes);
+  if (!tool) return tool.error();
+  return mesh_difference(piece, *tool);
+}
+
+}  // namespace zomefab
