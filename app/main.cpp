@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "zomefab/coupon.hpp"
 #include "zomefab/cube_lattice.hpp"
 #include "zomefab/pipeline.hpp"
 #include "zomefab/free_region.hpp"
@@ -291,6 +292,38 @@ int run_build(BuildArgs& b) {
   return 0;
 }
 
+struct CouponArgs {
+  std::string out;
+  std::optional<std::string> clearances;  // unset: the default list (an empty one is an error)
+  bool force = false, quiet = false;
+};
+
+int run_coupon(const CouponArgs& a) {
+  CouponOptions options;
+  if (a.clearances) {
+    auto list = parse_clearance_list(*a.clearances);
+    if (!list) return fail(list.error());
+    options.clearances_mm = *list;
+  }
+  std::error_code ec;
+  if (fs::exists(a.out, ec) && !a.force)
+    return fail(make_error(ErrorCode::kIo, fmt::format("output folder {} exists; use --force to replace it", a.out)));
+  auto result = run_coupon_job(options);
+  if (!result) return fail(result.error());
+  auto out = stage_files(a.out, a.force, result->files);
+  if (!out) return fail(out.error());
+  if (Status st = out->commit(); !st) return fail(st.error());
+  if (!a.quiet) {
+    const auto& c = options.clearances_mm;
+    fmt::print("coupon: {} pegs (blue, yellow, red x {} clearance{} {:.2f}{}) on a {:.0f} x {:.0f} mm plate, {:.1f} mm tall{}\n",
+               result->pegs.size(), c.size(), c.size() == 1 ? "" : "s", c.front(),
+               c.size() == 1 ? std::string(" mm") : fmt::format("..{:.2f} mm", c.back()), result->size_mm.x(), result->size_mm.y(),
+               result->size_mm.z(), result->one_solid ? "" : " (overlapping closed shells)");
+    fmt::print("wrote {}/coupon.stl and coupon.json; print it, push a ball onto each peg, keep the loosest that still holds\n", a.out);
+  }
+  return 0;
+}
+
 int run_validate(const std::string& dir, bool quiet) {
   auto rep = validate_folder(dir);
   if (!rep) return fail(rep.error());
@@ -336,6 +369,17 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     build->add_option("--min-piece-area", ba.job.partition.min_piece_area_mm2, "Smallest piece kept (outer area, mm²)")->capture_default_str();
 
+    CouponArgs ca;
+    auto* coupon = app.add_subcommand(
+        "coupon",
+        "Write a calibration print (coupon.stl, coupon.json): a peg of each hole colour (rows B, Y, R) for each clearance "
+        "(columns, labelled in hundredths of a mm) on a small plate; print it and try a Zome ball on each to choose --clearance for pegs");
+    coupon->add_option("-o,--output", ca.out, "Output folder (written completely or not at all)")->required();
+    coupon->add_option("--clearances", ca.clearances, "Gaps per side between peg and hole, mm, comma-separated (1-8 of 0..0.40 in 0.01 steps)")
+        ->default_str("0.05,0.10,0.15,0.20,0.25,0.30");
+    coupon->add_flag("--force", ca.force, "Replace the output folder if it exists");
+    coupon->add_flag("-q,--quiet", ca.quiet, "No summary");
+
     std::string vdir;
     bool vquiet = false;
     auto* validate = app.add_subcommand("validate", "Check an output folder: real parts, holes, collisions, free region, parts list");
@@ -352,6 +396,7 @@ int main(int argc, char** argv) {
     if (*frame) return run_frame(fa);
     if (*build) return run_build(ba);
     if (*validate) return run_validate(vdir, vquiet);
+    if (*coupon) return run_coupon(ca);
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
     fmt::print(stderr, "zomefab: out of memory\n");

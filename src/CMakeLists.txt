@@ -25,6 +25,8 @@ add_library(zomefab_core STATIC
   mesh/cgal_self_intersect.cpp
   shell/offset_shell.cpp
   shell/cut_pieces.cpp
+  connect/peg_shape.cpp
+  connect/label_text.cpp
   io/vzome.cpp
   io/vef.cpp
   io/frame_json.cpp
@@ -36,6 +38,7 @@ add_library(zomefab_core STATIC
   validate/validate.cpp
   pipeline/frame_job.cpp
   pipeline/build_job.cpp
+  pipeline/coupon_job.cpp
   fab/print_orientation.cpp
   partition/alpha_expansion.cpp
   partition/surface_partition.cpp

@@ -10,6 +10,11 @@
 #include <string>
 #include <unistd.h>
 #include <algorithm>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+
+#include "zomefab/mesh.hpp"
+#include "zomefab/printer.hpp"
 
 namespace fs = std::filesystem;
 
@@ -185,4 +190,87 @@ TEST(Cli, InfoReportsTheMesh) {
   const CliRun clean = run("info " + kSpot);
   EXPECT_EQ(clean.code, 0) << clean.out;
   EXPECT_NE(clean.out.find("self-intersections: none\n"), std::string::npos) << clean.out;
+}
+
+TEST(Cli, CouponWritesOneStlAndItsLayout) {
+  const fs::path d = temp_dir("coupon");
+  const CliRun r = run("coupon --quiet -o " + (d / "c").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  ASSERT_TRUE(fs::is_regular_file(d / "c" / "coupon.stl"));
+  const auto layout = nlohmann::json::parse(slurp(d / "c" / "coupon.json"));
+  ASSERT_EQ(layout["clearances_mm"].size(), 6u);
+  EXPECT_DOUBLE_EQ(layout["clearances_mm"][2].get<double>(), 0.15);
+  ASSERT_EQ(layout["pegs"].size(), 18u);
+  EXPECT_EQ(layout["pegs"][0]["color"], "blue");
+  EXPECT_EQ(layout["pegs"][0]["label"], "05");
+  EXPECT_EQ(layout["pegs"][17]["color"], "red");
+  EXPECT_EQ(layout["pegs"][17]["label"], "30");
+  // The blue nub at 0.15 mm: the 3.38 x 2.09 hole less 0.3 mm each way.
+  EXPECT_NEAR(layout["pegs"][2]["nub_size_mm"][0].get<double>(), 3.08, 1e-9);
+  EXPECT_NEAR(layout["pegs"][2]["nub_size_mm"][1].get<double>(), 1.79, 1e-9);
+
+  auto mesh = zomefab::read_mesh(d / "c" / "coupon.stl");
+  ASSERT_TRUE(mesh.ok()) << mesh.error().message;
+  const zomefab::MeshReport rep = zomefab::analyze_mesh(*mesh);
+  EXPECT_TRUE(rep.closed());
+  EXPECT_TRUE(rep.manifold());
+  EXPECT_TRUE(rep.consistently_oriented());
+  EXPECT_TRUE(rep.outward());
+  if (layout["stl"]["one_solid"].get<bool>()) EXPECT_EQ(rep.components, 1u);
+  EXPECT_NEAR(rep.bbox.min().z(), 0, 1e-4);
+  for (const auto& p : zomefab::printers()) {
+    EXPECT_LT(rep.bbox.sizes().x(), p.build_mm.x()) << p.name;
+    EXPECT_LT(rep.bbox.sizes().y(), p.build_mm.y()) << p.name;
+  }
+  // Every peg's tip is the highest point above its axis, and the tips of one colour are level.
+  for (const auto& peg : layout["pegs"]) EXPECT_NEAR(peg["tip_z_mm"].get<double>(), layout["pegs"][0]["tip_z_mm"].get<double>(), 0.2);
+
+  // Same options, same bytes; an existing folder needs --force.
+  ASSERT_EQ(run("coupon --quiet -o " + (d / "again").string()).code, 0);
+  EXPECT_TRUE(slurp(d / "c" / "coupon.stl") == slurp(d / "again" / "coupon.stl"));
+  EXPECT_TRUE(slurp(d / "c" / "coupon.json") == slurp(d / "again" / "coupon.json"));
+  const CliRun exists = run("coupon -o " + (d / "c").string());
+  EXPECT_EQ(exists.code, 2) << exists.out;
+  EXPECT_NE(exists.out.find("--force"), std::string::npos);
+  const CliRun three = run("coupon --force --clearances 0.10,0.20,0.35 -o " + (d / "c").string());
+  ASSERT_EQ(three.code, 0) << three.out;
+  EXPECT_NE(three.out.find("9 pegs"), std::string::npos) << three.out;
+  EXPECT_EQ(nlohmann::json::parse(slurp(d / "c" / "coupon.json"))["pegs"][8]["label"], "35");
+  fs::remove_all(d);
+}
+
+TEST(Cli, CouponRefusesBadClearances) {
+  const fs::path d = temp_dir("coupon-bad");
+  for (const char* bad : {"0.05,abc", "0.9", "-0.1", "0.05,0.05", "0.125", "", "0.1,,0.2", "0,0.05,0.1,0.15,0.2,0.25,0.3,0.35,0.4"}) {
+    const CliRun r = run(std::string("coupon --clearances '") + bad + "' -o " + (d / "c").string());
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("--clearances"), std::string::npos) << bad << ": " << r.out;
+    EXPECT_FALSE(fs::exists(d / "c")) << bad;
+  }
+  const CliRun help = run("coupon --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("calibration"), std::string::npos) << help.out;
+  EXPECT_EQ(run("coupon").code, 2) << "-o is required";
+  fs::remove_all(d);
+}
+
+TEST(Cli, CouponSlicesInPrusaSlicer) {
+  if (std::system("command -v prusa-slicer >/dev/null 2>&1") != 0) GTEST_SKIP() << "prusa-slicer is not installed: the coupon was not sliced";
+  const fs::path d = temp_dir("coupon-slice");
+  ASSERT_EQ(run("coupon --quiet -o " + (d / "c").string()).code, 0);
+  const fs::path gcode = d / "coupon.gcode";
+  const std::string cmd = "prusa-slicer --export-gcode --layer-height 0.2 --output " + gcode.string() + " " +
+                          (d / "c" / "coupon.stl").string() + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = p ? pclose(p) : -1;
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  EXPECT_EQ(out.find("rror"), std::string::npos) << out;
+  const std::string g = slurp(gcode);
+  EXPECT_NE(g.find("; estimated printing time"), std::string::npos);
+  EXPECT_NE(g.find("; filament used [mm]"), std::string::npos);
+  fs::remove_all(d);
 }
