@@ -22,6 +22,9 @@ add_executable(zomefab_tests
   test_pieces_io.cpp
   test_peg_shape.cpp
   test_label_text.cpp
+  test_boolean.cpp
+  test_assembly_order.cpp
+  test_peg_placement.cpp
 )
 target_include_directories(zomefab_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_tests PRIVATE zomefab_core GTest::gtest_main pugixml::pugixml PkgConfig::LIBZIP)
