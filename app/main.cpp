@@ -324,7 +324,7 @@ int run_coupon(const CouponArgs& a) {
                result->pegs.size(), c.size(), c.size() == 1 ? "" : "s", c.front(),
                c.size() == 1 ? std::string(" mm") : fmt::format("..{:.2f} mm", c.back()), result->size_mm.x(), result->size_mm.y(),
                result->size_mm.z(), result->one_solid ? "" : " (overlapping closed shells)");
-    fmt::print("wrote {}/coupon.stl and coupon.json; print it, push a ball onto each peg, keep the loosest that still holds\n", a.out);
+    fmt::print("wrote {}/coupon.stl and coupon.json; print it, push a ball onto each peg, give the loosest that still holds to `zomefab build --peg-clearance`\n", a.out);
   }
   return 0;
 }
@@ -388,7 +388,7 @@ int main(int argc, char** argv) {
     auto* coupon = app.add_subcommand(
         "coupon",
         "Write a calibration print (coupon.stl, coupon.json): a peg of each hole colour (rows B, Y, R) for each clearance "
-        "(columns, labelled in hundredths of a mm) on a small plate; print it and try a Zome ball on each to choose --clearance for pegs");
+        "(columns, labelled in hundredths of a mm) on a small plate; print it, try a Zome ball on each and give the best as `build --peg-clearance`");
     coupon->add_option("-o,--output", ca.out, "Output folder (written completely or not at all)")->required();
     coupon->add_option("--clearances", ca.clearances, "Gaps per side between peg and hole, mm, comma-separated (1-8 of 0..0.40 in 0.01 steps)")
         ->default_str("0.05,0.10,0.15,0.20,0.25,0.30");

@@ -46,7 +46,7 @@ struct CouponPeg {
 
 struct CouponResult {
   TriangleMesh mesh;                   // the print, plate coordinates
-  bool one_solid = false;              // united into one closed solid, or overlapping closed shells
+  bool one_solid = false;              // joined by mesh_union into one closed, outward, 2-manifold solid
   std::vector<CouponPeg> pegs;         // rows blue, yellow, red; columns in the clearances' order
   Eigen::Vector3d size_mm = Eigen::Vector3d::Zero();
   nlohmann::json layout;               // coupon.json

@@ -30,6 +30,9 @@ using StrokeQuad = std::array<Eigen::Vector2d, 4>;
 // without a glyph leaves the gap of a digit. Each glyph is 0.6 × height wide (a '.' one stroke
 // width, '-' 0.75 of a digit), with 0.2 × height between glyphs.
 std::vector<StrokeQuad> text_strokes(std::string_view text, double height_mm);
+// The same strokes per character (an empty list for a space or a character without a glyph).
+// Strokes of different glyphs are at least 0.2 × height apart; those of one glyph may overlap.
+std::vector<std::vector<StrokeQuad>> text_glyph_strokes(std::string_view text, double height_mm);
 double text_width(std::string_view text, double height_mm);
 
 // The strokes extruded from z = 0 to depth_mm: one closed, outward box (8 vertices, 12
@@ -37,5 +40,7 @@ double text_width(std::string_view text, double height_mm);
 // where strokes meet and share no vertices; union them (mesh_union) for one solid. A slicer
 // takes the overlapping boxes as they are.
 TriangleMesh text_mesh(std::string_view text, double height_mm, double depth_mm);
+// One stroke's box: closed, outward, 2-manifold (for mesh_union, which wants each operand so).
+TriangleMesh stroke_box(const StrokeQuad& quad, double depth_mm);
 
 }  // namespace zomefab

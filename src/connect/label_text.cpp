@@ -117,21 +117,29 @@ bool has_glyph(char c) { return glyph_for(c).columns >= 0; }
 
 int glyph_stroke_count(char c) { return has_glyph(c) ? segment_count(glyph_for(c)) : 0; }
 
-std::vector<StrokeQuad> text_strokes(std::string_view text, double height_mm) {
+std::vector<std::vector<StrokeQuad>> text_glyph_strokes(std::string_view text, double height_mm) {
   const Metrics m = metrics(height_mm);
-  std::vector<StrokeQuad> out;
+  std::vector<std::vector<StrokeQuad>> out;
   double x0 = 0;
   for (char c : text) {
     const Glyph g = glyph_for(c);
     const auto at = [&](const GridPoint& p) {
       return Eigen::Vector2d(x0 + m.width / 2 + p.x * m.step_x, m.width / 2 + p.y * m.step_y);
     };
+    std::vector<StrokeQuad> strokes;
     for (const auto& line : g.lines) {
-      if (line.size() == 1) out.push_back(stroke_quad(at(line[0]), at(line[0]), m.width));
-      for (std::size_t i = 0; i + 1 < line.size(); ++i) out.push_back(stroke_quad(at(line[i]), at(line[i + 1]), m.width));
+      if (line.size() == 1) strokes.push_back(stroke_quad(at(line[0]), at(line[0]), m.width));
+      for (std::size_t i = 0; i + 1 < line.size(); ++i) strokes.push_back(stroke_quad(at(line[i]), at(line[i + 1]), m.width));
     }
+    out.push_back(std::move(strokes));
     x0 += glyph_outer_width(g, m) + kGapOfHeight * height_mm;
   }
+  return out;
+}
+
+std::vector<StrokeQuad> text_strokes(std::string_view text, double height_mm) {
+  std::vector<StrokeQuad> out;
+  for (const auto& glyph_strokes : text_glyph_strokes(text, height_mm)) out.insert(out.end(), glyph_strokes.begin(), glyph_strokes.end());
   return out;
 }
 
@@ -143,23 +151,27 @@ double text_width(std::string_view text, double height_mm) {
   return x - kGapOfHeight * height_mm;
 }
 
+TriangleMesh stroke_box(const StrokeQuad& q, double depth_mm) {
+  TriangleMesh mesh;
+  for (double z : {0.0, depth_mm})
+    for (const auto& p : q) mesh.vertices.emplace_back(p.x(), p.y(), z);
+  // Bottom (-z), top (+z), four sides; the quad is counter-clockwise seen from +z.
+  mesh.triangles = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}};
+  for (int i = 0; i < 4; ++i) {
+    const int j = (i + 1) % 4;
+    mesh.triangles.push_back({i, j, j + 4});
+    mesh.triangles.push_back({i, j + 4, i + 4});
+  }
+  return mesh;
+}
+
 TriangleMesh text_mesh(std::string_view text, double height_mm, double depth_mm) {
   TriangleMesh mesh;
   for (const StrokeQuad& q : text_strokes(text, height_mm)) {
+    const TriangleMesh box = stroke_box(q, depth_mm);
     const int base = static_cast<int>(mesh.vertices.size());
-    for (double z : {0.0, depth_mm})
-      for (const auto& p : q) mesh.vertices.emplace_back(p.x(), p.y(), z);
-    const auto v = [base](int i) { return base + i; };
-    // Bottom (-z), top (+z), four sides; the quad is counter-clockwise seen from +z.
-    mesh.triangles.push_back({v(0), v(2), v(1)});
-    mesh.triangles.push_back({v(0), v(3), v(2)});
-    mesh.triangles.push_back({v(4), v(5), v(6)});
-    mesh.triangles.push_back({v(4), v(6), v(7)});
-    for (int i = 0; i < 4; ++i) {
-      const int j = (i + 1) % 4;
-      mesh.triangles.push_back({v(i), v(j), v(j + 4)});
-      mesh.triangles.push_back({v(i), v(j + 4), v(i + 4)});
-    }
+    mesh.vertices.insert(mesh.vertices.end(), box.vertices.begin(), box.vertices.end());
+    for (auto t : box.triangles) mesh.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
   }
   return mesh;
 }

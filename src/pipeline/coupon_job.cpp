@@ -12,6 +12,8 @@
 #include <cmath>
 #include <set>
 
+#include "mesh/cgal_cleanup.hpp"
+#include "zomefab/boolean.hpp"
 #include "zomefab/coupon.hpp"
 #include "zomefab/io.hpp"
 #include "zomefab/label_text.hpp"
@@ -26,12 +28,6 @@ constexpr int kMaxClearances = 8;
 constexpr double kMaxClearanceMm = 0.40;
 
 char row_letter(Color c) { return c == Color::kBlue ? 'B' : c == Color::kYellow ? 'Y' : 'R'; }
-
-void append(TriangleMesh& to, const TriangleMesh& from) {
-  const int base = static_cast<int>(to.vertices.size());
-  to.vertices.insert(to.vertices.end(), from.vertices.begin(), from.vertices.end());
-  for (auto t : from.triangles) to.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
-}
 
 TriangleMesh translated(TriangleMesh m, const Eigen::Vector3d& by) {
   for (auto& v : m.vertices) v += by;
@@ -118,18 +114,27 @@ Result<CouponResult> run_coupon_job(const CouponOptions& o) {
   const double width = first_axis_x + o.pitch_mm * static_cast<double>(columns - 1) + boss_radius + o.margin_mm;
   const double depth = front_axis_y + o.pitch_mm * 2 + boss_radius + o.margin_mm;
 
-  std::vector<TriangleMesh> solids;
-  solids.push_back(box_mesh({0, 0, 0}, {width, depth, plate_top}));
   const double label_z = plate_top - o.sink_mm / 2;  // labels sunk a little into the plate
   const double label_depth = o.emboss_mm + o.sink_mm / 2;
+  // The union's operands: the plate, the pegs, and every stroke box on its own (the strokes of a
+  // glyph overlap each other, and mesh_union wants operands that do not intersect themselves).
+  TriangleMesh plate = box_mesh({0, 0, 0}, {width, depth, plate_top});
+  std::vector<TriangleMesh> pegs_solids;
+  std::vector<std::vector<TriangleMesh>> glyphs;  // per glyph, its stroke boxes
+  const auto add_label = [&](const std::string& text, double height, const Eigen::Vector3d& at) {
+    for (const auto& strokes : text_glyph_strokes(text, height)) {
+      std::vector<TriangleMesh> boxes;
+      for (const auto& q : strokes) boxes.push_back(translated(stroke_box(q, label_depth), at));
+      if (!boxes.empty()) glyphs.push_back(std::move(boxes));
+    }
+  };
 
   nlohmann::json rows = nlohmann::json::array(), pegs = nlohmann::json::array();
   for (std::size_t r = 0; r < 3; ++r) {
     const Color color = kRows[r];
     const double axis_y = front_axis_y + o.pitch_mm * static_cast<double>(2 - r);
     const std::string letter(1, row_letter(color));
-    solids.push_back(translated(text_mesh(letter, o.row_letter_mm, label_depth),
-                                {o.margin_mm, axis_y - o.row_letter_mm / 2, label_z}));
+    add_label(letter, o.row_letter_mm, {o.margin_mm, axis_y - o.row_letter_mm / 2, label_z});
     rows.push_back({{"color", color_name(color)}, {"letter", letter}, {"axis_y_mm", axis_y}});
     for (std::size_t k = 0; k < columns; ++k) {
       PegShapeOptions p = o.peg;
@@ -141,7 +146,7 @@ Result<CouponResult> run_coupon_job(const CouponOptions& o) {
       const double top = plate_top - o.sink_mm + root;
       TriangleMesh peg = peg_mesh_local(color, root, p);
       for (auto& v : peg.vertices) v = Eigen::Vector3d(axis.x() + v.x(), axis.y() - v.y(), top - v.z());
-      solids.push_back(std::move(peg));
+      pegs_solids.push_back(std::move(peg));
 
       CouponPeg cp;
       cp.color = color;
@@ -152,8 +157,7 @@ Result<CouponResult> run_coupon_job(const CouponOptions& o) {
       cp.shoulder_z_mm = top - (section.mouth_mm + p.ball_gap_mm);
       for (const auto& q : nub_outline(color, p.clearance_mm)) cp.nub.emplace_back(q.x(), -q.y());
       const double label_width = text_width(cp.label, o.clearance_label_mm);
-      solids.push_back(translated(text_mesh(cp.label, o.clearance_label_mm, label_depth),
-                                  {axis.x() - label_width / 2, axis.y() - label_top_below_axis - o.clearance_label_mm, label_z}));
+      add_label(cp.label, o.clearance_label_mm, {axis.x() - label_width / 2, axis.y() - label_top_below_axis - o.clearance_label_mm, label_z});
 
       // The nub's size in the terms a caliper measures: blue long × short side, yellow and red
       // the side (red also its circumradius).
@@ -175,9 +179,40 @@ Result<CouponResult> run_coupon_job(const CouponOptions& o) {
     }
   }
 
-  for (const auto& s : solids) append(out.mesh, s);
-  out.one_solid = false;
-  const MeshReport report = analyze_mesh(out.mesh);
+  // Operands ordered so that mesh_union's batches (runs of operands with disjoint boxes) are
+  // long: the pegs, then stroke k of every glyph for k = 0, 1, ... (glyphs are apart, pegs and
+  // labels too): about ten corefinements instead of one per stroke.
+  std::vector<TriangleMesh> operands{plate};
+  for (auto& p : pegs_solids) operands.push_back(std::move(p));
+  for (std::size_t k = 0;; ++k) {
+    bool any = false;
+    for (auto& g : glyphs)
+      if (k < g.size()) {
+        operands.push_back(std::move(g[k]));
+        any = true;
+      }
+    if (!any) break;
+  }
+  const std::size_t operand_count = operands.size();
+  auto united = mesh_union(operands);
+  if (!united) return make_error(ErrorCode::kInvalidFrame, "coupon: joining the plate, pegs and labels failed: " + united.error().message);
+  out.mesh = std::move(*united);
+  out.one_solid = true;
+  // The STL holds float32 coordinates: round first, so that what is checked is what is written.
+  // Where strokes meet at a point, corefinement leaves a few needles whose corners then coincide
+  // (6 on the default coupon, at the corners of R's bowl); CGAL collapses them.
+  for (auto& v : out.mesh.vertices) v = v.cast<float>().cast<double>();
+  if (!remove_degenerate_triangles(out.mesh))
+    return make_error(ErrorCode::kInvalidFrame, "coupon: the joined solid has zero-area triangles CGAL could not remove");
+  MeshReport report = analyze_mesh(out.mesh);
+  check_self_intersections(out.mesh, report);
+  if (!report.closed() || !report.manifold() || !report.consistently_oriented() || !report.outward() || report.components != 1 ||
+      report.degenerate_triangles != 0 || !report.self_intersections_checked || report.self_intersecting_pairs != 0)
+    return make_error(ErrorCode::kInvalidFrame,
+                      fmt::format("coupon: the joined solid is not one closed outward manifold without degenerate or crossing triangles "
+                                  "({} components, {} open edges, {} non-manifold edges, {} degenerate, {} crossing pairs)",
+                                  report.components, report.open_edges, report.nonmanifold_edges, report.degenerate_triangles,
+                                  report.self_intersecting_pairs));
   out.size_mm = report.bbox.sizes();
 
   // Small enough for every known printer, with the orientation code's 2 mm margin at the edges.
@@ -208,7 +243,12 @@ Result<CouponResult> run_coupon_job(const CouponOptions& o) {
         {"boss_length_mm", o.peg.boss_length_mm},
         {"shaft_mm", o.shaft_mm}}},
       {"labels", {{"clearance_height_mm", o.clearance_label_mm}, {"letter_height_mm", o.row_letter_mm}, {"emboss_mm", o.emboss_mm}}},
-      {"stl", {{"file", "coupon.stl"}, {"triangles", out.mesh.triangles.size()}, {"one_solid", out.one_solid}}},
+      {"stl",
+       {{"file", "coupon.stl"},
+        {"triangles", out.mesh.triangles.size()},
+        {"one_solid", out.one_solid},
+        {"solids_joined", operand_count},
+        {"volume_mm3", report.signed_volume}}},
   };
   out.files.emplace_back("coupon.stl", stl_binary(out.mesh, "zomefab coupon"));
   out.files.emplace_back("coupon.json", out.layout.dump(2) + "\n");
