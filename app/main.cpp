@@ -390,7 +390,7 @@ int main(int argc, char** argv) {
         "Write a calibration print (coupon.stl, coupon.json): a peg of each hole colour (rows B, Y, R) for each clearance "
         "(columns, labelled in hundredths of a mm) on a small plate; print it, try a Zome ball on each and give the best as `build --peg-clearance`");
     coupon->add_option("-o,--output", ca.out, "Output folder (written completely or not at all)")->required();
-    coupon->add_option("--clearances", ca.clearances, "Gaps per side between peg and hole, mm, comma-separated (1-8 of 0..0.40 in 0.01 steps)")
+    coupon->add_option("--clearances", ca.clearances, "Gaps per side between peg and hole, mm, comma-separated (1-8 of 0..0.35 in 0.01 steps)")
         ->default_str("0.05,0.10,0.15,0.20,0.25,0.30");
     coupon->add_flag("--force", ca.force, "Replace the output folder if it exists");
     coupon->add_flag("-q,--quiet", ca.quiet, "No summary");

@@ -22,6 +22,7 @@ add_executable(zomefab_tests
   test_pieces_io.cpp
   test_peg_shape.cpp
   test_label_text.cpp
+  test_coupon.cpp
   test_boolean.cpp
   test_assembly_order.cpp
   test_peg_placement.cpp

@@ -107,7 +107,13 @@ TEST(LabelText, StrokesArePrintableWithAFourTenthsNozzle) {
       EXPECT_NEAR((q[1] - q[0]).dot(q[2] - q[1]), 0, 1e-12) << "a rectangle";
     }
   }
-  EXPECT_NEAR(label_stroke_width(7), 1.0, 1e-12);
+  EXPECT_NEAR(label_stroke_width(6), 0.9, 1e-12);
+  // Strokes one grid step apart overlap (never just touch, which left slivers in the union).
+  for (double h : {3.0, 5.0, 5.6, 6.0, 8.0, 12.0}) {
+    const double w = label_stroke_width(h);
+    EXPECT_GT(w - (h - w) / 6, 0.008 * h) << h;
+    EXPECT_GT(w - (0.6 * h - w) / 4, 0.008 * h) << h;
+  }
   // The gap inside a glyph (between an 8's bars) stays open at 6 mm: 3 grid steps minus a stroke.
   const double w = label_stroke_width(6), step_y = (6 - w) / 6;
   EXPECT_GT(3 * step_y - w, 1.6);

@@ -29,7 +29,7 @@ struct CouponOptions {
   double emboss_mm = 0.8;              // labels stand this far above the plate
 };
 
-// "0.05,0.10,0.15": one to eight clearances in mm, each from 0 to 0.40 in steps of 0.01 (the
+// "0.05,0.10,0.15": one to eight clearances in mm, each from 0 to 0.35 in steps of 0.01 (the
 // label prints hundredths), no repeats. Errors name the offending item.
 Result<std::vector<double>> parse_clearance_list(std::string_view text);
 

@@ -11,8 +11,10 @@
 
 namespace zomefab {
 
-// Stroke width for glyphs `height_mm` tall: height / 7, but never below 0.8 mm (two lines of a
-// 0.4 mm nozzle). At 6 mm: 0.86 mm strokes, 1.7 mm between the bars of an 8.
+// Stroke width for glyphs `height_mm` tall: 0.15 × height, but never below 0.8 mm (two lines of a
+// 0.4 mm nozzle). At 6 mm: 0.9 mm strokes, 1.65 mm between the bars of an 8. Always wider than
+// a grid step (height - width)/6, so strokes one step apart overlap by a margin: at height / 7,
+// the step equalled the width, such strokes touched exactly, and their union had slivers.
 double label_stroke_width(double height_mm);
 
 // Whether the font has `c` (lower case letters are drawn as upper case).

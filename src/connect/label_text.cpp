@@ -111,7 +111,7 @@ StrokeQuad stroke_quad(const Eigen::Vector2d& p, const Eigen::Vector2d& q, doubl
 
 }  // namespace
 
-double label_stroke_width(double height_mm) { return std::max(0.8, height_mm / 7); }
+double label_stroke_width(double height_mm) { return std::max(0.8, 0.15 * height_mm); }
 
 bool has_glyph(char c) { return glyph_for(c).columns >= 0; }
 

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <set>
@@ -25,7 +26,7 @@ namespace {
 
 constexpr Color kRows[] = {Color::kBlue, Color::kYellow, Color::kRed};
 constexpr int kMaxClearances = 8;
-constexpr double kMaxClearanceMm = 0.40;
+constexpr double kMaxClearanceMm = 0.35;  // 0.4 + the 0.4 mm chamfer leave no yellow tip
 
 char row_letter(Color c) { return c == Color::kBlue ? 'B' : c == Color::kYellow ? 'Y' : 'R'; }
 
@@ -46,6 +47,33 @@ TriangleMesh box_mesh(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
     m.triangles.push_back({f[0], f[2], f[3]});
   }
   return m;
+}
+
+// Vertices sorted by coordinates, each triangle started at its lowest vertex, triangles sorted:
+// corefinement's output order follows its memory addresses (two runs in one process differed),
+// the file must not.
+TriangleMesh canonical_order(const TriangleMesh& m) {
+  std::vector<int> order(m.vertices.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  const auto key = [&](int i) {
+    const auto& v = m.vertices[static_cast<std::size_t>(i)];
+    return std::array<double, 3>{v.x(), v.y(), v.z()};
+  };
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return key(a) < key(b); });
+  std::vector<int> new_index(order.size());
+  TriangleMesh out;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    new_index[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
+    out.vertices.push_back(m.vertices[static_cast<std::size_t>(order[k])]);
+  }
+  for (const auto& t : m.triangles) {
+    std::array<int, 3> r{new_index[static_cast<std::size_t>(t[0])], new_index[static_cast<std::size_t>(t[1])],
+                         new_index[static_cast<std::size_t>(t[2])]};
+    while (r[0] > r[1] || r[0] > r[2]) r = {r[1], r[2], r[0]};  // keeps the winding
+    out.triangles.push_back(r);
+  }
+  std::sort(out.triangles.begin(), out.triangles.end());
+  return out;
 }
 
 std::string clearance_label(double c) { return fmt::format("{:02d}", static_cast<int>(std::lround(c * 100))); }
@@ -124,7 +152,9 @@ Result<CouponResult> run_coupon_job(const CouponOptions& o) {
   const auto add_label = [&](const std::string& text, double height, const Eigen::Vector3d& at) {
     for (const auto& strokes : text_glyph_strokes(text, height)) {
       std::vector<TriangleMesh> boxes;
-      for (const auto& q : strokes) boxes.push_back(translated(stroke_box(q, label_depth), at));
+      // Stroke k's top 0.01·k mm higher: overlapping strokes of one glyph with coplanar tops made
+      // corefinement's rounded output intersect itself for the next union.
+      for (const auto& q : strokes) boxes.push_back(translated(stroke_box(q, label_depth + 0.01 * static_cast<double>(boxes.size())), at));
       if (!boxes.empty()) glyphs.push_back(std::move(boxes));
     }
   };
@@ -199,11 +229,24 @@ Result<CouponResult> run_coupon_job(const CouponOptions& o) {
   out.mesh = std::move(*united);
   out.one_solid = true;
   // The STL holds float32 coordinates: round first, so that what is checked is what is written.
-  // Where strokes meet at a point, corefinement leaves a few needles whose corners then coincide
-  // (6 on the default coupon, at the corners of R's bowl); CGAL collapses them.
-  for (auto& v : out.mesh.vertices) v = v.cast<float>().cast<double>();
-  if (!remove_degenerate_triangles(out.mesh))
-    return make_error(ErrorCode::kInvalidFrame, "coupon: the joined solid has zero-area triangles CGAL could not remove");
+  // Rounding can make a needle's corners coincide; CGAL collapses such triangles.
+  // An edge collapse may put a vertex between two floats, hence rounds until nothing moves.
+  const auto round_to_float = [](TriangleMesh& m) {
+    bool moved = false;
+    for (auto& v : m.vertices)
+      for (int i = 0; i < 3; ++i) {
+        // Through a volatile: GCC 12 at -O3 dropped the plain double -> float -> double here.
+        volatile float f = static_cast<float>(v[i]);
+        const double r = f;
+        moved = moved || r != v[i];
+        v[i] = r;
+      }
+    return moved;
+  };
+  for (int round = 0; round_to_float(out.mesh); ++round)
+    if (round == 4 || !remove_degenerate_triangles(out.mesh))
+      return make_error(ErrorCode::kInvalidFrame, "coupon: the joined solid has zero-area triangles CGAL could not remove");
+  out.mesh = canonical_order(out.mesh);
   MeshReport report = analyze_mesh(out.mesh);
   check_self_intersections(out.mesh, report);
   if (!report.closed() || !report.manifold() || !report.consistently_oriented() || !report.outward() || report.components != 1 ||
