@@ -17,6 +17,7 @@
 #include "zomefab/free_region.hpp"
 #include "zomefab/io.hpp"
 #include "zomefab/mesh.hpp"
+#include "zomefab/peg.hpp"
 #include "zomefab/validate.hpp"
 #include "zomefab/version.hpp"
 
@@ -253,6 +254,10 @@ int run_build(BuildArgs& b) {
   if (Status st = prepare_frame_job(a); !st) return fail(st.error());
   auto printer = parse_printer(b.printer);
   if (!printer) return fail(printer.error());
+  // peg_mesh throws on options that make no peg: refuse them here, as bad options (exit 2).
+  for (Color c : {Color::kBlue, Color::kYellow, Color::kRed})
+    if (Status st = check_peg_options(c, 1e6, b.job.connect.shape); !st)
+      return fail(make_error(ErrorCode::kInvalidArgument, "--peg-clearance: " + st.error().message));
   b.job.printer = *printer;
   b.job.frame = a.job;
   auto result = run_build_job(b.job, progress.fn(), [&](std::string_view s) { progress.stage(s); });

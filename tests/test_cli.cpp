@@ -274,3 +274,14 @@ TEST(Cli, CouponSlicesInPrusaSlicer) {
   EXPECT_NE(g.find("; filament used [mm]"), std::string::npos);
   fs::remove_all(d);
 }
+
+TEST(Cli, BuildRefusesAPegClearanceThatLeavesNoNub) {
+  // Within --peg-clearance's range, but 0.45 + the 0.4 mm chamfer leave no blue or yellow tip:
+  // refused before any work (peg_mesh would throw), as a bad option.
+  const fs::path d = temp_dir("peg-clearance");
+  const CliRun r = run("build " + kSpot + " --height 250 --peg-clearance 0.45 -o " + (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--peg-clearance"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out"));
+  fs::remove_all(d);
+}
