@@ -235,7 +235,7 @@ Result<CouponResult> run_coupon_job(const CouponOptions& o) {
     bool moved = false;
     for (auto& v : m.vertices)
       for (int i = 0; i < 3; ++i) {
-        // Through a volatile: for Eigen's v.cast<float>().cast<double>() GCC 12 at -O2/-O3 emits
+        // Through a volatile: Eigen 3.4's v.cast<float>().cast<double>() built with GCC 12 -O2/-O3 has
         // the round trip for z only and keeps x and y (seen in the assembly; -O1 rounds all three).
         volatile float f = static_cast<float>(v[i]);
         const double r = f;
