@@ -11,11 +11,13 @@
 #include <optional>
 #include <string>
 
+#include "zomefab/coupon.hpp"
 #include "zomefab/cube_lattice.hpp"
 #include "zomefab/pipeline.hpp"
 #include "zomefab/free_region.hpp"
 #include "zomefab/io.hpp"
 #include "zomefab/mesh.hpp"
+#include "zomefab/peg.hpp"
 #include "zomefab/validate.hpp"
 #include "zomefab/version.hpp"
 
@@ -252,6 +254,10 @@ int run_build(BuildArgs& b) {
   if (Status st = prepare_frame_job(a); !st) return fail(st.error());
   auto printer = parse_printer(b.printer);
   if (!printer) return fail(printer.error());
+  // peg_mesh throws on options that make no peg: refuse them here, as bad options (exit 2).
+  for (Color c : {Color::kBlue, Color::kYellow, Color::kRed})
+    if (Status st = check_peg_options(c, 1e6, b.job.connect.shape); !st)
+      return fail(make_error(ErrorCode::kInvalidArgument, "--peg-clearance: " + st.error().message));
   b.job.printer = *printer;
   b.job.frame = a.job;
   auto result = run_build_job(b.job, progress.fn(), [&](std::string_view s) { progress.stage(s); });
@@ -292,6 +298,38 @@ int run_build(BuildArgs& b) {
                cj["pegs_per_piece_median"].get<int>(), cj["longest_peg_mm"].get<double>(), cj["pieces_in_order"].get<std::size_t>());
     fmt::print("valid: {} balls, {} struts, {} pieces, {} pegs\n", check->balls, check->struts, check->pieces, check->pegs);
     fmt::print("wrote {} in {:.1f} s (peak memory {:.0f} MB)\n", a.out, bj["timing_s"]["total"].get<double>(), peak_memory_mb());
+  }
+  return 0;
+}
+
+struct CouponArgs {
+  std::string out;
+  std::optional<std::string> clearances;  // unset: the default list (an empty one is an error)
+  bool force = false, quiet = false;
+};
+
+int run_coupon(const CouponArgs& a) {
+  CouponOptions options;
+  if (a.clearances) {
+    auto list = parse_clearance_list(*a.clearances);
+    if (!list) return fail(list.error());
+    options.clearances_mm = *list;
+  }
+  std::error_code ec;
+  if (fs::exists(a.out, ec) && !a.force)
+    return fail(make_error(ErrorCode::kIo, fmt::format("output folder {} exists; use --force to replace it", a.out)));
+  auto result = run_coupon_job(options);
+  if (!result) return fail(result.error());
+  auto out = stage_files(a.out, a.force, result->files);
+  if (!out) return fail(out.error());
+  if (Status st = out->commit(); !st) return fail(st.error());
+  if (!a.quiet) {
+    const auto& c = options.clearances_mm;
+    fmt::print("coupon: {} pegs (blue, yellow, red x {} clearance{} {:.2f}{}) on a {:.0f} x {:.0f} mm plate, {:.1f} mm tall{}\n",
+               result->pegs.size(), c.size(), c.size() == 1 ? "" : "s", c.front(),
+               c.size() == 1 ? std::string(" mm") : fmt::format("..{:.2f} mm", c.back()), result->size_mm.x(), result->size_mm.y(),
+               result->size_mm.z(), result->one_solid ? "" : " (overlapping closed shells)");
+    fmt::print("wrote {}/coupon.stl and coupon.json; print it, push a ball onto each peg, give the loosest that still holds to `zomefab build --peg-clearance`\n", a.out);
   }
   return 0;
 }
@@ -351,6 +389,17 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 12))
         ->capture_default_str();
 
+    CouponArgs ca;
+    auto* coupon = app.add_subcommand(
+        "coupon",
+        "Write a calibration print (coupon.stl, coupon.json): a peg of each hole colour (rows B, Y, R) for each clearance "
+        "(columns, labelled in hundredths of a mm) on a small plate; print it, try a Zome ball on each and give the best as `build --peg-clearance`");
+    coupon->add_option("-o,--output", ca.out, "Output folder (written completely or not at all)")->required();
+    coupon->add_option("--clearances", ca.clearances, "Gaps per side between peg and hole, mm, comma-separated (1-8 of 0..0.35 in 0.01 steps)")
+        ->default_str("0.05,0.10,0.15,0.20,0.25,0.30");
+    coupon->add_flag("--force", ca.force, "Replace the output folder if it exists");
+    coupon->add_flag("-q,--quiet", ca.quiet, "No summary");
+
     std::string vdir;
     bool vquiet = false;
     auto* validate = app.add_subcommand("validate", "Check an output folder: real parts, holes, collisions, free region, parts list");
@@ -367,6 +416,7 @@ int main(int argc, char** argv) {
     if (*frame) return run_frame(fa);
     if (*build) return run_build(ba);
     if (*validate) return run_validate(vdir, vquiet);
+    if (*coupon) return run_coupon(ca);
     return kExitBadInput;
   } catch (const std::bad_alloc&) {
     fmt::print(stderr, "zomefab: out of memory\n");

@@ -20,6 +20,9 @@ add_executable(zomefab_tests
   test_graph_cut.cpp
   test_partition.cpp
   test_pieces_io.cpp
+  test_peg_shape.cpp
+  test_label_text.cpp
+  test_coupon.cpp
   test_boolean.cpp
   test_assembly_order.cpp
   test_peg_placement.cpp
