@@ -278,6 +278,7 @@ int run_build(BuildArgs& b) {
   }
   if (Status st = out->commit(); !st) return fail(st.error());
   progress.done();
+  for (const auto& w : check->warnings) fmt::print(stderr, "zomefab: warning: {}\n", w);
 
   if (!a.quiet) {
     print_frame_summary(a, result->frame);
@@ -337,6 +338,7 @@ int run_coupon(const CouponArgs& a) {
 int run_validate(const std::string& dir, bool quiet) {
   auto rep = validate_folder(dir);
   if (!rep) return fail(rep.error());
+  for (const auto& w : rep->warnings) fmt::print(stderr, "{}: warning: {}\n", dir, w);
   if (rep->ok()) {
     if (!quiet)
       fmt::print("{}: valid: {} balls, {} struts, {} part pairs checked for collision\n", dir, rep->balls, rep->struts,

@@ -124,9 +124,11 @@ struct AssemblyOrder {
 // An order in which the pieces (with their pegs, as assembled) go on one at a time, each moving
 // in along its direction (`directions[i]`, unit, from outside) without touching a piece already
 // placed; the frame is up first. From the pairwise blocking relation (sweep_blocked), a
-// topological order; ties go to the piece lowest along `up`, then the lowest index.
+// topological order; ties go to the piece lowest along `up`, then the lowest index. With
+// near_mm > 0, contacts within near_mm of the other piece do not count (the cuts between
+// neighbours, which a cut leaning along the later piece's motion removes: PieceCutOptions).
 AssemblyOrder assembly_order(const std::vector<TriangleMesh>& pieces, const std::vector<Eigen::Vector3d>& directions,
-                             const Eigen::Vector3d& up);
+                             const Eigen::Vector3d& up, double near_mm = 0);
 
 // Everything connectors do for a build: pegs placed (PegPlanner), fused with their pieces by an
 // exact union (boolean.hpp), the order found; while pieces are left out of the order, one of
@@ -139,9 +141,12 @@ struct AssemblyPlan {
   int direction_changes = 0;
   double seconds_place = 0, seconds_fuse = 0, seconds_order = 0, fuse_max_piece_seconds = 0;
 };
+// `preferred_direction[i]` (a hole index, -1: none) is kept for piece i when a peg fits that
+// way; order_near_mm as in assembly_order.
 Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<TriangleMesh>& pieces, const Eigen::Vector3d& up,
                                    const ConnectOptions& options = {}, int max_direction_changes = 12,
-                                   const std::function<void(std::string_view, double)>& progress = {});
+                                   const std::function<void(std::string_view, double)>& progress = {},
+                                   const std::vector<int>& preferred_direction = {}, double order_near_mm = 0);
 
 // Piece labels: the piece's number engraved in its inner face (it faces the frame, unseen once
 // assembled), where that face is flattest and farthest from the piece's edges and its pegs.

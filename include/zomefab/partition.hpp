@@ -40,6 +40,10 @@ struct PartitionOptions {
   // counted to hold (coverage.hpp): a smaller piece wastes a peg and a seam, is fiddly to print
   // and to glue, and one peg holds its neighbour just as well.
   double min_piece_area_mm2 = 1500.0;
+  // A piece must slide on along one push: some direction that its normals (but 1 % of its
+  // area) are all within this angle of, so a patch wrapping around a limb from one side is split
+  // (0 = off). 95°: sides parallel to the push (a sock over a leg) pass, with 5° of slack.
+  double max_normal_spread_deg = 95.0;
   // Rounds of connectivity repair, splitting and merging; 0 = the graph cut alone (its
   // violations of the constraints listed as problems).
   int max_rounds = 40;

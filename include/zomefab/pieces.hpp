@@ -37,6 +37,13 @@ struct PieceCutOptions {
   // Move the outer face's vertices onto the input's planes (sharp creases and corners kept;
   // cut_pieces.cpp, snap_to_input).
   bool snap_to_input = true;
+  // Cuts that let pieces slide on (connect.hpp): per label, the unit direction its piece moves
+  // in along (model frame, from outside; zero: none), and its place in the assembly order. The
+  // cut between two labels then leans from the surface normal to follow the direction of the
+  // one that goes on later (at most 45°), so it slides along the cut past the other. Empty: the
+  // cut is the seam swept along the surface normal.
+  std::vector<Eigen::Vector3d> label_direction;
+  std::vector<int> label_rank;
 };
 
 struct CutPiece {

@@ -68,6 +68,10 @@ struct BuildJobOptions {
   OrientationOptions orientation;
   ConnectOptions connect;         // pegs and their directions
   int max_direction_changes = 12; // pieces given another direction to complete the order
+  // Cut again, leaning the cuts along the later piece's motion, when pieces cannot slide past
+  // their neighbours (see run_build_job). Off: measured on spot at 250 mm, the leaning cut left
+  // pieces in two components and the pieces 1.17 % short of the shell (docs/design.md).
+  bool lean_cuts = false;
 };
 
 struct BuildJobResult {
@@ -76,6 +80,10 @@ struct BuildJobResult {
   CutResult cut;                      // piece meshes moved into `pieces`
   std::vector<PrintedPiece> pieces;  // with their pegs fused in
   AssemblyOrder order;
+  bool recut = false;        // the shell was cut a second time with cuts along the motion
+  double recut_seconds = 0;
+  int recut_unplaced_before = 0;  // pieces the exact order left out after the first cut
+  std::string recut_failure;      // why the second cut was not kept (empty: kept or not tried)
   // What the connectors could not do (pieces with one peg or none, a sweep that touches the
   // frame, pieces left out of the order), one line each; written to report.json.
   std::vector<std::string> connect_problems;

@@ -14,6 +14,9 @@ namespace zomefab {
 
 struct ValidationReport {
   std::vector<std::string> problems;  // one line each; empty means valid
+  // What the folder declares it could not do (assembly.json: pieces without a place in the order
+  // or without pegs, with the reason): valid, but the user must know.
+  std::vector<std::string> warnings;
   int balls = 0, struts = 0;
   int checked_pairs = 0;  // part pairs tested for collision
   // Printed pieces (when the folder has pieces.json).

@@ -26,11 +26,30 @@ Result<TriangleMesh> fuse(const Frame& frame, const TriangleMesh& piece, const P
   if (parts.size() == 1) return piece;
   return mesh_union(parts);
 }
+
+// Fused, and one solid: a peg whose boss missed the shell (the rays that placed it run along the
+// corners' lines; the shell can curve away between them) is dropped from the piece.
+Result<TriangleMesh> fuse_whole(const Frame& frame, const TriangleMesh& piece, PieceConnectors& pc, const PegShapeOptions& shape) {
+  auto f = fuse(frame, piece, pc, shape);
+  if (!f || analyze_mesh(*f).components == 1) return f;
+  std::vector<Peg> kept;
+  for (const Peg& g : pc.pegs) {
+    PieceConnectors one = pc;
+    one.pegs = {g};
+    auto t = fuse(frame, piece, one, shape);
+    if (t && analyze_mesh(*t).components == 1) kept.push_back(g);
+  }
+  pc.pegs = kept;
+  if (pc.pegs.empty()) pc.problem = "no peg fits: the pegs found did not join the shell", pc.direction = Eigen::Vector3d::Zero(), pc.direction_hole = -1;
+  else if (pc.pegs.size() < 2 && pc.problem.empty()) pc.problem = "one peg only: the others did not join the shell";
+  return fuse(frame, piece, pc, shape);
+}
 }  // namespace
 
 Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<TriangleMesh>& pieces, const Eigen::Vector3d& up,
                                    const ConnectOptions& o, int max_direction_changes,
-                                   const std::function<void(std::string_view, double)>& progress) {
+                                   const std::function<void(std::string_view, double)>& progress,
+                                   const std::vector<int>& preferred_direction, double order_near_mm) {
   if (o.max_pegs_per_piece < 1) return make_error(ErrorCode::kInvalidArgument, "at least one peg per piece is needed");
   if (!(o.max_length_mm > 0)) return make_error(ErrorCode::kInvalidArgument, "the longest peg must be a positive length");
   AssemblyPlan plan;
@@ -38,6 +57,11 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
   auto t = Clock::now();
   const PegPlanner planner(frame, pieces, o);
   plan.connectors = planner.place_all();
+  for (int i = 0; i < n && static_cast<std::size_t>(i) < preferred_direction.size(); ++i) {
+    const int d = preferred_direction[static_cast<std::size_t>(i)];
+    if (d < 0 || d == plan.connectors[static_cast<std::size_t>(i)].direction_hole) continue;
+    if (auto pc = planner.repick(i, d, plan.connectors)) plan.connectors[static_cast<std::size_t>(i)] = std::move(*pc);
+  }
   plan.seconds_place = since(t);
 
   t = Clock::now();
@@ -48,7 +72,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
   tbb::parallel_for(0, n, [&](int i) {
     const auto ui = static_cast<std::size_t>(i);
     const auto start = Clock::now();
-    auto f = fuse(frame, pieces[ui], plan.connectors[ui], o.shape);
+    auto f = fuse_whole(frame, pieces[ui], plan.connectors[ui], o.shape);
     if (f)
       plan.solids[ui] = std::move(*f);
     else
@@ -66,7 +90,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
   t = Clock::now();
   std::vector<Eigen::Vector3d> dirs;
   for (const PieceConnectors& pc : plan.connectors) dirs.push_back(pc.direction);
-  plan.order = assembly_order(plan.solids, dirs, up);
+  plan.order = assembly_order(plan.solids, dirs, up, order_near_mm);
   // Pieces the order leaves out: give one of them another direction, the one with the fewest
   // pieces in its way among those still unplaced or that need it first.
   std::set<std::pair<int, int>> tried;
@@ -97,13 +121,13 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
     }
     if (best.piece < 0) break;
     tried.insert({best.piece, best.dir});
-    auto f = fuse(frame, pieces[static_cast<std::size_t>(best.piece)], best.pc, o.shape);
-    if (!f) continue;
+    auto f = fuse_whole(frame, pieces[static_cast<std::size_t>(best.piece)], best.pc, o.shape);
+    if (!f || best.pc.pegs.empty()) continue;
     plan.connectors[static_cast<std::size_t>(best.piece)] = std::move(best.pc);
     plan.solids[static_cast<std::size_t>(best.piece)] = std::move(*f);
     dirs[static_cast<std::size_t>(best.piece)] = plan.connectors[static_cast<std::size_t>(best.piece)].direction;
     ++plan.direction_changes;
-    plan.order = assembly_order(plan.solids, dirs, up);
+    plan.order = assembly_order(plan.solids, dirs, up, order_near_mm);
   }
   plan.seconds_order = since(t);
   return plan;

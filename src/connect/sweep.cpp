@@ -12,6 +12,7 @@
 #include "zomefab/collision.hpp"
 #include "zomefab/connect.hpp"
 #include "zomefab/coverage.hpp"
+#include "zomefab/free_region.hpp"
 
 namespace zomefab {
 
@@ -26,7 +27,7 @@ Eigen::AlignedBox3d box_of(const TriangleMesh& m) {
 // Rays from the vertices of `from` along `dir` that hit `to`; vertices whose ray cannot reach
 // `to`'s box are skipped without a query.
 void count_hits(const TriangleMesh& from, const Eigen::Vector3d& dir, const Eigen::AlignedBox3d& tb, const SurfaceRaycaster& rays,
-                SweepHit& out) {
+                const SurfaceDistance* near, double near_mm, SweepHit& out) {
   if (tb.isEmpty()) return;
   const SweepBasis basis(dir);
   // The target's box seen along dir: a 2D box and the largest height.
@@ -48,6 +49,7 @@ void count_hits(const TriangleMesh& from, const Eigen::Vector3d& dir, const Eige
   std::atomic<std::size_t> first{std::numeric_limits<std::size_t>::max()};
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
     const std::size_t i = candidates[k];
+    if (near && near->unsigned_distance(from.vertices[i]) < near_mm) return;
     if (rays.first_hit(from.vertices[i], dir)) {
       ++hits;
       std::size_t cur = first.load();
@@ -75,10 +77,11 @@ SweepHit sweep_blocked(const TriangleMesh& moving, const Eigen::Vector3d& dir, c
 
 SweepHit sweep_blocked(const TriangleMesh& moving, const Eigen::AlignedBox3d& moving_box, const SurfaceRaycaster& moving_rays,
                        const Eigen::Vector3d& dir, const TriangleMesh& still, const Eigen::AlignedBox3d& still_box,
-                       const SurfaceRaycaster& still_rays) {
+                       const SurfaceRaycaster& still_rays, const SurfaceDistance* moving_near, const SurfaceDistance* still_near,
+                       double near_mm) {
   SweepHit out;
-  count_hits(moving, dir, still_box, still_rays, out);
-  count_hits(still, -dir, moving_box, moving_rays, out);
+  count_hits(moving, dir, still_box, still_rays, near_mm > 0 ? still_near : nullptr, near_mm, out);
+  count_hits(still, -dir, moving_box, moving_rays, near_mm > 0 ? moving_near : nullptr, near_mm, out);
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include "zomefab/collision.hpp"
 #include "zomefab/connect.hpp"
 #include "zomefab/coverage.hpp"
+#include "zomefab/free_region.hpp"
 #include "zomefab/frame.hpp"
 #include "zomefab/mesh.hpp"
 
@@ -26,9 +27,12 @@ struct SweepBasis {
 };
 
 // sweep_blocked with the boxes and ray trees already built (the order search tests many pairs).
+// With near_mm > 0 (and both distance trees), vertices within near_mm of the other piece cast
+// no ray: contacts along a shared cut, which a cut leaning along the motion removes.
 SweepHit sweep_blocked(const TriangleMesh& moving, const Eigen::AlignedBox3d& moving_box, const SurfaceRaycaster& moving_rays,
                        const Eigen::Vector3d& dir, const TriangleMesh& still, const Eigen::AlignedBox3d& still_box,
-                       const SurfaceRaycaster& still_rays);
+                       const SurfaceRaycaster& still_rays, const SurfaceDistance* moving_near = nullptr,
+                       const SurfaceDistance* still_near = nullptr, double near_mm = 0);
 
 class FrameSweepGrid {
  public:

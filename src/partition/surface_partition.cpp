@@ -186,6 +186,13 @@ class Constrainer {
   // so a patch that fits here fits there.
   bool fits(const Tris& tris) {
     if (!shrunk_) return true;
+    const auto it = cover_cache_.find(tris);
+    const bool cover = it != cover_cache_.end() ? it->second : cover_cache_.emplace(tris, coverable(tris)).first->second;
+    return cover && fits_printer(tris);
+  }
+  // The printer alone (no coverable test).
+  bool fits_printer(const Tris& tris) {
+    if (!shrunk_) return true;
     const auto it = fit_cache_.find(tris);
     if (it != fit_cache_.end()) return it->second;
     bool ok = true;
@@ -199,6 +206,35 @@ class Constrainer {
     if (ok) ok = best_print_orientation(cloud, *shrunk_, s_.o.orientation).fits;
     fit_cache_.emplace(tris, ok);
     return ok;
+  }
+
+  // Whether the patch can slide on along one push: some direction w (the area-weighted mean
+  // normal or one of 26 spread directions) that no part of it faces away from (n·w >= -sin of
+  // max_normal_spread_deg - 90°, but for 1 % of the area: noise, tiny folds). A cap, a thimble
+  // over a horn, a sock over a leg pass; a patch wrapping around a limb from one side fails:
+  // no push puts it on over the frame inside. Drives splits and merges like the printer's fit;
+  // not itself a failure at the end.
+  bool coverable(const Tris& tris) const {
+    if (!(s_.o.max_normal_spread_deg > 0)) return true;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    double total = 0;
+    for (int t : tris) mean += s_.area[static_cast<std::size_t>(t)] * s_.normal[static_cast<std::size_t>(t)], total += s_.area[static_cast<std::size_t>(t)];
+    std::vector<Eigen::Vector3d> dirs;
+    if (mean.norm() > 1e-9 * std::max(total, 1e-300)) dirs.push_back(mean.normalized());
+    for (int x = -1; x <= 1; ++x)
+      for (int y = -1; y <= 1; ++y)
+        for (int z = -1; z <= 1; ++z)
+          if (x || y || z) dirs.push_back(Eigen::Vector3d(x, y, z).normalized());
+    const double limit = std::cos(s_.o.max_normal_spread_deg * 3.14159265358979323846 / 180);
+    for (const Eigen::Vector3d& w : dirs) {
+      double away = 0;
+      for (int t : tris) {
+        if (s_.normal[static_cast<std::size_t>(t)].dot(w) < limit) away += s_.area[static_cast<std::size_t>(t)];
+        if (away > 0.01 * total) break;
+      }
+      if (away <= 0.01 * total) return true;
+    }
+    return false;
   }
 
   // The full search (support area counted): for choosing among splits and merges and for the output.
@@ -354,15 +390,18 @@ class Constrainer {
       int best = -1;
       double best_cost = std::numeric_limits<double>::infinity(), best_seam = 0;
       Tris best_union;
-      for (const auto& [m, len] : seams_from(s_, here->second, label_)) {
-        const Tris& other = pieces.at(m);
-        Tris joined;
-        std::merge(here->second.begin(), here->second.end(), other.begin(), other.end(), std::back_inserter(joined));
-        if (!fits(joined)) continue;
-        const double cost = shrunk_ ? orientation(joined).support_area_mm2 - orientation(other).support_area_mm2 : 0;
-        if (cost < best_cost - 1e-6 || (cost <= best_cost + 1e-6 && len > best_seam))
-          best = m, best_cost = cost, best_seam = len, best_union = std::move(joined);
-      }
+      // A neighbour that stays coverable first; else one that only still fits the printer (a
+      // small piece is worse than a piece that is harder to put on).
+      for (int pass = 0; pass < 2 && best < 0; ++pass)
+        for (const auto& [m, len] : seams_from(s_, here->second, label_)) {
+          const Tris& other = pieces.at(m);
+          Tris joined;
+          std::merge(here->second.begin(), here->second.end(), other.begin(), other.end(), std::back_inserter(joined));
+          if (pass == 0 ? !fits(joined) : !fits_printer(joined)) continue;
+          const double cost = shrunk_ ? orientation(joined).support_area_mm2 - orientation(other).support_area_mm2 : 0;
+          if (cost < best_cost - 1e-6 || (cost <= best_cost + 1e-6 && len > best_seam))
+            best = m, best_cost = cost, best_seam = len, best_union = std::move(joined);
+        }
       if (best < 0) continue;
       for (int t : here->second) label_[static_cast<std::size_t>(t)] = best;
       pieces.erase(here);
@@ -436,6 +475,7 @@ class Constrainer {
   std::optional<Printer> shrunk_;
   double room_diagonal_ = std::numeric_limits<double>::infinity();
   std::map<Tris, bool> fit_cache_;
+  std::map<Tris, bool> cover_cache_;
   std::map<Tris, PrintOrientation> orient_cache_;
 };
 

@@ -149,6 +149,14 @@ int propagate_other_label(const openvdb::FloatTree& dist, const Int32Tree& close
   return sweeps;
 }
 
+// Where a label's piece goes in the assembly order (options.label_rank; its index without).
+int label_rank(const PieceCutOptions& o, int label) {
+  return label >= 0 && static_cast<std::size_t>(label) < o.label_rank.size() ? o.label_rank[static_cast<std::size_t>(label)] : label;
+}
+// The steepest a cut leans from the surface normal towards an insertion direction: tan 45°, so
+// it moves at most a shell thickness along the surface, within the seam band's reach.
+constexpr double kMaxWallTilt = 1.0;
+
 // Seam edges of the labelled surface (index space) in a hash grid: the nearest seam edge
 // bounding a given label, within `reach`.
 class SeamIndex {
@@ -178,6 +186,7 @@ class SeamIndex {
   struct Hit {
     int label = -1;  // the label across the seam; -1: none within reach
     double distance = 0;
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();  // the nearest point of the seam
   };
   Hit nearest(const Eigen::Vector3d& q, int own) const {
     Hit best;
@@ -195,7 +204,7 @@ class SeamIndex {
             const double len2 = ab.squaredNorm();
             const double s = len2 > 0 ? std::clamp((q - e.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
             const double d2 = (q - (e.a + s * ab)).squaredNorm();
-            if (d2 < best_d2) best_d2 = d2, best = {e.la == own ? e.lb : e.la, std::sqrt(d2)};
+            if (d2 < best_d2) best_d2 = d2, best = {e.la == own ? e.lb : e.la, std::sqrt(d2), e.a + s * ab};
           }
         }
     return best;
@@ -608,6 +617,21 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
             // closest point's distance to the seam.
             r1 = -seam.distance * h + kerf / 2;
             l2 = seam.label;
+            // Swept along the insertion direction of the piece that goes on later instead, when
+            // there is one (options.label_direction): that piece then slides past the other along
+            // the cut. First order: the wall through the seam point e along w lies, at depth z
+            // below q, z·(w·m)/(w·n) nearer (along m, from q towards e) than e.
+            if (!options.label_direction.empty()) {
+              const int later = label_rank(options, l1) >= label_rank(options, l2) ? l1 : l2;
+              const Eigen::Vector3d w = options.label_direction[static_cast<std::size_t>(later)];
+              const Eigen::Vector3d to_seam = seam.point - q, up = q - p;
+              const double z = up.norm();
+              if (w.norm() > 0.5 && z > 1e-9 && to_seam.norm() > 1e-9) {
+                const Eigen::Vector3d m = to_seam.normalized(), n = up / z;
+                const double wn = w.dot(n);
+                if (wn > 0.3) r1 += z * h * std::clamp(w.dot(m) / wn, -kMaxWallTilt, kMaxWallTilt);
+              }
+            }
             // Below a convex crease the swept seams of the two sides meet along the crease's
             // bisector with no gap; the bisector's own distance (first order: (d1 - d2) over
             // the gradient difference) keeps the kerf there too.

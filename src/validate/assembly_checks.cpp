@@ -35,6 +35,7 @@ Result<ListedAssembly> read_assembly(const std::filesystem::path& dir) {
     if (j.value("format", std::string()) != "zomefab-assembly")
       return make_error(ErrorCode::kFormat, "assembly.json: \"format\" is not \"zomefab-assembly\"");
     for (const auto& n : j.at("order")) a.order.push_back(n.get<std::string>());
+    for (const auto& n : j.value("unplaced", nlohmann::json::array())) a.unplaced.push_back(n.get<std::string>());
     const auto& shape = j.at("peg_shape");
     a.clearance_mm = shape.at("clearance_mm").get<double>();
     a.nub_length_mm = shape.at("nub_length_mm").get<double>();
@@ -43,6 +44,7 @@ Result<ListedAssembly> read_assembly(const std::filesystem::path& dir) {
       ListedPiece p;
       p.name = jp.at("name").get<std::string>();
       p.direction = vec3(jp.at("direction"));
+      p.problem = jp.value("problem", std::string());
       for (const auto& g : jp.at("pegs"))
         p.pegs.push_back({g.at("ball").get<int>(), g.at("hole").get<int>(), g.at("color").get<std::string>(), g.at("length_mm").get<double>(),
                           g.at("root_mm").get<double>()});
@@ -55,7 +57,8 @@ Result<ListedAssembly> read_assembly(const std::filesystem::path& dir) {
 }
 
 AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, const std::vector<AssembledPiece>& pieces,
-                                   const std::function<void(const std::string&, const std::string&)>& add) {
+                                   const std::function<void(const std::string&, const std::string&)>& add,
+                                   const std::function<void(const std::string&)>& warn) {
   AssemblyCheckCounts counts;
   const int nb = static_cast<int>(f.balls.size());
   std::vector<std::uint64_t> strut_holes(static_cast<std::size_t>(std::max(nb, 0)), 0);
@@ -78,8 +81,16 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
       if (!mesh_of.count(n)) add("assembly", fmt::format("assembly.json's order names {}, which pieces.json does not list", n));
       if (!seen.insert(n).second) add("assembly", fmt::format("assembly.json's order lists {} twice", n));
     }
-    for (const AssembledPiece& p : pieces)
-      if (!seen.count(p.name)) add("assembly order", fmt::format("{} has no place in the assembly order", p.name));
+    const std::set<std::string> declared(a.unplaced.begin(), a.unplaced.end());
+    for (const std::string& n : a.unplaced)
+      if (seen.count(n)) add("assembly order", fmt::format("assembly.json lists {} both in the order and as unplaced", n));
+    for (const AssembledPiece& p : pieces) {
+      if (seen.count(p.name)) continue;
+      if (declared.count(p.name))
+        warn(fmt::format("{} has no collision-free place in the assembly order (assembly.json says so)", p.name));
+      else
+        add("assembly order", fmt::format("{} has no place in the assembly order", p.name));
+    }
   }
 
   // Pegs: real holes, free, the right colour, used once, parallel per piece, and the nub where
@@ -91,7 +102,13 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
   };
   std::vector<NubTask> nubs;
   for (const auto& [name, p] : a.pieces) {
-    if (p.pegs.empty()) add("pegs", fmt::format("{} has no peg: nothing holds it on the frame", name));
+    if (p.pegs.empty()) {
+      if (p.problem.empty())
+        add("pegs", fmt::format("{} has no peg: nothing holds it on the frame", name));
+      else
+        warn(fmt::format("{} has no peg ({}): glue it to its neighbours", name, p.problem));
+    }
+    if (p.pegs.empty()) continue;
     if (!(std::abs(p.direction.norm() - 1) < 1e-6)) add("pegs", fmt::format("{}: its direction is not a unit vector", name));
     for (const ListedPeg& g : p.pegs) {
       ++counts.pegs;
@@ -161,7 +178,7 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
   std::vector<std::string> placed;
   std::vector<std::pair<std::string, std::string>> sweep_pairs;  // (moving, still or "" for the frame)
   for (const std::string& n : a.order) {
-    if (!mesh_of.count(n) || !mesh_of[n] || !a.pieces.count(n)) continue;
+    if (!mesh_of.count(n) || !mesh_of[n] || !a.pieces.count(n) || a.pieces.at(n).pegs.empty()) continue;
     sweep_pairs.emplace_back(n, "");
     for (const std::string& q : placed) sweep_pairs.emplace_back(n, q);
     placed.push_back(n);

@@ -23,12 +23,14 @@ struct ListedPeg {
 
 struct ListedPiece {
   std::string name;
+  std::string problem;  // what the builder said it could not do for this piece
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();
   std::vector<ListedPeg> pegs;
 };
 
 struct ListedAssembly {
   std::vector<std::string> order;
+  std::vector<std::string> unplaced;  // declared: pieces no order could place
   std::map<std::string, ListedPiece> pieces;
   double clearance_mm = 0, nub_length_mm = 0, chamfer_mm = 0;
 };
@@ -48,7 +50,10 @@ struct AssemblyCheckCounts {
 };
 
 // Every check of the file against the frame and the pieces; problems go to `add(kind, text)`.
+// What the file itself declares it could not do (pieces in "unplaced", pieces without pegs that
+// say why) is not a fault of the folder: it goes to `warn`.
 AssemblyCheckCounts check_assembly(const Frame& frame, const ListedAssembly& assembly, const std::vector<AssembledPiece>& pieces,
-                                   const std::function<void(const std::string&, const std::string&)>& add);
+                                   const std::function<void(const std::string&, const std::string&)>& add,
+                                   const std::function<void(const std::string&)>& warn);
 
 }  // namespace zomefab

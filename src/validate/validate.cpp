@@ -462,7 +462,9 @@ void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationRe
   if (assembly) {
     std::vector<AssembledPiece> placed;
     for (const PieceUnderTest& p : pieces) placed.push_back({p.name, p.read ? &p.assembled : nullptr});
-    const AssemblyCheckCounts c = check_assembly(f, *assembly, placed, [&](const std::string& kind, const std::string& text) { problems.add(kind, text); });
+    const AssemblyCheckCounts c = check_assembly(
+        f, *assembly, placed, [&](const std::string& kind, const std::string& text) { problems.add(kind, text); },
+        [&](const std::string& text) { rep.warnings.push_back(text); });
     rep.pegs = c.pegs;
     rep.checked_sweeps = c.sweeps;
   }
