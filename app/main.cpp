@@ -335,6 +335,13 @@ int main(int argc, char** argv) {
     build->add_option("--adaptivity", ba.job.cut.adaptivity, "Mesh adaptivity of the pieces, 0..1 (0: every voxel face; more: fewer triangles)")
         ->capture_default_str();
     build->add_option("--min-piece-area", ba.job.partition.min_piece_area_mm2, "Smallest piece kept (outer area, mm²)")->capture_default_str();
+    build->add_option("--seam-edge", ba.job.seams.max_edge_mm,
+                      "Split the model's edges longer than this (mm, exactly on its surface) before the partition, so seams need not "
+                      "zigzag along coarse triangles; 0 = the model's own triangles")
+        ->capture_default_str();
+    build->add_option("--seam-smoothing", ba.job.seams.smoothing.rounds,
+                      "Rounds of seam smoothing: seam vertices slide along the surface (within 0.05 mm of it) to straighten the seams; 0 = off")
+        ->capture_default_str();
 
     std::string vdir;
     bool vquiet = false;

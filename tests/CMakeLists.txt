@@ -20,6 +20,7 @@ add_executable(zomefab_tests
   test_graph_cut.cpp
   test_partition.cpp
   test_pieces_io.cpp
+  test_seams.cpp
 )
 target_include_directories(zomefab_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_tests PRIVATE zomefab_core GTest::gtest_main pugixml::pugixml PkgConfig::LIBZIP)

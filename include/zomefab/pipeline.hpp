@@ -19,6 +19,7 @@
 #include "zomefab/pieces_io.hpp"
 #include "zomefab/printer.hpp"
 #include "zomefab/progress.hpp"
+#include "zomefab/seams.hpp"
 #include "zomefab/segment_init.hpp"
 #include "zomefab/segmentation.hpp"
 #include "zomefab/status.hpp"
@@ -65,11 +66,16 @@ struct BuildJobOptions {
   PartitionOptions partition;     // printer and solid growth are set from the above
   PieceCutOptions cut;            // thickness is set from the frame's shell; voxel 0 = automatic
   OrientationOptions orientation;
+  SeamOptions seams;              // refinement and seam smoothing (max_edge_mm 0, rounds 0: off)
 };
 
 struct BuildJobResult {
   FrameJobResult frame;
   SurfacePartition partition;
+  // The surface the partition labels and the cut follows: the model refined and its seams
+  // smoothed (seams.hpp); partition.triangle_label indexes its triangles, not the model's.
+  TriangleMesh partition_mesh;
+  SeamTortuosity seam_tortuosity;
   CutResult cut;                      // piece meshes moved into `pieces`
   std::vector<PrintedPiece> pieces;
   PiecesSummary summary;

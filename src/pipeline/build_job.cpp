@@ -49,9 +49,13 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   po.printer = o.printer;
   po.solid_growth_mm = thickness;
   po.orientation = o.orientation;
-  auto partition = partition_surface(mesh, landings, po);
-  if (!partition) return partition.error();
-  out.partition = std::move(*partition);
+  // Seams (seams.hpp): the partition runs on the model refined to short edges, then its seams
+  // are smoothed; the cut follows that surface (out.partition_mesh).
+  auto seamed = partition_with_smooth_seams(mesh, landings, po, o.seams);
+  if (!seamed) return seamed.error();
+  out.partition = std::move(seamed->partition);
+  out.partition_mesh = std::move(seamed->mesh);
+  out.seam_tortuosity = std::move(seamed->tortuosity);
   if (!out.partition.problems.empty()) {
     std::string list;
     for (const auto& p : out.partition.problems) list += "\n  " + p;
@@ -65,7 +69,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   PieceCutOptions co = o.cut;
   co.thickness_mm = thickness;
   say(fmt::format("cutting {} pieces from the shell", out.partition.pieces));
-  auto cut = cut_pieces(mesh, out.partition.triangle_label, out.partition.pieces, co);
+  auto cut = cut_pieces(out.partition_mesh, out.partition.triangle_label, out.partition.pieces, co);
   if (!cut) return cut.error();
   out.cut = std::move(*cut);
   const double t_cut = since(t2), mem_cut = peak_memory_mb();
@@ -134,6 +138,13 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"largest_piece_extent_mm", vec3(largest_extent)},
       {"support_area_mm2", support},
       {"seam_length_mm", out.partition.seam_length_mm},
+      {"seam_tortuosity", {{"median", out.seam_tortuosity.median}, {"max", out.seam_tortuosity.max},
+                           {"length_weighted_mean", out.seam_tortuosity.length_weighted_mean},
+                           {"seams", out.seam_tortuosity.seams.size()}, {"sigma_mm", o.seams.measure.sigma_mm}}},
+      {"seam_surface", {{"max_edge_mm", o.seams.max_edge_mm}, {"triangles", out.partition_mesh.triangles.size()}, {"split_edges", seamed->split_edges},
+                        {"smoothed_vertices", seamed->smoothing.moved_vertices}, {"largest_move_mm", seamed->smoothing.largest_move_mm},
+                        {"largest_deviation_mm", seamed->smoothing.largest_deviation_mm}, {"reverted_vertices", seamed->reverted_vertices},
+                        {"timing_s", {{"refine", seamed->seconds_refine}, {"partition", seamed->seconds_partition}, {"smooth", seamed->seconds_smooth}}}}},
       {"partition_rounds", out.partition.rounds},
       {"peg_landings", landings.size()},
       {"volume_mm3", {{"model", out.summary.model_volume_mm3}, {"shell", out.cut.shell_volume_mm3}, {"pieces", pieces_volume}}},

@@ -1,0 +1,513 @@
+// Seams: tortuosity, the exact refinement, seam smoothing and the partition that uses them
+// (seams.hpp). No CGAL here: the projection onto the surface is SurfaceDistance's AABB tree.
+#include "zomefab/seams.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <numeric>
+#include <queue>
+#include <unordered_map>
+
+#include "zomefab/free_region.hpp"
+#include "zomefab/printer.hpp"
+
+namespace zomefab {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::uint64_t edge_key(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+const Eigen::Vector3d& corner(const TriangleMesh& m, std::size_t t, std::size_t c) {
+  return m.vertices[static_cast<std::size_t>(m.triangles[t][c])];
+}
+
+Eigen::Vector3d face_normal(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  return (b - a).cross(c - a);
+}
+
+// Smallest angle of a triangle, radians (0 if degenerate).
+double smallest_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const std::array<Eigen::Vector3d, 3> p{a, b, c};
+  double best = M_PI;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Eigen::Vector3d u = p[(i + 1) % 3] - p[i], v = p[(i + 2) % 3] - p[i];
+    const double nu = u.norm(), nv = v.norm();
+    if (nu == 0 || nv == 0) return 0;
+    best = std::min(best, std::acos(std::clamp(u.dot(v) / (nu * nv), -1.0, 1.0)));
+  }
+  return best;
+}
+
+// Closest point to p on triangle abc (Ericson, Real-Time Collision Detection 5.1.5).
+Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                    const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+double polyline_length(const std::vector<Eigen::Vector3d>& p, bool closed) {
+  double len = 0;
+  for (std::size_t i = 0; i + 1 < p.size(); ++i) len += (p[i + 1] - p[i]).norm();
+  if (closed && p.size() > 1) len += (p.front() - p.back()).norm();
+  return len;
+}
+
+// n + 1 points (open) or n points (closed) equally spaced by arc length along the polyline.
+std::vector<Eigen::Vector3d> resample(const std::vector<Eigen::Vector3d>& p, bool closed, std::size_t n) {
+  std::vector<Eigen::Vector3d> path = p;
+  if (closed) path.push_back(p.front());
+  std::vector<double> at(path.size(), 0);
+  for (std::size_t i = 1; i < path.size(); ++i) at[i] = at[i - 1] + (path[i] - path[i - 1]).norm();
+  const double total = at.back();
+  std::vector<Eigen::Vector3d> out;
+  const std::size_t count = closed ? n : n + 1;
+  std::size_t seg = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double s = total * static_cast<double>(k) / static_cast<double>(n);
+    while (seg + 2 < path.size() && at[seg + 1] < s) ++seg;
+    const double span = at[seg + 1] - at[seg];
+    const double f = span > 0 ? std::clamp((s - at[seg]) / span, 0.0, 1.0) : 0.0;
+    out.push_back(path[seg] + f * (path[seg + 1] - path[seg]));
+  }
+  if (!closed) out.back() = path.back();
+  return out;
+}
+
+}  // namespace
+
+double polyline_tortuosity(const std::vector<Eigen::Vector3d>& points, bool closed, const SeamTortuosityOptions& o) {
+  if (points.size() < 3) return 1;
+  const double length = polyline_length(points, closed);
+  if (!(length > 0)) return 1;
+  const auto n = static_cast<std::size_t>(std::max(3.0, std::ceil(length / o.step_mm)));
+  const double h = length / static_cast<double>(n);
+  std::vector<Eigen::Vector3d> x = resample(points, closed, n), y(x.size());
+  // Each round adds h²/2 of variance along the curve: 2 sigma² / h² rounds make sigma.
+  const auto rounds = static_cast<long>(std::llround(2 * o.sigma_mm * o.sigma_mm / (h * h)));
+  const std::size_t m = x.size();
+  for (long r = 0; r < rounds; ++r) {
+    if (closed) {
+      for (std::size_t i = 0; i < m; ++i) y[i] = 0.25 * (x[(i + m - 1) % m] + x[(i + 1) % m]) + 0.5 * x[i];
+    } else {
+      y.front() = x.front(), y.back() = x.back();
+      for (std::size_t i = 1; i + 1 < m; ++i) y[i] = 0.25 * (x[i - 1] + x[i + 1]) + 0.5 * x[i];
+    }
+    std::swap(x, y);
+  }
+  const double smoothed = polyline_length(x, closed);
+  return smoothed > 0 ? length / smoothed : 1;
+}
+
+Result<SeamTortuosity> measure_seam_tortuosity(const TriangleMesh& mesh, const std::vector<int>& label, const SeamTortuosityOptions& o) {
+  if (label.size() != mesh.triangles.size())
+    return make_error(ErrorCode::kInvalidArgument, fmt::format("seams: {} labels for {} triangles", label.size(), mesh.triangles.size()));
+  if (!(o.sigma_mm > 0) || !(o.step_mm > 0)) return make_error(ErrorCode::kInvalidArgument, "seams: sigma and step must be > 0");
+  // Seam edges by label pair: edges whose two triangles differ.
+  std::unordered_map<std::uint64_t, int> first;
+  std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> by_pair;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (std::size_t e = 0; e < 3; ++e) {
+      const int u = mesh.triangles[t][e], v = mesh.triangles[t][(e + 1) % 3];
+      const auto [it, fresh] = first.emplace(edge_key(u, v), static_cast<int>(t));
+      if (fresh) continue;
+      const int a = label[static_cast<std::size_t>(it->second)], b = label[t];
+      if (a != b) by_pair[std::minmax(a, b)].emplace_back(std::min(u, v), std::max(u, v));
+    }
+  SeamTortuosity out;
+  std::vector<std::pair<double, double>> weighted;  // (tortuosity, length)
+  for (auto& [pair, edges] : by_pair) {
+    std::sort(edges.begin(), edges.end());
+    std::map<int, std::vector<int>> next;  // vertex -> seam edges at it (indices into edges)
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      next[edges[i].first].push_back(static_cast<int>(i));
+      next[edges[i].second].push_back(static_cast<int>(i));
+    }
+    std::vector<char> used(edges.size(), 0);
+    const auto walk = [&](int start, int via) {
+      SeamCurve c;
+      c.label_a = pair.first, c.label_b = pair.second;
+      std::vector<int> chain{start};
+      int at = start, e = via;
+      while (e >= 0) {
+        used[static_cast<std::size_t>(e)] = 1;
+        at = edges[static_cast<std::size_t>(e)].first == at ? edges[static_cast<std::size_t>(e)].second : edges[static_cast<std::size_t>(e)].first;
+        if (at == start) {
+          c.closed = true;
+          break;
+        }
+        chain.push_back(at);
+        e = -1;
+        const auto& here = next[at];
+        if (here.size() != 2) break;  // a junction or a touching point ends the chain
+        for (int f : here)
+          if (!used[static_cast<std::size_t>(f)]) e = f;
+      }
+      for (int v : chain) c.points.push_back(mesh.vertices[static_cast<std::size_t>(v)]);
+      c.length_mm = polyline_length(c.points, c.closed);
+      c.tortuosity = polyline_tortuosity(c.points, c.closed, o);
+      c.smoothed_length_mm = c.length_mm / c.tortuosity;
+      out.seams.push_back(std::move(c));
+    };
+    // Chains from their ends first, then the closed loops.
+    for (const auto& [v, es] : next)
+      if (es.size() != 2)
+        for (int e : es)
+          if (!used[static_cast<std::size_t>(e)]) walk(v, e);
+    for (const auto& [v, es] : next)
+      for (int e : es)
+        if (!used[static_cast<std::size_t>(e)]) walk(v, e);
+  }
+  std::vector<double> t;
+  double sum = 0, weight = 0;
+  for (const SeamCurve& c : out.seams) {
+    t.push_back(c.tortuosity);
+    sum += c.tortuosity * c.length_mm, weight += c.length_mm;
+    out.total_length_mm += c.length_mm;
+  }
+  if (!t.empty()) {
+    std::sort(t.begin(), t.end());
+    out.median = t.size() % 2 ? t[t.size() / 2] : 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]);
+    out.max = t.back();
+    out.length_weighted_mean = weight > 0 ? sum / weight : 1;
+  }
+  return out;
+}
+
+Result<RefinedMesh> refine_long_edges(const TriangleMesh& mesh, double max_edge_mm) {
+  if (!(max_edge_mm > 0)) return make_error(ErrorCode::kInvalidArgument, "refine: the longest edge kept must be > 0 mm");
+  RefinedMesh out;
+  out.mesh = mesh;
+  out.parent.resize(mesh.triangles.size());
+  std::iota(out.parent.begin(), out.parent.end(), 0);
+  auto& tris = out.mesh.triangles;
+  auto& verts = out.mesh.vertices;
+  // Edge -> up to two triangles. A third would be a non-manifold edge: refused.
+  std::unordered_map<std::uint64_t, std::array<int, 2>> at_edge;
+  const auto attach = [&](int t) {
+    for (std::size_t e = 0; e < 3; ++e) {
+      auto [it, fresh] = at_edge.try_emplace(edge_key(tris[static_cast<std::size_t>(t)][e], tris[static_cast<std::size_t>(t)][(e + 1) % 3]),
+                                             std::array<int, 2>{-1, -1});
+      (it->second[0] < 0 ? it->second[0] : it->second[1]) = t;
+    }
+  };
+  const auto detach = [&](int t) {
+    for (std::size_t e = 0; e < 3; ++e) {
+      auto it = at_edge.find(edge_key(tris[static_cast<std::size_t>(t)][e], tris[static_cast<std::size_t>(t)][(e + 1) % 3]));
+      if (it == at_edge.end()) continue;
+      for (int& s : it->second)
+        if (s == t) s = -1;
+      if (it->second[0] < 0 && it->second[1] < 0) at_edge.erase(it);
+    }
+  };
+  for (std::size_t t = 0; t < tris.size(); ++t) {
+    for (std::size_t e = 0; e < 3; ++e) {
+      const auto it = at_edge.find(edge_key(tris[t][e], tris[t][(e + 1) % 3]));
+      if (it != at_edge.end() && it->second[0] >= 0 && it->second[1] >= 0)
+        return make_error(ErrorCode::kInvalidMesh, "refine: an edge is shared by more than two triangles");
+    }
+    attach(static_cast<int>(t));
+  }
+  // Longest first; ties by the vertex pair, so the order (and the output) is deterministic.
+  using Item = std::pair<double, std::uint64_t>;
+  std::priority_queue<Item> queue;
+  const auto length = [&](std::uint64_t k) {
+    return (verts[static_cast<std::size_t>(k >> 32)] - verts[static_cast<std::size_t>(k & 0xffffffffu)]).norm();
+  };
+  for (const auto& [k, ts] : at_edge)
+    if (const double l = length(k); l > max_edge_mm) queue.emplace(l, k);
+  while (!queue.empty()) {
+    const auto [len, key] = queue.top();
+    queue.pop();
+    const auto it = at_edge.find(key);
+    if (it == at_edge.end()) continue;  // already split
+    const int u = static_cast<int>(key >> 32), v = static_cast<int>(key & 0xffffffffu);
+    const int m = static_cast<int>(verts.size());
+    verts.push_back(0.5 * (verts[static_cast<std::size_t>(u)] + verts[static_cast<std::size_t>(v)]));
+    const std::array<int, 2> sides = it->second;
+    for (int t : sides) {
+      if (t < 0) continue;
+      detach(t);
+      std::array<int, 3> tri = tris[static_cast<std::size_t>(t)];
+      // Rotate so the split edge is (tri[0], tri[1]); the corner opposite is tri[2].
+      while (!((tri[0] == u && tri[1] == v) || (tri[0] == v && tri[1] == u))) tri = {tri[1], tri[2], tri[0]};
+      const int next_t = static_cast<int>(tris.size());
+      tris[static_cast<std::size_t>(t)] = {tri[0], m, tri[2]};
+      tris.push_back({m, tri[1], tri[2]});
+      out.parent.push_back(out.parent[static_cast<std::size_t>(t)]);
+      attach(t), attach(next_t);
+      for (const int t2 : {t, next_t})
+        for (std::size_t e = 0; e < 3; ++e) {
+          const int a = tris[static_cast<std::size_t>(t2)][e], b = tris[static_cast<std::size_t>(t2)][(e + 1) % 3];
+          if (a != m && b != m) continue;
+          const std::uint64_t k = edge_key(a, b);
+          if (const double l = length(k); l > max_edge_mm && (a == tri[2] || b == tri[2])) queue.emplace(l, k);
+        }
+    }
+    for (const int half : {u, v})
+      if (const double l = length(edge_key(half, m)); l > max_edge_mm) queue.emplace(l, edge_key(half, m));
+    ++out.split_edges;
+  }
+  return out;
+}
+
+Result<SeamSmoothingResult> smooth_seams(TriangleMesh& mesh, const std::vector<int>& label, const std::vector<int>& fixed_triangles,
+                                         const SeamSmoothingOptions& o) {
+  if (label.size() != mesh.triangles.size())
+    return make_error(ErrorCode::kInvalidArgument, fmt::format("seams: {} labels for {} triangles", label.size(), mesh.triangles.size()));
+  SeamSmoothingResult out;
+  const std::size_t nv = mesh.vertices.size(), nt = mesh.triangles.size();
+  // Per vertex: its triangles; per edge: its two triangles.
+  std::vector<std::vector<int>> star(nv);
+  std::unordered_map<std::uint64_t, std::array<int, 2>> at_edge;
+  for (std::size_t t = 0; t < nt; ++t)
+    for (std::size_t e = 0; e < 3; ++e) {
+      star[static_cast<std::size_t>(mesh.triangles[t][e])].push_back(static_cast<int>(t));
+      auto [it, fresh] = at_edge.try_emplace(edge_key(mesh.triangles[t][e], mesh.triangles[t][(e + 1) % 3]), std::array<int, 2>{-1, -1});
+      (it->second[0] < 0 ? it->second[0] : it->second[1]) = static_cast<int>(t);
+    }
+  std::vector<Eigen::Vector3d> normal0(nt);
+  for (std::size_t t = 0; t < nt; ++t) normal0[t] = face_normal(corner(mesh, t, 0), corner(mesh, t, 1), corner(mesh, t, 2)).normalized();
+  std::vector<char> fixed(nv, 0);
+  for (int t : fixed_triangles)
+    if (t >= 0 && static_cast<std::size_t>(t) < nt)
+      for (int v : mesh.triangles[static_cast<std::size_t>(t)]) fixed[static_cast<std::size_t>(v)] = 1;
+  // Seam vertices: exactly two labels around and exactly two seam edges, not both on a crease.
+  const double crease_cos = std::cos(o.crease_angle_deg * M_PI / 180);
+  std::vector<std::array<int, 2>> seam_next(nv, {-1, -1});
+  std::vector<int> movable;
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (fixed[v] || star[v].empty()) continue;
+    std::vector<int> labels;
+    for (int t : star[v]) labels.push_back(label[static_cast<std::size_t>(t)]);
+    std::sort(labels.begin(), labels.end());
+    labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+    if (labels.size() != 2) continue;
+    std::vector<int> ends;
+    int creased = 0;
+    bool open = false;
+    for (int t : star[v])
+      for (std::size_t e = 0; e < 3; ++e) {
+        const int a = mesh.triangles[static_cast<std::size_t>(t)][e], b = mesh.triangles[static_cast<std::size_t>(t)][(e + 1) % 3];
+        if (a != static_cast<int>(v)) continue;  // each edge at v once: as the edge leaving v
+        const auto& ts = at_edge.at(edge_key(a, b));
+        if (ts[0] < 0 || ts[1] < 0) {
+          open = true;
+          continue;
+        }
+        if (label[static_cast<std::size_t>(ts[0])] == label[static_cast<std::size_t>(ts[1])]) continue;
+        ends.push_back(b);
+        if (normal0[static_cast<std::size_t>(ts[0])].dot(normal0[static_cast<std::size_t>(ts[1])]) < crease_cos) ++creased;
+      }
+    if (open || ends.size() != 2 || creased == 2) continue;
+    seam_next[v] = {ends[0], ends[1]};
+    movable.push_back(static_cast<int>(v));
+  }
+  out.seam_vertices = movable.size();
+  if (o.rounds <= 0 || movable.empty()) return out;
+
+  // The surface before smoothing, to project onto and to measure the deviation from.
+  const TriangleMesh before = mesh;
+  const SurfaceDistance surface(before);
+  const double min_angle = o.min_angle_deg * M_PI / 180;
+  const auto acceptable = [&](int v, const Eigen::Vector3d& q, double& deviation) {
+    const Eigen::Vector3d keep = mesh.vertices[static_cast<std::size_t>(v)];
+    mesh.vertices[static_cast<std::size_t>(v)] = q;
+    bool ok = true;
+    deviation = 0;
+    for (int t : star[static_cast<std::size_t>(v)]) {
+      const auto ts = static_cast<std::size_t>(t);
+      const Eigen::Vector3d &a = corner(mesh, ts, 0), &b = corner(mesh, ts, 1), &c = corner(mesh, ts, 2);
+      const Eigen::Vector3d n = face_normal(a, b, c);
+      if (!(n.norm() > 0) || n.normalized().dot(normal0[ts]) < 0.5) {
+        ok = false;
+        break;
+      }
+      const double angle = smallest_angle(a, b, c);
+      if (angle < min_angle) {
+        // Allowed only where the triangle was already that thin and does not get thinner.
+        mesh.vertices[static_cast<std::size_t>(v)] = keep;
+        const double was = smallest_angle(corner(mesh, ts, 0), corner(mesh, ts, 1), corner(mesh, ts, 2));
+        mesh.vertices[static_cast<std::size_t>(v)] = q;
+        if (angle < was) {
+          ok = false;
+          break;
+        }
+      }
+      const Eigen::Vector3d samples[] = {(a + b + c) / 3, 0.5 * (a + b), 0.5 * (b + c), 0.5 * (c + a)};
+      for (const Eigen::Vector3d& s : samples) deviation = std::max(deviation, surface.unsigned_distance(s));
+      if (deviation > o.max_deviation_mm) {
+        ok = false;
+        break;
+      }
+    }
+    mesh.vertices[static_cast<std::size_t>(v)] = keep;
+    return ok;
+  };
+  std::vector<char> moved(nv, 0);
+  // A vertex is tried again only when it or a seam neighbour moved in the last round.
+  std::vector<int> moved_in(nv, 0);
+  for (int round = 0; round < o.rounds; ++round) {
+    bool any = false;
+    for (int v : movable) {
+      const auto vs = static_cast<std::size_t>(v);
+      if (round > 0 && moved_in[vs] < round && moved_in[static_cast<std::size_t>(seam_next[vs][0])] < round &&
+          moved_in[static_cast<std::size_t>(seam_next[vs][1])] < round)
+        continue;
+      const Eigen::Vector3d p = mesh.vertices[vs];
+      const Eigen::Vector3d mid = 0.5 * (mesh.vertices[static_cast<std::size_t>(seam_next[vs][0])] + mesh.vertices[static_cast<std::size_t>(seam_next[vs][1])]);
+      for (double f = o.step; f > o.step / 8; f *= 0.5) {
+        const Eigen::Vector3d q = surface.closest_point(p + f * (mid - p));
+        if ((q - p).norm() < 1e-6) break;
+        double deviation = 0;
+        if (!acceptable(v, q, deviation)) continue;
+        mesh.vertices[vs] = q;
+        moved_in[vs] = round + 1;
+        out.largest_deviation_mm = std::max(out.largest_deviation_mm, deviation);
+        moved[vs] = 1;
+        any = true;
+        break;
+      }
+    }
+    if (!any) break;
+  }
+  for (std::size_t v = 0; v < nv; ++v)
+    if (moved[v]) {
+      ++out.moved_vertices;
+      out.largest_move_mm = std::max(out.largest_move_mm, (mesh.vertices[v] - before.vertices[v]).norm());
+    }
+  return out;
+}
+
+Result<SmoothSeamPartition> partition_with_smooth_seams(const TriangleMesh& mesh, const std::vector<PegLanding>& landings,
+                                                        const PartitionOptions& po, const SeamOptions& o) {
+  SmoothSeamPartition out;
+  auto t0 = Clock::now();
+  std::vector<PegLanding> on_refined = landings;
+  if (o.max_edge_mm > 0) {
+    auto refined = refine_long_edges(mesh, o.max_edge_mm);
+    if (!refined) return refined.error();
+    out.mesh = std::move(refined->mesh);
+    out.parent = std::move(refined->parent);
+    out.split_edges = refined->split_edges;
+    // Each landing's triangle: of the input triangle's children, the one nearest its point.
+    std::vector<std::vector<int>> children(mesh.triangles.size());
+    for (std::size_t t = 0; t < out.parent.size(); ++t) children[static_cast<std::size_t>(out.parent[t])].push_back(static_cast<int>(t));
+    for (PegLanding& l : on_refined) {
+      if (l.triangle < 0 || static_cast<std::size_t>(l.triangle) >= mesh.triangles.size()) continue;
+      int best = -1;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (int c : children[static_cast<std::size_t>(l.triangle)]) {
+        const auto cs = static_cast<std::size_t>(c);
+        const double d = (closest_on_triangle(l.point, corner(out.mesh, cs, 0), corner(out.mesh, cs, 1), corner(out.mesh, cs, 2)) - l.point).squaredNorm();
+        if (d < best_d) best_d = d, best = c;
+      }
+      l.triangle = best;
+    }
+  } else {
+    out.mesh = mesh;
+    out.parent.resize(mesh.triangles.size());
+    std::iota(out.parent.begin(), out.parent.end(), 0);
+  }
+  out.seconds_refine = since(t0);
+
+  t0 = Clock::now();
+  auto partition = partition_surface(out.mesh, on_refined, po);
+  if (!partition) return partition.error();
+  out.partition = std::move(*partition);
+  out.seconds_partition = since(t0);
+
+  t0 = Clock::now();
+  SurfacePartition& p = out.partition;
+  if (o.smoothing.rounds > 0 && p.problems.empty()) {
+    const TriangleMesh unsmoothed = out.mesh;
+    std::vector<int> fixed;
+    for (const PegLanding& l : p.labels) fixed.push_back(l.triangle);
+    auto smoothing = smooth_seams(out.mesh, p.triangle_label, fixed, o.smoothing);
+    if (!smoothing) return smoothing.error();
+    out.smoothing = *smoothing;
+    // Re-check what moving vertices can change: the printer fit and the minimum area. A piece
+    // that fails gets its vertices back (which may touch a neighbour: repeat until none fails).
+    std::vector<std::vector<int>> tris(p.labels.size());
+    for (std::size_t t = 0; t < p.triangle_label.size(); ++t) tris[static_cast<std::size_t>(p.triangle_label[t])].push_back(static_cast<int>(t));
+    std::optional<Printer> shrunk = po.printer;
+    if (shrunk) shrunk->build_mm -= Eigen::Vector3d::Constant(2 * po.solid_growth_mm);
+    const auto patch = [&](const std::vector<int>& ts) {
+      TriangleMesh m;
+      std::map<int, int> index;
+      for (int t : ts)
+        for (int v : out.mesh.triangles[static_cast<std::size_t>(t)]) index.emplace(v, 0);
+      for (auto& [v, i] : index) i = static_cast<int>(m.vertices.size()), m.vertices.push_back(out.mesh.vertices[static_cast<std::size_t>(v)]);
+      for (int t : ts) {
+        const auto& tri = out.mesh.triangles[static_cast<std::size_t>(t)];
+        m.triangles.push_back({index[tri[0]], index[tri[1]], index[tri[2]]});
+      }
+      return m;
+    };
+    const auto area = [&](const std::vector<int>& ts) {
+      double a = 0;
+      for (int t : ts) {
+        const auto s = static_cast<std::size_t>(t);
+        a += 0.5 * face_normal(corner(out.mesh, s, 0), corner(out.mesh, s, 1), corner(out.mesh, s, 2)).norm();
+      }
+      return a;
+    };
+    for (int pass = 0; pass < 8; ++pass) {
+      bool reverted = false;
+      for (std::size_t i = 0; i < tris.size(); ++i) {
+        PartitionPiece& info = p.piece_info[i];
+        info.area_mm2 = area(tris[i]);
+        bool ok = info.area_mm2 >= po.min_piece_area_mm2;
+        if (shrunk) {
+          info.orientation = best_print_orientation(patch(tris[i]), *shrunk, po.orientation);
+          ok = ok && info.orientation.fits;
+        }
+        if (ok) continue;
+        for (int t : tris[i])
+          for (int v : out.mesh.triangles[static_cast<std::size_t>(t)]) {
+            const auto vs = static_cast<std::size_t>(v);
+            if (out.mesh.vertices[vs] != unsmoothed.vertices[vs]) out.mesh.vertices[vs] = unsmoothed.vertices[vs], ++out.reverted_vertices, reverted = true;
+          }
+      }
+      if (!reverted) break;
+      if (pass == 7) out.mesh = unsmoothed;  // should not happen: the unsmoothed pieces met both
+    }
+    p.support_area_mm2 = 0;
+    for (const PartitionPiece& info : p.piece_info) p.support_area_mm2 += info.orientation.support_area_mm2;
+  }
+  out.seconds_smooth = since(t0);
+
+  auto tortuosity = measure_seam_tortuosity(out.mesh, p.triangle_label, o.measure);
+  if (!tortuosity) return tortuosity.error();
+  out.tortuosity = std::move(*tortuosity);
+  // The seam length of the final surface (the kerf's volume is counted from it).
+  p.seam_length_mm = out.tortuosity.total_length_mm;
+  return out;
+}
+
+}  // namespace zomefab
