@@ -254,6 +254,7 @@ int run_build(BuildArgs& b) {
   if (!printer) return fail(printer.error());
   b.job.printer = *printer;
   b.job.frame = a.job;
+  b.job.seams.remove_teeth = b.job.seams.smoothing.rounds > 0;  // --seam-smoothing 0: seams as partitioned
   auto result = run_build_job(b.job, progress.fn(), [&](std::string_view s) { progress.stage(s); });
   progress.done();
   if (!result) return fail(result.error());
@@ -340,7 +341,7 @@ int main(int argc, char** argv) {
                       "zigzag along coarse triangles; 0 = the model's own triangles")
         ->capture_default_str();
     build->add_option("--seam-smoothing", ba.job.seams.smoothing.rounds,
-                      "Rounds of seam smoothing: seam vertices slide along the surface (within 0.05 mm of it) to straighten the seams; 0 = off")
+                      "Rounds of seam smoothing: one-triangle teeth are relabelled, then seam vertices slide along the surface (staying within 0.05 mm of it) to straighten the seams; 0 = off (seams as partitioned)")
         ->capture_default_str();
 
     std::string vdir;

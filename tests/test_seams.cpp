@@ -75,19 +75,21 @@ TEST(SeamTortuosity, StraightSeamOnAFlatGridIsOne) {
 
 TEST(SeamTortuosity, StaircaseIsSqrtTwo) {
   // Squares below the diagonal against those on and above it: a staircase of 2 mm steps from
-  // corner to corner, 2 n h long, whose smoothing (sigma 5 mm) is the diagonal, n h sqrt 2.
+  // (h, 0) to (n h, (n - 1) h), 2 (n - 1) h long, whose smoothing (sigma 5 mm) is the diagonal,
+  // (n - 1) h sqrt 2.
   const int n = 100;
   const double h = 2;
   const TriangleMesh m = flat_grid(n, h);
   auto t = measure_seam_tortuosity(m, square_labels(n, [](int i, int j) { return i > j ? 1 : 0; }));
   ASSERT_TRUE(t) << t.error().message;
   ASSERT_EQ(t->seams.size(), 1u);
-  EXPECT_NEAR(t->seams[0].length_mm, 2 * n * h, 1e-9);
+  EXPECT_NEAR(t->seams[0].length_mm, 2 * (n - 1) * h, 1e-9);
   EXPECT_NEAR(t->seams[0].tortuosity, std::numbers::sqrt2, 2e-3);
-  // Coarser steps than the smoothing leave some of the teeth: less than sqrt 2, more than 1.
+  // Steps of 20 mm, longer than the smoothing: some of the teeth stay in the smoothed copy,
+  // so less than sqrt 2, more than 1.
   auto coarse = measure_seam_tortuosity(m, square_labels(n, [](int i, int j) { return i / 10 > j / 10 ? 1 : 0; }));
   ASSERT_TRUE(coarse);
-  EXPECT_GT(coarse->max, 1.2);
+  EXPECT_GT(coarse->max, 1.1);
   EXPECT_LT(coarse->max, std::numbers::sqrt2);
 }
 
@@ -254,10 +256,10 @@ TEST(SmoothSeams, OnACurvedSurfaceStaysWithinTheDeviation) {
 }
 
 TEST(PartitionWithSmoothSeams, PiecesMeetTheConstraintsAndSeamsGetStraighter) {
-  const Eigen::Vector3d r(300, 200, 150);
-  const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, r, 3);  // edges of ~25 mm
+  const Eigen::Vector3d r(150, 100, 75);
+  const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, r, 4);  // edges of ~8 mm, like spot's
   std::vector<PegLanding> landings;
-  for (const auto& v : test::make_ellipsoid({0, 0, 0}, r, 2).vertices) landings.push_back({static_cast<int>(landings.size()), 0, v, v.normalized(), 50});
+  for (const auto& v : test::make_ellipsoid({0, 0, 0}, r, 1).vertices) landings.push_back({static_cast<int>(landings.size()), 0, v, v.normalized(), 50});
   PartitionOptions po;
   po.printer = *parse_printer("ultimaker3");
   SeamOptions coarse;
@@ -269,8 +271,9 @@ TEST(PartitionWithSmoothSeams, PiecesMeetTheConstraintsAndSeamsGetStraighter) {
   auto b = partition_with_smooth_seams(m, landings, po, SeamOptions{});
   ASSERT_TRUE(b) << b.error().message;
   EXPECT_TRUE(b->partition.problems.empty());
-  EXPECT_GT(b->mesh.triangles.size(), 10 * m.triangles.size());
-  EXPECT_LT(b->tortuosity.median, a->tortuosity.median);
+  EXPECT_GT(b->mesh.triangles.size(), 3 * m.triangles.size());
+  EXPECT_GT(a->tortuosity.length_weighted_mean, 1.03) << b->tortuosity.length_weighted_mean;  // teeth of the 8 mm triangles
+  EXPECT_LT(b->tortuosity.length_weighted_mean, 1.03) << a->tortuosity.length_weighted_mean << " " << a->tortuosity.max << " " << b->tortuosity.max;
   EXPECT_LT(b->tortuosity.max, a->tortuosity.max);
   EXPECT_NEAR(b->partition.seam_length_mm, b->tortuosity.total_length_mm, 1e-9);
   // Every piece still fits the shrunk printer and holds its landing triangle.

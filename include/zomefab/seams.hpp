@@ -74,6 +74,15 @@ struct RefinedMesh {
 };
 Result<RefinedMesh> refine_long_edges(const TriangleMesh& mesh, double max_edge_mm);
 
+// Relabels the seams' single-triangle teeth: a triangle with two edge-neighbours of another
+// label (and at most one of its own) joins that label, until none is left. Each such move
+// shortens the seams (two of the triangle's edges leave them, at most the third joins: the
+// triangle inequality), keeps both pieces edge-connected (the triangle was a leaf of its own
+// piece) and never moves one of `fixed_triangles`. Returns the triangles relabelled; error if
+// the labels do not match the triangles.
+Result<std::size_t> remove_seam_teeth(const TriangleMesh& mesh, std::vector<int>& triangle_label,
+                                      const std::vector<int>& fixed_triangles);
+
 struct SeamSmoothingOptions {
   int rounds = 40;         // passes over the seam vertices (0: off)
   double step = 0.5;       // of the way to the midpoint of the two seam neighbours per pass
@@ -105,6 +114,7 @@ struct SeamOptions {
   // 5 mm: the shared models with fine triangles (armadillo, nefertiti at 400 mm) stay
   // almost as they are; spot's 11 mm edges are halved (docs/design.md).
   double max_edge_mm = 5.0;
+  bool remove_teeth = true;        // remove_seam_teeth after the partition
   SeamSmoothingOptions smoothing;  // rounds = 0: no smoothing
   SeamTortuosityOptions measure;
 };
@@ -114,6 +124,7 @@ struct SmoothSeamPartition {
   std::vector<int> parent;  // per triangle of `mesh`: the input triangle it lies in
   SurfacePartition partition;  // of `mesh`; seam length and piece areas of the smoothed mesh
   std::size_t split_edges = 0;
+  std::size_t teeth_removed = 0;  // triangles relabelled by remove_seam_teeth (and kept)
   SeamSmoothingResult smoothing;
   SeamTortuosity tortuosity;  // of the final seams
   // Smoothed-seam vertices put back where they were because a piece no longer met the
@@ -124,8 +135,9 @@ struct SmoothSeamPartition {
 
 // Refines `mesh` (options.max_edge_mm), maps each landing's triangle onto the refined mesh,
 // partitions it (partition_surface), smooths the seams and re-checks the constraints the
-// smoothing can change (every piece fits the printer and keeps the minimum area; labels, hence
-// connectivity and landing triangles, do not change), then measures the seams. Errors from
+// smoothing can change (every piece fits the printer and keeps the minimum area; the teeth
+// removal keeps connectivity and the landing triangles, the vertex moves change no label),
+// then measures the seams. Errors from
 // partition_surface are passed on.
 Result<SmoothSeamPartition> partition_with_smooth_seams(const TriangleMesh& mesh, const std::vector<PegLanding>& landings,
                                                         const PartitionOptions& partition, const SeamOptions& options = {});

@@ -276,6 +276,50 @@ Result<RefinedMesh> refine_long_edges(const TriangleMesh& mesh, double max_edge_
   return out;
 }
 
+Result<std::size_t> remove_seam_teeth(const TriangleMesh& mesh, std::vector<int>& label, const std::vector<int>& fixed_triangles) {
+  const std::size_t nt = mesh.triangles.size();
+  if (label.size() != nt)
+    return make_error(ErrorCode::kInvalidArgument, fmt::format("seams: {} labels for {} triangles", label.size(), nt));
+  std::vector<std::array<int, 3>> neighbour(nt, {-1, -1, -1});
+  std::unordered_map<std::uint64_t, int> first;
+  for (std::size_t t = 0; t < nt; ++t)
+    for (std::size_t e = 0; e < 3; ++e) {
+      const auto [it, fresh] = first.emplace(edge_key(mesh.triangles[t][e], mesh.triangles[t][(e + 1) % 3]), static_cast<int>(t));
+      if (fresh) continue;
+      const auto s = static_cast<std::size_t>(it->second);
+      neighbour[t][e] = it->second;
+      for (std::size_t f = 0; f < 3; ++f)
+        if (edge_key(mesh.triangles[s][f], mesh.triangles[s][(f + 1) % 3]) == it->first) neighbour[s][f] = static_cast<int>(t);
+    }
+  std::vector<char> fixed(nt, 0);
+  for (int t : fixed_triangles)
+    if (t >= 0 && static_cast<std::size_t>(t) < nt) fixed[static_cast<std::size_t>(t)] = 1;
+  std::size_t moved = 0;
+  // Triangles in ascending order, repeated until a pass changes nothing: deterministic.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t t = 0; t < nt; ++t) {
+      if (fixed[t]) continue;
+      const int own = label[t];
+      std::array<int, 3> l{};
+      int same = 0;
+      for (std::size_t e = 0; e < 3; ++e) {
+        l[e] = neighbour[t][e] < 0 ? -1 : label[static_cast<std::size_t>(neighbour[t][e])];
+        same += l[e] == own;
+      }
+      if (same > 1) continue;
+      int other = -1;
+      for (std::size_t e = 0; e < 3 && other < 0; ++e)
+        if (l[e] >= 0 && l[e] != own && (l[e] == l[(e + 1) % 3] || l[e] == l[(e + 2) % 3])) other = l[e];
+      if (other < 0 || same == 0) continue;  // same == 0: the whole piece, or a lone triangle the partition left
+      label[t] = other;
+      ++moved;
+      changed = true;
+    }
+  }
+  return moved;
+}
+
 Result<SeamSmoothingResult> smooth_seams(TriangleMesh& mesh, const std::vector<int>& label, const std::vector<int>& fixed_triangles,
                                          const SeamSmoothingOptions& o) {
   if (label.size() != mesh.triangles.size())
@@ -444,17 +488,23 @@ Result<SmoothSeamPartition> partition_with_smooth_seams(const TriangleMesh& mesh
 
   t0 = Clock::now();
   SurfacePartition& p = out.partition;
-  if (o.smoothing.rounds > 0 && p.problems.empty()) {
+  if ((o.smoothing.rounds > 0 || o.remove_teeth) && p.problems.empty()) {
     const TriangleMesh unsmoothed = out.mesh;
+    const std::vector<int> unrelabelled = p.triangle_label;
     std::vector<int> fixed;
     for (const PegLanding& l : p.labels) fixed.push_back(l.triangle);
+    if (o.remove_teeth) {
+      auto teeth = remove_seam_teeth(out.mesh, p.triangle_label, fixed);
+      if (!teeth) return teeth.error();
+      out.teeth_removed = *teeth;
+    }
     auto smoothing = smooth_seams(out.mesh, p.triangle_label, fixed, o.smoothing);
     if (!smoothing) return smoothing.error();
     out.smoothing = *smoothing;
-    // Re-check what moving vertices can change: the printer fit and the minimum area. A piece
-    // that fails gets its vertices back (which may touch a neighbour: repeat until none fails).
-    std::vector<std::vector<int>> tris(p.labels.size());
-    for (std::size_t t = 0; t < p.triangle_label.size(); ++t) tris[static_cast<std::size_t>(p.triangle_label[t])].push_back(static_cast<int>(t));
+    // Re-check the hard constraints (partition_surface) on the result: every piece fits the
+    // shrunk printer, keeps the minimum area, is one edge-connected patch and holds its landing
+    // triangle. A piece that fails is put back as the partition left it (its triangles' labels
+    // and its vertices), which touches its neighbours: repeat; as a last resort, all of it.
     std::optional<Printer> shrunk = po.printer;
     if (shrunk) shrunk->build_mm -= Eigen::Vector3d::Constant(2 * po.solid_growth_mm);
     const auto patch = [&](const std::vector<int>& ts) {
@@ -477,25 +527,69 @@ Result<SmoothSeamPartition> partition_with_smooth_seams(const TriangleMesh& mesh
       }
       return a;
     };
-    for (int pass = 0; pass < 8; ++pass) {
-      bool reverted = false;
+    std::unordered_map<std::uint64_t, std::array<int, 2>> at_edge;
+    for (std::size_t t = 0; t < out.mesh.triangles.size(); ++t)
+      for (std::size_t e = 0; e < 3; ++e) {
+        auto [it, fresh] = at_edge.try_emplace(edge_key(out.mesh.triangles[t][e], out.mesh.triangles[t][(e + 1) % 3]), std::array<int, 2>{-1, -1});
+        (it->second[0] < 0 ? it->second[0] : it->second[1]) = static_cast<int>(t);
+      }
+    const auto connected = [&](const std::vector<int>& ts, int l) {
+      if (ts.empty()) return false;
+      std::vector<char> seen(out.mesh.triangles.size(), 0);
+      std::vector<int> todo{ts.front()};
+      seen[static_cast<std::size_t>(ts.front())] = 1;
+      std::size_t reached = 1;
+      while (!todo.empty()) {
+        const auto t = static_cast<std::size_t>(todo.back());
+        todo.pop_back();
+        for (std::size_t e = 0; e < 3; ++e) {
+          const auto& pair = at_edge.at(edge_key(out.mesh.triangles[t][e], out.mesh.triangles[t][(e + 1) % 3]));
+          for (int n : pair)
+            if (n >= 0 && !seen[static_cast<std::size_t>(n)] && p.triangle_label[static_cast<std::size_t>(n)] == l)
+              seen[static_cast<std::size_t>(n)] = 1, ++reached, todo.push_back(n);
+        }
+      }
+      return reached == ts.size();
+    };
+    bool all_ok = false;
+    for (int pass = 0; pass < 8 && !all_ok; ++pass) {
+      std::vector<std::vector<int>> tris(p.labels.size());
+      for (std::size_t t = 0; t < p.triangle_label.size(); ++t) tris[static_cast<std::size_t>(p.triangle_label[t])].push_back(static_cast<int>(t));
+      std::vector<int> failed;
       for (std::size_t i = 0; i < tris.size(); ++i) {
         PartitionPiece& info = p.piece_info[i];
+        const int l = static_cast<int>(i);
+        info.triangles = static_cast<int>(tris[i].size());
         info.area_mm2 = area(tris[i]);
-        bool ok = info.area_mm2 >= po.min_piece_area_mm2;
-        if (shrunk) {
+        bool ok = info.area_mm2 >= po.min_piece_area_mm2 && connected(tris[i], l) &&
+                  p.triangle_label[static_cast<std::size_t>(p.labels[i].triangle)] == l;
+        if (ok && shrunk) {
           info.orientation = best_print_orientation(patch(tris[i]), *shrunk, po.orientation);
-          ok = ok && info.orientation.fits;
+          ok = info.orientation.fits;
         }
-        if (ok) continue;
-        for (int t : tris[i])
-          for (int v : out.mesh.triangles[static_cast<std::size_t>(t)]) {
-            const auto vs = static_cast<std::size_t>(v);
-            if (out.mesh.vertices[vs] != unsmoothed.vertices[vs]) out.mesh.vertices[vs] = unsmoothed.vertices[vs], ++out.reverted_vertices, reverted = true;
-          }
+        if (!ok) failed.push_back(l);
       }
-      if (!reverted) break;
-      if (pass == 7) out.mesh = unsmoothed;  // should not happen: the unsmoothed pieces met both
+      all_ok = failed.empty();
+      if (all_ok) break;
+      if (pass == 6) {  // should not happen: the partition's pieces met every constraint
+        out.reverted_vertices += out.smoothing.moved_vertices;
+        out.mesh = unsmoothed, p.triangle_label = unrelabelled, out.teeth_removed = 0;
+        continue;
+      }
+      for (int l : failed) {
+        for (std::size_t t = 0; t < p.triangle_label.size(); ++t) {
+          if ((p.triangle_label[t] != l && unrelabelled[t] != l) || p.triangle_label[t] == unrelabelled[t]) continue;
+          p.triangle_label[t] = unrelabelled[t];
+          --out.teeth_removed;
+        }
+        for (std::size_t t = 0; t < p.triangle_label.size(); ++t) {
+          if (p.triangle_label[t] != l) continue;
+          for (int v : out.mesh.triangles[t]) {
+            const auto vs = static_cast<std::size_t>(v);
+            if (out.mesh.vertices[vs] != unsmoothed.vertices[vs]) out.mesh.vertices[vs] = unsmoothed.vertices[vs], ++out.reverted_vertices;
+          }
+        }
+      }
     }
     p.support_area_mm2 = 0;
     for (const PartitionPiece& info : p.piece_info) p.support_area_mm2 += info.orientation.support_area_mm2;

@@ -142,7 +142,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
                            {"length_weighted_mean", out.seam_tortuosity.length_weighted_mean},
                            {"seams", out.seam_tortuosity.seams.size()}, {"sigma_mm", o.seams.measure.sigma_mm}}},
       {"seam_surface", {{"max_edge_mm", o.seams.max_edge_mm}, {"triangles", out.partition_mesh.triangles.size()}, {"split_edges", seamed->split_edges},
-                        {"smoothed_vertices", seamed->smoothing.moved_vertices}, {"largest_move_mm", seamed->smoothing.largest_move_mm},
+                        {"teeth_relabelled", seamed->teeth_removed}, {"smoothed_vertices", seamed->smoothing.moved_vertices}, {"largest_move_mm", seamed->smoothing.largest_move_mm},
                         {"largest_deviation_mm", seamed->smoothing.largest_deviation_mm}, {"reverted_vertices", seamed->reverted_vertices},
                         {"timing_s", {{"refine", seamed->seconds_refine}, {"partition", seamed->seconds_partition}, {"smooth", seamed->seconds_smooth}}}}},
       {"partition_rounds", out.partition.rounds},
