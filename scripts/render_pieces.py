@@ -41,8 +41,8 @@ def palette(n):
     out = []
     for i in range(n):
         h = (i * 0.618033988749895) % 1.0
-        l = 0.55 if i % 2 else 0.70
-        s = 0.65
+        l = 0.58 if i % 2 else 0.72
+        s = 0.70
         c = (1 - abs(2 * l - 1)) * s
         x = c * (1 - abs((h * 6) % 2 - 1))
         m = l - c / 2
@@ -75,7 +75,7 @@ def main():
     lo, hi = allv.min(0), allv.max(0)
     scale = (a.size * 0.92) / max(hi[0] - lo[0], hi[1] - lo[1])
     centre = (lo + hi) / 2
-    light = np.array([-0.4, 0.5, 0.77])
+    light = np.array([-0.35, 0.45, -0.82])  # from the viewer's upper left (the viewer looks along +depth)
     light /= np.linalg.norm(light)
 
     pix_x, pix_y, depth, rgb = [], [], [], []
@@ -88,10 +88,10 @@ def main():
         keep = (n[:, 2] < 0) & (area > 0)  # facing the viewer (who looks along +depth)
         a0, a1, a2, n, area = a0[keep], a1[keep], a2[keep], n[keep], area[keep]
         nn = n / area[:, None]
-        shade = 0.25 + 0.75 * np.clip(-(nn @ (light * [1, 1, -1])), 0, 1)
+        shade = 0.35 + 0.65 * np.clip(nn @ light, 0, 1)
         # Samples per triangle: enough to cover it at the pixel size.
         px_area = (1 / scale) ** 2
-        count = np.clip(np.ceil(0.5 * area / px_area * 2.5), 1, 400).astype(np.int64)
+        count = np.clip(np.ceil(0.5 * area / px_area * 6), 2, 2000).astype(np.int64)
         idx = np.repeat(np.arange(len(area)), count)
         u, w = rng.random(len(idx)), rng.random(len(idx))
         flip = u + w > 1

@@ -122,7 +122,10 @@ struct SeamOptions {
 struct SmoothSeamPartition {
   TriangleMesh mesh;  // the surface the labels are on: refined, seams smoothed
   std::vector<int> parent;  // per triangle of `mesh`: the input triangle it lies in
-  SurfacePartition partition;  // of `mesh`; seam length and piece areas of the smoothed mesh
+  // Of `mesh`: labels after the teeth removal; seam length, piece triangles and areas of the
+  // smoothed surface; piece orientations (and support) as partition_surface found them, except
+  // where the re-check had to run the full search.
+  SurfacePartition partition;
   std::size_t split_edges = 0;
   std::size_t teeth_removed = 0;  // triangles relabelled by remove_seam_teeth (and kept)
   SeamSmoothingResult smoothing;

@@ -564,8 +564,17 @@ Result<SmoothSeamPartition> partition_with_smooth_seams(const TriangleMesh& mesh
         bool ok = info.area_mm2 >= po.min_piece_area_mm2 && connected(tris[i], l) &&
                   p.triangle_label[static_cast<std::size_t>(p.labels[i].triangle)] == l;
         if (ok && shrunk) {
-          info.orientation = best_print_orientation(patch(tris[i]), *shrunk, po.orientation);
-          ok = info.orientation.fits;
+          // The partition's test first: the search on the patch's vertices alone (a subset of the
+          // full search's candidates, so "fits" there means fits in the full one); the full
+          // search (support counted, as the partition reports it) only for the pieces it doubts.
+          TriangleMesh cloud = patch(tris[i]);
+          std::vector<std::array<int, 3>> faces;
+          std::swap(faces, cloud.triangles);
+          if (!best_print_orientation(cloud, *shrunk, po.orientation).fits) {
+            std::swap(faces, cloud.triangles);
+            info.orientation = best_print_orientation(cloud, *shrunk, po.orientation);
+            ok = info.orientation.fits;
+          }
         }
         if (!ok) failed.push_back(l);
       }
