@@ -10,6 +10,7 @@
 #include <string>
 #include <unistd.h>
 #include <algorithm>
+#include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
 
@@ -60,6 +61,14 @@ TEST(Cli, FrameThenValidateOnTheBundledModel) {
   const CliRun v = run("validate " + (d / "out").string());
   EXPECT_EQ(v.code, 0) << v.out;
   EXPECT_TRUE(slurp(kSpot) == before) << "the input was modified";
+  // The seams' figures: smoothed seams (spot's coarse triangles refined) stay close to 1.
+  const auto report = nlohmann::json::parse(slurp((d / "out" / "report.json").string()));
+  const auto& seams = report["build"]["seam_tortuosity"];
+  EXPECT_GE(seams["median"].get<double>(), 1.0 - 1e-9);
+  EXPECT_GE(seams["max"].get<double>(), seams["median"].get<double>());
+  EXPECT_LT(seams["max"].get<double>(), 1.25);
+  EXPECT_GT(report["build"]["seam_surface"]["triangles"].get<int>(), 5856);
+  EXPECT_LE(report["build"]["seam_surface"]["largest_deviation_mm"].get<double>(), 0.05);
 
   // Same input, same options: byte-identical frame.
   const CliRun r2 = run("frame " + kSpot + " --height 400 --quiet -o " + (d / "again").string());
@@ -89,6 +98,14 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
   const CliRun v = run("validate " + (d / "out").string());
   EXPECT_EQ(v.code, 0) << v.out;
   EXPECT_TRUE(slurp(kSpot) == before) << "the input was modified";
+  // The seams' figures: smoothed seams (spot's coarse triangles refined) stay close to 1.
+  const auto report = nlohmann::json::parse(slurp((d / "out" / "report.json").string()));
+  const auto& seams = report["build"]["seam_tortuosity"];
+  EXPECT_GE(seams["median"].get<double>(), 1.0 - 1e-9);
+  EXPECT_GE(seams["max"].get<double>(), seams["median"].get<double>());
+  EXPECT_LT(seams["max"].get<double>(), 1.25);
+  EXPECT_GT(report["build"]["seam_surface"]["triangles"].get<int>(), 5856);
+  EXPECT_LE(report["build"]["seam_surface"]["largest_deviation_mm"].get<double>(), 0.05);
   // A printer nothing fits: a clear message, no folder.
   const CliRun small = run("build " + kSpot + " --height 250 --printer custom:8x8x8 -q -o " + (d / "small").string());
   EXPECT_NE(small.code, 0);
