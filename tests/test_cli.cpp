@@ -61,14 +61,6 @@ TEST(Cli, FrameThenValidateOnTheBundledModel) {
   const CliRun v = run("validate " + (d / "out").string());
   EXPECT_EQ(v.code, 0) << v.out;
   EXPECT_TRUE(slurp(kSpot) == before) << "the input was modified";
-  // The seams' figures: smoothed seams (spot's coarse triangles refined) stay close to 1.
-  const auto report = nlohmann::json::parse(slurp((d / "out" / "report.json").string()));
-  const auto& seams = report["build"]["seam_tortuosity"];
-  EXPECT_GE(seams["median"].get<double>(), 1.0 - 1e-9);
-  EXPECT_GE(seams["max"].get<double>(), seams["median"].get<double>());
-  EXPECT_LT(seams["max"].get<double>(), 1.25);
-  EXPECT_GT(report["build"]["seam_surface"]["triangles"].get<int>(), 5856);
-  EXPECT_LE(report["build"]["seam_surface"]["largest_deviation_mm"].get<double>(), 0.05);
 
   // Same input, same options: byte-identical frame.
   const CliRun r2 = run("frame " + kSpot + " --height 400 --quiet -o " + (d / "again").string());

@@ -302,3 +302,35 @@ TEST(PartitionWithSmoothSeams, PiecesMeetTheConstraintsAndSeamsGetStraighter) {
   EXPECT_EQ(c->mesh.vertices, b->mesh.vertices);
   EXPECT_EQ(c->partition.triangle_label, b->partition.triangle_label);
 }
+
+TEST(RefineLongEdges, SharedModelsAt400mm) {
+  // The default 5 mm: spot's 11 mm edges are cut in four, the fine models barely change
+  // (counts as measured in docs/design.md).
+  struct Case {
+    const char* file;
+    std::size_t triangles_at_5mm;
+  };
+  for (const Case& c : {Case{"spot.obj", 78116}, Case{"armadillo.obj", 33948}, Case{"nefertiti.obj", 80450}}) {
+    SCOPED_TRACE(c.file);
+    ScaleRequest req;
+    req.height_mm = 400;
+    auto pm = prepare_model(std::filesystem::path(ZOMEFAB_SHARED_DIR) / "meshes" / c.file, req);
+    ASSERT_TRUE(pm) << pm.error().message;
+    auto r = refine_long_edges(pm->mesh, 5);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->mesh.triangles.size(), c.triangles_at_5mm);
+    EXPECT_LE(longest_edge(r->mesh), 5.0);
+    const MeshReport rep = analyze_mesh(r->mesh);
+    EXPECT_TRUE(rep.closed() && rep.manifold() && rep.consistently_oriented());
+    EXPECT_NEAR(rep.signed_volume, analyze_mesh(pm->mesh).signed_volume, 1e-9 * rep.signed_volume);
+  }
+  // Armadillo's longest edge is 6.3 mm: at 6.5 mm it comes back as it was.
+  ScaleRequest req;
+  req.height_mm = 400;
+  auto armadillo = prepare_model(std::filesystem::path(ZOMEFAB_SHARED_DIR) / "meshes" / "armadillo.obj", req);
+  ASSERT_TRUE(armadillo);
+  auto same = refine_long_edges(armadillo->mesh, 6.5);
+  ASSERT_TRUE(same);
+  EXPECT_EQ(same->mesh.triangles, armadillo->mesh.triangles);
+  EXPECT_EQ(same->mesh.vertices, armadillo->mesh.vertices);
+}
