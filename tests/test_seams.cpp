@@ -334,3 +334,29 @@ TEST(RefineLongEdges, SharedModelsAt400mm) {
   EXPECT_EQ(same->mesh.triangles, armadillo->mesh.triangles);
   EXPECT_EQ(same->mesh.vertices, armadillo->mesh.vertices);
 }
+
+TEST(RemoveSeamTeeth, RelabelsOneTriangleTeethAndKeepsFixedOnes) {
+  // A straight seam at x = 30 on a grid of 3 mm squares, with one tooth: the lower triangle of
+  // square (10, 5) (right of the seam) labelled 0. It has two neighbours of label 1 and one of
+  // label 0 (its left edge, on the seam): it goes back to 1 and the seam is straight again.
+  const int n = 20;
+  const TriangleMesh m = flat_grid(n, 3);
+  const auto straight = square_labels(n, [](int i, int) { return i < 10 ? 0 : 1; });
+  std::vector<int> labels = straight;
+  const int tooth = 2 * (5 * n + 10);
+  labels[static_cast<std::size_t>(tooth)] = 0;
+  const double toothed = measure_seam_tortuosity(m, labels)->total_length_mm;
+  EXPECT_NEAR(toothed, 60 - 3 + 3 + 3 * std::numbers::sqrt2, 1e-9);  // its left edge leaves the seam, the other two join
+  auto moved = remove_seam_teeth(m, labels, {});
+  ASSERT_TRUE(moved);
+  EXPECT_EQ(*moved, 1u);
+  EXPECT_EQ(labels, straight);
+  // The same tooth as a landing triangle stays.
+  labels[static_cast<std::size_t>(tooth)] = 0;
+  auto kept = remove_seam_teeth(m, labels, {tooth});
+  ASSERT_TRUE(kept);
+  EXPECT_EQ(*kept, 0u);
+  EXPECT_EQ(labels[static_cast<std::size_t>(tooth)], 0);
+  std::vector<int> too_few{0, 1};
+  EXPECT_FALSE(remove_seam_teeth(m, too_few, {}));
+}
