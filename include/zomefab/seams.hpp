@@ -30,7 +30,7 @@ struct SeamTortuosityOptions {
   // x_i <- (x_{i-1} + 2 x_i + x_{i+1}) / 4 (each adds step²/2 of variance: a Gaussian of
   // sigma_mm along the curve), the ends of an open seam held. 5 mm removes teeth of 10 mm
   // period (to 0.7 % of their amplitude) and keeps bends of 20 mm radius and more (a circle
-  // of radius R shrinks by a factor exp(-sigma²/2R²): 1.6 % at R = 20 mm, 0.5 % at 50 mm).
+  // of radius R shrinks by a factor exp(-sigma²/2R²): 3.1 % at R = 20 mm, 0.5 % at 50 mm).
   double sigma_mm = 5.0;
   double step_mm = 0.5;
 };
