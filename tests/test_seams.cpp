@@ -296,6 +296,11 @@ TEST(PartitionWithSmoothSeams, PiecesMeetTheConstraintsAndSeamsGetStraighter) {
     EXPECT_TRUE(best_print_orientation(patch, shrunk, po.orientation).fits) << i;
     EXPECT_EQ(b->partition.triangle_label[static_cast<std::size_t>(b->partition.labels[i].triangle)], static_cast<int>(i));
   }
+  SeamOptions negative;
+  negative.max_edge_mm = -1;
+  auto bad = partition_with_smooth_seams(m, landings, po, negative);
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().code, ErrorCode::kInvalidArgument);
   // Same input, same output.
   auto c = partition_with_smooth_seams(m, landings, po, SeamOptions{});
   ASSERT_TRUE(c);

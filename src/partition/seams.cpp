@@ -450,6 +450,11 @@ Result<SeamSmoothingResult> smooth_seams(TriangleMesh& mesh, const std::vector<i
 
 Result<SmoothSeamPartition> partition_with_smooth_seams(const TriangleMesh& mesh, const std::vector<PegLanding>& landings,
                                                         const PartitionOptions& po, const SeamOptions& o) {
+  if (!(o.max_edge_mm >= 0) || o.smoothing.rounds < 0 || !(o.smoothing.step > 0 && o.smoothing.step <= 1) ||
+      !(o.smoothing.max_deviation_mm >= 0))
+    return make_error(ErrorCode::kInvalidArgument,
+                      "seams: the longest edge (--seam-edge) and the smoothing rounds must be >= 0, the step in (0, 1], the "
+                      "deviation >= 0");
   SmoothSeamPartition out;
   auto t0 = Clock::now();
   std::vector<PegLanding> on_refined = landings;
