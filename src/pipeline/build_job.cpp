@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -16,6 +17,20 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+// The `count` most tortuous seams: the two pieces (labels), length, tortuosity and a point
+// half way along, to find them on the model.
+nlohmann::json worst_seams(const SeamTortuosity& t, std::size_t count) {
+  std::vector<const SeamCurve*> order;
+  for (const SeamCurve& c : t.seams) order.push_back(&c);
+  std::stable_sort(order.begin(), order.end(), [](const SeamCurve* a, const SeamCurve* b) { return a->tortuosity > b->tortuosity; });
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t i = 0; i < std::min(count, order.size()); ++i) {
+    const SeamCurve& c = *order[i];
+    out.push_back({{"labels", {c.label_a, c.label_b}}, {"length_mm", c.length_mm}, {"tortuosity", c.tortuosity},
+                   {"at_mm", c.points.empty() ? vec3(Eigen::Vector3d::Zero()) : vec3(c.points[c.points.size() / 2])}});
+  }
+  return out;
+}
 }  // namespace
 
 double peak_memory_mb() {
@@ -140,7 +155,8 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"seam_length_mm", out.partition.seam_length_mm},
       {"seam_tortuosity", {{"median", out.seam_tortuosity.median}, {"max", out.seam_tortuosity.max},
                            {"length_weighted_mean", out.seam_tortuosity.length_weighted_mean},
-                           {"seams", out.seam_tortuosity.seams.size()}, {"sigma_mm", o.seams.measure.sigma_mm}}},
+                           {"seams", out.seam_tortuosity.seams.size()}, {"sigma_mm", o.seams.measure.sigma_mm},
+                           {"worst", worst_seams(out.seam_tortuosity, 3)}}},
       {"seam_surface", {{"max_edge_mm", o.seams.max_edge_mm}, {"triangles", out.partition_mesh.triangles.size()}, {"split_edges", seamed->split_edges},
                         {"teeth_relabelled", seamed->teeth_removed}, {"smoothed_vertices", seamed->smoothing.moved_vertices}, {"largest_move_mm", seamed->smoothing.largest_move_mm},
                         {"largest_deviation_mm", seamed->smoothing.largest_deviation_mm}, {"reverted_vertices", seamed->reverted_vertices},
