@@ -365,3 +365,40 @@ TEST(RemoveSeamTeeth, RelabelsOneTriangleTeethAndKeepsFixedOnes) {
   std::vector<int> too_few{0, 1};
   EXPECT_FALSE(remove_seam_teeth(m, too_few, {}));
 }
+
+TEST(SmoothSeams, KeepsAPieceAboveTheMinimumArea) {
+  // A 30 mm square piece inside another: the flow rounds its corners off and so shrinks it,
+  // unless that would take it below the minimum area.
+  const int n = 20;
+  const auto labels = square_labels(n, [](int i, int j) { return i >= 5 && i < 15 && j >= 5 && j < 15 ? 1 : 0; });
+  const auto area_of = [&](const TriangleMesh& m, int l) {
+    double a = 0;
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+      if (labels[t] != l) continue;
+      TriangleMesh one = m;
+      one.triangles = {m.triangles[t]};
+      a += area(one);
+    }
+    return a;
+  };
+  TriangleMesh free = flat_grid(n, 3);
+  ASSERT_TRUE(smooth_seams(free, labels, {}));
+  EXPECT_LT(area_of(free, 1), 900 - 1);
+  TriangleMesh held = flat_grid(n, 3);
+  SeamSmoothingOptions o;
+  o.min_label_area_mm2 = 895;
+  auto s = smooth_seams(held, labels, {}, o);
+  ASSERT_TRUE(s);
+  EXPECT_GT(s->moved_vertices, 0u);
+  EXPECT_GE(area_of(held, 1), 895 - 1e-9);
+  // The teeth removal likewise: a tooth of the square's is not taken below the minimum.
+  std::vector<int> toothed = labels;
+  toothed[static_cast<std::size_t>(2 * (5 * n + 15))] = 1;  // lower triangle right of the square, on its bottom row
+  std::vector<int> copy = toothed;
+  // Free: the tooth and the two corners of the square cut by the triangulation's anti-diagonal
+  // (the lower triangle of square (5, 5), the upper of (14, 14)) go.
+  ASSERT_EQ(*remove_seam_teeth(flat_grid(n, 3), copy, {}), 3u);
+  copy = toothed;
+  ASSERT_EQ(*remove_seam_teeth(flat_grid(n, 3), copy, {}, 900 + 4.5), 0u);
+  EXPECT_EQ(copy, toothed);
+}

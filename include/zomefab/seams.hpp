@@ -78,10 +78,11 @@ Result<RefinedMesh> refine_long_edges(const TriangleMesh& mesh, double max_edge_
 // label (and at most one of its own) joins that label, until none is left. Each such move
 // shortens the seams (two of the triangle's edges leave them, at most the third joins: the
 // triangle inequality), keeps both pieces edge-connected (the triangle was a leaf of its own
-// piece) and never moves one of `fixed_triangles`. Returns the triangles relabelled; error if
-// the labels do not match the triangles.
+// piece) and never moves one of `fixed_triangles` nor takes a label's area below
+// `min_label_area_mm2` (the partition's minimum piece area). Returns the triangles relabelled;
+// error if the labels do not match the triangles.
 Result<std::size_t> remove_seam_teeth(const TriangleMesh& mesh, std::vector<int>& triangle_label,
-                                      const std::vector<int>& fixed_triangles);
+                                      const std::vector<int>& fixed_triangles, double min_label_area_mm2 = 0);
 
 struct SeamSmoothingOptions {
   int rounds = 40;         // passes over the seam vertices (0: off)
@@ -92,6 +93,9 @@ struct SeamSmoothingOptions {
   // unsmoothed one) and keep a smallest angle of at least min_angle_deg (or do not shrink it).
   double max_deviation_mm = 0.05;
   double min_angle_deg = 10.0;
+  // Nor one that takes a label's area below this (the partition's minimum piece area: the
+  // flow shrinks a convex piece, and a piece just above the minimum would then fail it).
+  double min_label_area_mm2 = 0;
   // A seam vertex whose two seam edges both lie on a crease sharper than this stays: the seam
   // is where it shows least.
   double crease_angle_deg = 30.0;

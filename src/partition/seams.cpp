@@ -276,10 +276,25 @@ Result<RefinedMesh> refine_long_edges(const TriangleMesh& mesh, double max_edge_
   return out;
 }
 
-Result<std::size_t> remove_seam_teeth(const TriangleMesh& mesh, std::vector<int>& label, const std::vector<int>& fixed_triangles) {
+// Area of each label's triangles, indexed by label (labels are >= 0).
+std::vector<double> label_areas(const TriangleMesh& mesh, const std::vector<int>& label) {
+  std::vector<double> area;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto l = static_cast<std::size_t>(std::max(0, label[t]));
+    if (area.size() <= l) area.resize(l + 1, 0);
+    area[l] += 0.5 * face_normal(corner(mesh, t, 0), corner(mesh, t, 1), corner(mesh, t, 2)).norm();
+  }
+  return area;
+}
+
+Result<std::size_t> remove_seam_teeth(const TriangleMesh& mesh, std::vector<int>& label, const std::vector<int>& fixed_triangles,
+                                      double min_label_area_mm2) {
   const std::size_t nt = mesh.triangles.size();
   if (label.size() != nt)
     return make_error(ErrorCode::kInvalidArgument, fmt::format("seams: {} labels for {} triangles", label.size(), nt));
+  if (std::any_of(label.begin(), label.end(), [](int l) { return l < 0; }))
+    return make_error(ErrorCode::kInvalidArgument, "seams: labels must be >= 0");
+  std::vector<double> area = label_areas(mesh, label);
   std::vector<std::array<int, 3>> neighbour(nt, {-1, -1, -1});
   std::unordered_map<std::uint64_t, int> first;
   for (std::size_t t = 0; t < nt; ++t)
@@ -312,6 +327,9 @@ Result<std::size_t> remove_seam_teeth(const TriangleMesh& mesh, std::vector<int>
       for (std::size_t e = 0; e < 3 && other < 0; ++e)
         if (l[e] >= 0 && l[e] != own && (l[e] == l[(e + 1) % 3] || l[e] == l[(e + 2) % 3])) other = l[e];
       if (other < 0 || same == 0) continue;  // same == 0: the whole piece, or a lone triangle the partition left
+      const double a = 0.5 * face_normal(corner(mesh, t, 0), corner(mesh, t, 1), corner(mesh, t, 2)).norm();
+      if (area[static_cast<std::size_t>(own)] - a < min_label_area_mm2) continue;
+      area[static_cast<std::size_t>(own)] -= a, area[static_cast<std::size_t>(other)] += a;
       label[t] = other;
       ++moved;
       changed = true;
@@ -324,8 +342,11 @@ Result<SeamSmoothingResult> smooth_seams(TriangleMesh& mesh, const std::vector<i
                                          const SeamSmoothingOptions& o) {
   if (label.size() != mesh.triangles.size())
     return make_error(ErrorCode::kInvalidArgument, fmt::format("seams: {} labels for {} triangles", label.size(), mesh.triangles.size()));
+  if (std::any_of(label.begin(), label.end(), [](int l) { return l < 0; }))
+    return make_error(ErrorCode::kInvalidArgument, "seams: labels must be >= 0");
   SeamSmoothingResult out;
   const std::size_t nv = mesh.vertices.size(), nt = mesh.triangles.size();
+  std::vector<double> area = label_areas(mesh, label);
   // Per vertex: its triangles; per edge: its two triangles.
   std::vector<std::vector<int>> star(nv);
   std::unordered_map<std::uint64_t, std::array<int, 2>> at_edge;
@@ -379,8 +400,17 @@ Result<SeamSmoothingResult> smooth_seams(TriangleMesh& mesh, const std::vector<i
   const TriangleMesh before = mesh;
   const SurfaceDistance surface(before);
   const double min_angle = o.min_angle_deg * M_PI / 180;
+  // The area each label would gain by the move under test (two labels around a seam vertex).
+  std::array<std::pair<int, double>, 2> gain{};
   const auto acceptable = [&](int v, const Eigen::Vector3d& q, double& deviation) {
     const Eigen::Vector3d keep = mesh.vertices[static_cast<std::size_t>(v)];
+    gain = {std::pair<int, double>{-1, 0.0}, std::pair<int, double>{-1, 0.0}};
+    for (int t : star[static_cast<std::size_t>(v)]) {
+      const auto ts = static_cast<std::size_t>(t);
+      auto& g = gain[0].first < 0 || gain[0].first == label[ts] ? gain[0] : gain[1];
+      g.first = label[ts];
+      g.second -= 0.5 * face_normal(corner(mesh, ts, 0), corner(mesh, ts, 1), corner(mesh, ts, 2)).norm();
+    }
     mesh.vertices[static_cast<std::size_t>(v)] = q;
     bool ok = true;
     deviation = 0;
@@ -388,6 +418,7 @@ Result<SeamSmoothingResult> smooth_seams(TriangleMesh& mesh, const std::vector<i
       const auto ts = static_cast<std::size_t>(t);
       const Eigen::Vector3d &a = corner(mesh, ts, 0), &b = corner(mesh, ts, 1), &c = corner(mesh, ts, 2);
       const Eigen::Vector3d n = face_normal(a, b, c);
+      (gain[0].first == label[ts] ? gain[0] : gain[1]).second += 0.5 * n.norm();
       if (!(n.norm() > 0) || n.normalized().dot(normal0[ts]) < 0.5) {
         ok = false;
         break;
@@ -410,6 +441,8 @@ Result<SeamSmoothingResult> smooth_seams(TriangleMesh& mesh, const std::vector<i
         break;
       }
     }
+    for (const auto& [l, g] : gain)
+      if (ok && l >= 0 && g < 0 && area[static_cast<std::size_t>(l)] + g < o.min_label_area_mm2) ok = false;
     mesh.vertices[static_cast<std::size_t>(v)] = keep;
     return ok;
   };
@@ -431,6 +464,8 @@ Result<SeamSmoothingResult> smooth_seams(TriangleMesh& mesh, const std::vector<i
         double deviation = 0;
         if (!acceptable(v, q, deviation)) continue;
         mesh.vertices[vs] = q;
+        for (const auto& [l, g] : gain)
+          if (l >= 0) area[static_cast<std::size_t>(l)] += g;
         moved_in[vs] = round + 1;
         out.largest_deviation_mm = std::max(out.largest_deviation_mm, deviation);
         moved[vs] = 1;
@@ -499,11 +534,13 @@ Result<SmoothSeamPartition> partition_with_smooth_seams(const TriangleMesh& mesh
     std::vector<int> fixed;
     for (const PegLanding& l : p.labels) fixed.push_back(l.triangle);
     if (o.remove_teeth) {
-      auto teeth = remove_seam_teeth(out.mesh, p.triangle_label, fixed);
+      auto teeth = remove_seam_teeth(out.mesh, p.triangle_label, fixed, po.min_piece_area_mm2);
       if (!teeth) return teeth.error();
       out.teeth_removed = *teeth;
     }
-    auto smoothing = smooth_seams(out.mesh, p.triangle_label, fixed, o.smoothing);
+    SeamSmoothingOptions so = o.smoothing;
+    so.min_label_area_mm2 = std::max(so.min_label_area_mm2, po.min_piece_area_mm2);
+    auto smoothing = smooth_seams(out.mesh, p.triangle_label, fixed, so);
     if (!smoothing) return smoothing.error();
     out.smoothing = *smoothing;
     // Re-check the hard constraints (partition_surface) on the result: every piece fits the
