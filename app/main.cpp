@@ -260,6 +260,7 @@ int run_build(BuildArgs& b) {
       return fail(make_error(ErrorCode::kInvalidArgument, "--peg-clearance: " + st.error().message));
   b.job.printer = *printer;
   b.job.frame = a.job;
+  b.job.seams.remove_teeth = b.job.seams.smoothing.rounds > 0;  // --seam-smoothing 0: seams as partitioned
   auto result = run_build_job(b.job, progress.fn(), [&](std::string_view s) { progress.stage(s); });
   progress.done();
   if (!result) return fail(result.error());
@@ -391,6 +392,15 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 12))
         ->capture_default_str();
 
+    build->add_option("--seam-edge", ba.job.seams.max_edge_mm,
+                      "Split the model's edges longer than this (mm, exactly on its surface) before the partition, so seams need not "
+                      "zigzag along coarse triangles; 0 = the model's own triangles")
+        ->capture_default_str();
+    build->add_option("--seam-smoothing", ba.job.seams.smoothing.rounds,
+                      "Rounds of seam smoothing: one-triangle teeth are relabelled, then seam vertices slide along the surface (staying within 0.05 mm of it) to straighten the seams; 0 = off (seams as partitioned)")
+        ->capture_default_str();
+
+
     CouponArgs ca;
     auto* coupon = app.add_subcommand(
         "coupon",
@@ -401,7 +411,6 @@ int main(int argc, char** argv) {
         ->default_str("0.05,0.10,0.15,0.20,0.25,0.30");
     coupon->add_flag("--force", ca.force, "Replace the output folder if it exists");
     coupon->add_flag("-q,--quiet", ca.quiet, "No summary");
-
     std::string vdir;
     bool vquiet = false;
     auto* validate = app.add_subcommand("validate", "Check an output folder: real parts, holes, collisions, free region, parts list");

@@ -20,6 +20,7 @@
 #include "zomefab/pieces_io.hpp"
 #include "zomefab/printer.hpp"
 #include "zomefab/progress.hpp"
+#include "zomefab/seams.hpp"
 #include "zomefab/segment_init.hpp"
 #include "zomefab/segmentation.hpp"
 #include "zomefab/status.hpp"
@@ -67,16 +68,22 @@ struct BuildJobOptions {
   PieceCutOptions cut;            // thickness is set from the frame's shell; voxel 0 = automatic
   OrientationOptions orientation;
   ConnectOptions connect;         // pegs and their directions
+  LabelOptions label;             // the number engraved in each piece
   int max_direction_changes = 12; // pieces given another direction to complete the order
   // Cut again, leaning the cuts along the later piece's motion, when pieces cannot slide past
   // their neighbours (see run_build_job). Off: measured on spot at 250 mm, the leaning cut left
   // pieces in two components and the pieces 1.17 % short of the shell (docs/design.md).
   bool lean_cuts = false;
+  SeamOptions seams;              // refinement and seam smoothing (max_edge_mm 0, rounds 0: off)
 };
 
 struct BuildJobResult {
   FrameJobResult frame;
   SurfacePartition partition;
+  // The surface the partition labels and the cut follows: the model refined and its seams
+  // smoothed (seams.hpp); partition.triangle_label indexes its triangles, not the model's.
+  TriangleMesh partition_mesh;
+  SeamTortuosity seam_tortuosity;
   CutResult cut;                      // piece meshes moved into `pieces`
   std::vector<PrintedPiece> pieces;  // with their pegs fused in
   AssemblyOrder order;

@@ -22,6 +22,20 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+// The `count` most tortuous seams: the two pieces (labels), length, tortuosity and a point
+// half way along, to find them on the model.
+nlohmann::json worst_seams(const SeamTortuosity& t, std::size_t count) {
+  std::vector<const SeamCurve*> order;
+  for (const SeamCurve& c : t.seams) order.push_back(&c);
+  std::stable_sort(order.begin(), order.end(), [](const SeamCurve* a, const SeamCurve* b) { return a->tortuosity > b->tortuosity; });
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t i = 0; i < std::min(count, order.size()); ++i) {
+    const SeamCurve& c = *order[i];
+    out.push_back({{"labels", {c.label_a, c.label_b}}, {"length_mm", c.length_mm}, {"tortuosity", c.tortuosity},
+                   {"at_mm", c.points.empty() ? vec3(Eigen::Vector3d::Zero()) : vec3(c.points[c.points.size() / 2])}});
+  }
+  return out;
+}
 }  // namespace
 
 double peak_memory_mb() {
@@ -55,9 +69,13 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   po.printer = o.printer;
   po.solid_growth_mm = thickness;
   po.orientation = o.orientation;
-  auto partition = partition_surface(mesh, landings, po);
-  if (!partition) return partition.error();
-  out.partition = std::move(*partition);
+  // Seams (seams.hpp): the partition runs on the model refined to short edges, then its seams
+  // are smoothed; the cut follows that surface (out.partition_mesh).
+  auto seamed = partition_with_smooth_seams(mesh, landings, po, o.seams);
+  if (!seamed) return seamed.error();
+  out.partition = std::move(seamed->partition);
+  out.partition_mesh = std::move(seamed->mesh);
+  out.seam_tortuosity = std::move(seamed->tortuosity);
   if (!out.partition.problems.empty()) {
     std::string list;
     for (const auto& p : out.partition.problems) list += "\n  " + p;
@@ -71,7 +89,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   PieceCutOptions co = o.cut;
   co.thickness_mm = thickness;
   say(fmt::format("cutting {} pieces from the shell", out.partition.pieces));
-  auto cut = cut_pieces(mesh, out.partition.triangle_label, out.partition.pieces, co);
+  auto cut = cut_pieces(out.partition_mesh, out.partition.triangle_label, out.partition.pieces, co);
   if (!cut) return cut.error();
   out.cut = std::move(*cut);
   const double t_cut = since(t2), mem_cut = peak_memory_mb();
@@ -127,7 +145,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
         co.label_rank[label] = rank[static_cast<std::size_t>(i)];
         preferred.push_back(plan->connectors[static_cast<std::size_t>(i)].direction_hole);
       }
-      auto recut = cut_pieces(mesh, out.partition.triangle_label, out.partition.pieces, co);
+      auto recut = cut_pieces(out.partition_mesh, out.partition.triangle_label, out.partition.pieces, co);
       // The leaning cut must give the same pieces, each one closed solid; otherwise the first
       // cut stands (with the order it has) and the report says why.
       std::string recut_failed;
@@ -178,6 +196,21 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   });
   const double t_order = plan->seconds_order + since(t_order0);
 
+  // Each piece's number engraved in its inner face, away from its pegs.
+  say("engraving the pieces' numbers");
+  std::vector<LabelPlacement> labels(static_cast<std::size_t>(n));
+  tbb::parallel_for(0, n, [&](int i) {
+    const auto ui = static_cast<std::size_t>(i);
+    labels[ui] = place_label(solids[ui], mesh, thickness, std::to_string(i + 1), (*connectors)[ui], out.frame.frame, o.label);
+    auto engraved = engrave_label(solids[ui], labels[ui], o.label);
+    if (engraved && analyze_mesh(*engraved).components == 1)
+      solids[ui] = std::move(*engraved);
+    else
+      labels[ui].placed = false;
+  });
+  int labelled = 0;
+  for (const LabelPlacement& l : labels) labelled += l.placed;
+
   const auto t3 = Clock::now();
   say("placing the pieces on the printer");
   std::atomic<int> oriented{0};
@@ -192,7 +225,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     p.connectors = (*connectors)[ui];
     p.assembled = std::move(solids[ui]);
     p.volume_mm3 = analyze_mesh(p.assembled).signed_volume;
-    p.pegs_volume_mm3 = p.connectors.pegs.empty() ? 0.0 : p.volume_mm3 - c.volume_mm3;
+    p.pegs_volume_mm3 = p.volume_mm3 - c.volume_mm3;  // the pegs added, the engraved number taken away
     p.outer_area_mm2 = c.outer_area_mm2;
     OrientationOptions oo = o.orientation;
     if (!p.connectors.pegs.empty()) oo.peg_up = -p.connectors.direction;
@@ -282,6 +315,14 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"largest_piece_extent_mm", vec3(largest_extent)},
       {"support_area_mm2", support},
       {"seam_length_mm", out.partition.seam_length_mm},
+      {"seam_tortuosity", {{"median", out.seam_tortuosity.median}, {"max", out.seam_tortuosity.max},
+                           {"length_weighted_mean", out.seam_tortuosity.length_weighted_mean},
+                           {"seams", out.seam_tortuosity.seams.size()}, {"sigma_mm", o.seams.measure.sigma_mm},
+                           {"worst", worst_seams(out.seam_tortuosity, 3)}}},
+      {"seam_surface", {{"max_edge_mm", o.seams.max_edge_mm}, {"triangles", out.partition_mesh.triangles.size()}, {"split_edges", seamed->split_edges},
+                        {"teeth_relabelled", seamed->teeth_removed}, {"smoothed_vertices", seamed->smoothing.moved_vertices}, {"largest_move_mm", seamed->smoothing.largest_move_mm},
+                        {"largest_deviation_mm", seamed->smoothing.largest_deviation_mm}, {"reverted_vertices", seamed->reverted_vertices},
+                        {"timing_s", {{"refine", seamed->seconds_refine}, {"partition", seamed->seconds_partition}, {"smooth", seamed->seconds_smooth}}}}},
       {"partition_rounds", out.partition.rounds},
       {"peg_landings", landings.size()},
       {"volume_mm3", {{"model", out.summary.model_volume_mm3}, {"shell", out.cut.shell_volume_mm3}, {"pieces", pieces_volume}}},
@@ -317,6 +358,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
         {"blocking_pairs", out.order.before.size()},
         {"problems", out.connect_problems},
         {"direction_changes", plan->direction_changes},
+        {"pieces_labelled", labelled},
         {"cut_again_along_the_motion", out.recut},
         {"second_cut_seconds", out.recut_seconds},
         {"unplaced_after_first_cut", out.recut_unplaced_before},
