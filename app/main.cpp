@@ -388,6 +388,9 @@ int main(int argc, char** argv) {
     build->add_option("--peg-max-length", ba.job.connect.max_length_mm, "Longest peg, hole mouth to the shell's inside, mm")
         ->check(CLI::Range(5.0, 200.0))
         ->capture_default_str();
+    build->add_flag("--lean-cuts", ba.job.lean_cuts,
+                    "When pieces cannot slide past their neighbours, cut the shell again with each cut leaning along the motion of the piece "
+                    "that goes on later (experimental: refused, keeping the first cut, when a piece comes out in parts)");
     build->add_option("--max-pegs", ba.job.connect.max_pegs_per_piece, "Most pegs per piece (all parallel)")
         ->check(CLI::Range(1, 12))
         ->capture_default_str();

@@ -26,6 +26,7 @@ add_executable(zomefab_tests
   test_boolean.cpp
   test_assembly_order.cpp
   test_peg_placement.cpp
+  test_piece_label.cpp
   test_seams.cpp
 )
 target_include_directories(zomefab_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)

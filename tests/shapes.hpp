@@ -1,5 +1,6 @@
 // Small generated shapes with exactly known properties, shared by the tests.
 #pragma once
+#include <array>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -103,6 +104,39 @@ inline Frame make_cube_frame(const std::string& part = "B0", const Eigen::Vector
     for (int axis = 0; axis < 3; ++axis)
       if (((c >> axis) & 1) == 0) f.add_strut(c, c | (1 << axis));
   return f;
+}
+
+// A box whose faces are n × n grids (welded, closed): vertices close enough for the sweep's
+// vertex rays to meet the frame's balls and struts.
+inline TriangleMesh make_fine_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int n) {
+  TriangleMesh m;
+  std::map<std::array<long long, 3>, int> index;
+  const auto vertex = [&](const Eigen::Vector3d& p) {
+    const std::array<long long, 3> k{std::llround(p.x() * 1e6), std::llround(p.y() * 1e6), std::llround(p.z() * 1e6)};
+    const auto it = index.find(k);
+    if (it != index.end()) return it->second;
+    m.vertices.push_back(p);
+    return index[k] = static_cast<int>(m.vertices.size() - 1);
+  };
+  const Eigen::Vector3d size = hi - lo;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      const auto at = [&](int i, int j) {
+        Eigen::Vector3d p = lo;
+        p[axis] += side * size[axis];
+        p[u] += size[u] * i / n;
+        p[v] += size[v] * j / n;
+        return vertex(p);
+      };
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          const int a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+          if (side == 1) m.triangles.push_back({a, b, c}), m.triangles.push_back({a, c, d});
+          else m.triangles.push_back({a, c, b}), m.triangles.push_back({a, d, c});
+        }
+    }
+  return m;
 }
 
 }  // namespace zomefab::test

@@ -154,7 +154,8 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
 struct LabelOptions {
   double height_mm = 8.0;   // glyph height (strokes label_stroke_width(height))
   double depth_mm = 0.6;    // groove depth, of a 2.5 mm shell
-  double max_tilt_deg = 15;  // the inner face under the label stays within this of flat
+  // The inner face under the label stays within depth_mm / 3 + 0.15 mm of a plane (the groove
+  // keeps at least half its depth everywhere).
   double margin_mm = 2.0;   // from the piece's edges and the pegs' bosses
 };
 struct LabelPlacement {

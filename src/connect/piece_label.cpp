@@ -73,13 +73,17 @@ LabelPlacement place_label(const TriangleMesh& piece, const TriangleMesh& model,
     if (n.norm() <= 0) return;
     normal[t] = n.normalized();
     // The inner face: a shell thickness deep, facing away from the surface.
+    // (By depth alone: the mesher's triangles are voxel-sized and their normals noisy.)
     const double d = sd.unsigned_distance(centroid[t]);
-    if (std::abs(d - thickness) > 0.3 || !sd.inside(centroid[t])) return;
-    const Eigen::Vector3d away = centroid[t] - sd.closest_point(centroid[t]);
-    inner[t] = away.norm() > 0 && normal[t].dot(away.normalized()) > 0.8;
+    inner[t] = std::abs(d - thickness) <= 0.35 && sd.inside(centroid[t]) ? 1 : d < 0.35 ? 2 : 0;  // 2: the outer face
   });
   PointGrid edges(4.0), face(4.0);
-  for (std::size_t t = 0; t < nt; ++t) (inner[t] ? face : edges).add(centroid[t], static_cast<int>(t));
+  // The label keeps away from the cut faces and the pegs (neither inner nor outer face).
+  for (std::size_t t = 0; t < nt; ++t)
+    if (inner[t] == 1)
+      face.add(centroid[t], static_cast<int>(t));
+    else if (inner[t] == 0)
+      edges.add(centroid[t], static_cast<int>(t));
   std::vector<Eigen::Vector3d> bosses;
   for (const Peg& g : pc.pegs) bosses.push_back(g.landing_mm);
   const double boss_reach = peg_boss_radius(Color::kBlue) + 1.0;  // the widest boss
@@ -87,7 +91,7 @@ LabelPlacement place_label(const TriangleMesh& piece, const TriangleMesh& model,
   double best = -1;
   std::size_t step = std::max<std::size_t>(1, nt / 4000);
   for (std::size_t t = 0; t < nt; t += step) {
-    if (!inner[t]) continue;
+    if (inner[t] != 1) continue;
     const Eigen::Vector3d& p = centroid[t];
     bool ok = true;
     for (const auto& q : bosses) ok = ok && (q - p).norm() > reach + boss_reach;
@@ -95,14 +99,25 @@ LabelPlacement place_label(const TriangleMesh& piece, const TriangleMesh& model,
     double clear = std::numeric_limits<double>::infinity();
     edges.near(p, 3 * reach, [&](const Eigen::Vector3d& q, int) { clear = std::min(clear, (q - p).norm()); });
     if (clear < reach || clear <= best) continue;
+    // Flat enough: the face under the label within a third of the groove's depth of the plane
+    // of its area-weighted mean normal, tilted no more than max_tilt from the candidate's spot.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    std::vector<int> disc;
+    face.near(p, reach, [&](const Eigen::Vector3d&, int id) {
+      disc.push_back(id);
+      const auto& tri = piece.triangles[static_cast<std::size_t>(id)];
+      mean += (piece.vertices[static_cast<std::size_t>(tri[1])] - piece.vertices[static_cast<std::size_t>(tri[0])])
+                  .cross(piece.vertices[static_cast<std::size_t>(tri[2])] - piece.vertices[static_cast<std::size_t>(tri[0])]);
+    });
+    if (mean.norm() <= 0) continue;
+    mean.normalize();
     bool flat = true;
-    const double cos_tilt = std::cos(o.max_tilt_deg * kPi / 180);
-    face.near(p, reach, [&](const Eigen::Vector3d&, int id) { flat = flat && normal[static_cast<std::size_t>(id)].dot(normal[t]) >= cos_tilt; });
+    for (int id : disc) flat = flat && std::abs((centroid[static_cast<std::size_t>(id)] - p).dot(mean)) <= o.depth_mm / 3 + 0.15;
     if (!flat) continue;
     best = clear;
     out.placed = true;
     out.centre = p;
-    out.normal = normal[t];
+    out.normal = mean;
   }
   if (!out.placed) return out;
   // Reading along the model's horizontal, as seen from the frame.

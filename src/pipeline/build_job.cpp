@@ -264,7 +264,13 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   out.summary.model_volume_mm3 = analyze_mesh(mesh).signed_volume;
   out.summary.shell_volume_mm3 = out.cut.shell_volume_mm3;
   out.summary.outer_hausdorff_mm = out.cut.outer_hausdorff_mm;
-  out.summary.kerf_volume_mm3 = co.kerf_mm * thickness * out.partition.seam_length_mm;
+  // What the cuts take from the shell: the kerf itself, and the mesher rounding the cut's edges
+  // where it meets the outer and inner surfaces (measured: about 0.3 mm³ per mm of seam at
+  // 0.5 mm voxels; it grows with the voxel's square). More, smaller pieces (the coverable
+  // constraint) made the rounding matter: spot at 250 mm, -1.06 % of the shell with the kerf
+  // alone.
+  const double rounding_mm2 = 0.3 * std::pow(out.cut.voxel_mm / 0.5, 2);
+  out.summary.kerf_volume_mm3 = (co.kerf_mm * thickness + rounding_mm2) * out.partition.seam_length_mm;
   for (const PrintedPiece& p : out.pieces) out.summary.pegs_volume_mm3 += p.pegs_volume_mm3;
 
   const auto t4 = Clock::now();
