@@ -9,6 +9,8 @@
 #include <sstream>
 #include <string>
 #include <unistd.h>
+
+#include "zomefab/zome.hpp"
 #include <algorithm>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
@@ -103,6 +105,24 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
   EXPECT_LT(seams["max"].get<double>(), 1.25);
   EXPECT_GT(report["build"]["seam_surface"]["triangles"].get<int>(), 5856);
   EXPECT_LE(report["build"]["seam_surface"]["largest_deviation_mm"].get<double>(), 0.05);
+  // Pegs and the assembly: every peg parallel to its piece's direction, in a hole of its colour,
+  // every piece in the order or declared unplaced, and assembly.md names every piece.
+  const auto assembly = nlohmann::json::parse(slurp((d / "out" / "assembly.json").string()));
+  EXPECT_EQ(assembly["format"], "zomefab-assembly");
+  int pegs = 0;
+  for (const auto& p : assembly["pieces"]) {
+    for (const auto& g : p["pegs"]) {
+      ++pegs;
+      const zomefab::Hole& h = zomefab::hole(g["hole"].get<int>());
+      EXPECT_EQ(g["color"].get<std::string>(), zomefab::color_name(h.color));
+      EXPECT_EQ(g["hole"].get<int>(), p["direction_hole"].get<int>());
+    }
+  }
+  EXPECT_GE(pegs, static_cast<int>(assembly["pieces"].size()));  // most pieces hold by two or more
+  EXPECT_EQ(assembly["order"].size() + assembly["unplaced"].size(), assembly["pieces"].size());
+  EXPECT_EQ(report["build"]["connectors"]["pegs"].get<int>(), pegs);
+  const std::string md = slurp((d / "out" / "assembly.md").string());
+  for (const auto& p : assembly["pieces"]) EXPECT_NE(md.find(p["name"].get<std::string>()), std::string::npos);
   // A printer nothing fits: a clear message, no folder.
   const CliRun small = run("build " + kSpot + " --height 250 --printer custom:8x8x8 -q -o " + (d / "small").string());
   EXPECT_NE(small.code, 0);

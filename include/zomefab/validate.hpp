@@ -45,7 +45,13 @@ ValidationReport validate_frame(const Frame& frame, const SurfaceDistance* surfa
 // STL exists, reads, is one closed, manifold, outward solid of the listed volume (0.5 %) inside
 // the printer's build volume; the volumes add up to the shell's (1 %); no two pieces overlap as
 // assembled, and no piece comes nearer a ball centre than the ball radius or a strut axis than
-// the strut radius. An unreadable folder is an error; a readable but wrong one is a report.
+// the strut radius (a ball a peg of the piece plugs into excepted, and its struts within 15 mm
+// of it). When pieces.json lists pegs, assembly.json too (docs/outputs.md): pegs in free holes of
+// their colour, used once, parallel per piece, each nub inside its hole's outline with the
+// clearance and to its depth (points tested in the piece's mesh), and the order replayed by
+// sweeping every piece in against the frame and the pieces before it; what assembly.json declares
+// it could not do goes to `warnings`. An unreadable folder is an error; a readable but wrong one
+// is a report.
 Result<ValidationReport> validate_folder(const std::filesystem::path& dir);
 
 }  // namespace zomefab
