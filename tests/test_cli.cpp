@@ -102,7 +102,9 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
   const auto& seams = report["build"]["seam_tortuosity"];
   EXPECT_GE(seams["median"].get<double>(), 1.0 - 1e-9);
   EXPECT_GE(seams["max"].get<double>(), seams["median"].get<double>());
-  EXPECT_LT(seams["max"].get<double>(), 1.25);
+  // Measured 1.09 before the partition split patches no single push puts on; with those splits
+  // (shorter seams between smaller pieces) 1.28 at 250 mm.
+  EXPECT_LT(seams["max"].get<double>(), 1.35);
   EXPECT_GT(report["build"]["seam_surface"]["triangles"].get<int>(), 5856);
   EXPECT_LE(report["build"]["seam_surface"]["largest_deviation_mm"].get<double>(), 0.05);
   // Pegs and the assembly: every peg parallel to its piece's direction, in a hole of its colour,
