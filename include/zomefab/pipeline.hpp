@@ -87,6 +87,7 @@ struct BuildJobResult {
   CutResult cut;                      // piece meshes moved into `pieces`
   std::vector<PrintedPiece> pieces;  // with their pegs fused in
   AssemblyOrder order;
+  bool coverable_partition = false;  // the partition kept every piece coverable by one push
   bool recut = false;        // the shell was cut a second time with cuts along the motion
   double recut_seconds = 0;
   int recut_unplaced_before = 0;  // pieces the exact order left out after the first cut

@@ -134,25 +134,45 @@ Result<TriangleMesh> engrave_label(const TriangleMesh& piece, const LabelPlaceme
   const TriangleMesh strokes = text_mesh(label.text, o.height_mm, o.depth_mm + kAbove);
   const double width = text_width(label.text, o.height_mm);
   const Eigen::Vector3d x = label.reading, z = label.normal, y = z.cross(x);
-  std::vector<TriangleMesh> boxes;
-  // text_mesh's strokes: closed boxes of 8 vertices and 12 triangles each, in order.
+  // text_mesh's strokes: closed boxes of 8 vertices and 12 triangles each, in order, whose ends
+  // overlap where strokes meet. Engraved as a stencil: each stroke shortened at both ends until it
+  // meets no other, so the tool is disjoint boxes and one exact difference cuts them all (the
+  // union of overlapping strokes came out, after rounding, intersecting itself where it met the
+  // piece: measured on spot, 12 of 14 labels refused).
+  // A stroke's ends reach half a width past its grid points; a width and 0.2 mm off each end
+  // leaves 0.2 mm between strokes that meet. Strokes too short for that (the flag of a 1) go.
+  const double gap = label_stroke_width(o.height_mm) + 0.2;
+  TriangleMesh tool;
   for (std::size_t b = 0; b * 8 < strokes.vertices.size(); ++b) {
-    TriangleMesh box;
-    for (std::size_t v = 0; v < 8; ++v) {
-      const Eigen::Vector3d& p = strokes.vertices[8 * b + v];
-      box.vertices.push_back(label.centre + (p.x() - width / 2) * x + (p.y() - o.height_mm / 2) * y + (p.z() - o.depth_mm) * z);
+    std::array<Eigen::Vector3d, 8> v;
+    for (std::size_t k = 0; k < 8; ++k) v[k] = strokes.vertices[8 * b + k];
+    // The long axis in the text's plane: the box's longest horizontal extent.
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& p : v) c += p / 8;
+    Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+    double len = 0;
+    for (std::size_t i = 0; i < 8; ++i)
+      for (std::size_t j = i + 1; j < 8; ++j) {
+        Eigen::Vector3d d = v[j] - v[i];
+        d.z() = 0;
+        if (d.norm() > len) len = d.norm(), axis = d.normalized();
+      }
+    if (len < 2 * gap + 0.5) continue;
+    for (auto& p : v) {
+      const double along = (p - c).dot(axis);
+      p -= std::copysign(gap, along) * axis;
     }
+    const int base = static_cast<int>(tool.vertices.size());
+    for (const auto& p : v)
+      tool.vertices.push_back(label.centre + (p.x() - width / 2) * x + (p.y() - o.height_mm / 2) * y + (p.z() - o.depth_mm) * z);
     for (std::size_t t = 0; t < 12; ++t) {
       auto tri = strokes.triangles[12 * b + t];
-      for (int& i : tri) i -= static_cast<int>(8 * b);
-      box.triangles.push_back(tri);
+      for (int& i : tri) i = i - static_cast<int>(8 * b) + base;
+      tool.triangles.push_back(tri);
     }
-    boxes.push_back(std::move(box));
   }
-  if (boxes.empty()) return piece;
-  auto tool = mesh_union(boxes);
-  if (!tool) return tool.error();
-  return mesh_difference(piece, *tool);
+  if (tool.triangles.empty()) return piece;
+  return mesh_difference(piece, tool);
 }
 
 }  // namespace zomefab

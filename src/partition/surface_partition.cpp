@@ -403,6 +403,9 @@ class Constrainer {
             best = m, best_cost = cost, best_seam = len, best_union = std::move(joined);
         }
       if (best < 0) continue;
+      // A merge that only fits the printer is accepted as coverable, or the next round would
+      // split it again (measured: homer at 400 mm never settled).
+      cover_cache_[best_union] = true;
       for (int t : here->second) label_[static_cast<std::size_t>(t)] = best;
       pieces.erase(here);
       pieces[best] = std::move(best_union);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -73,6 +74,16 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   // are smoothed; the cut follows that surface (out.partition_mesh).
   auto seamed = partition_with_smooth_seams(mesh, landings, po, o.seams);
   if (!seamed) return seamed.error();
+  // Pieces that slide on in one push are preferred, not required: when the partition cannot
+  // settle with them, it runs again without (the order then reports what cannot be placed).
+  out.coverable_partition = po.max_normal_spread_deg > 0;
+  if (!seamed->partition.problems.empty() && po.max_normal_spread_deg > 0) {
+    say("partitioning again without the one-push constraint");
+    po.max_normal_spread_deg = 0;
+    auto again = partition_with_smooth_seams(mesh, landings, po, o.seams);
+    if (!again) return again.error();
+    if (again->partition.problems.empty()) seamed = std::move(again), out.coverable_partition = false;
+  }
   out.partition = std::move(seamed->partition);
   out.partition_mesh = std::move(seamed->mesh);
   out.seam_tortuosity = std::move(seamed->tortuosity);
@@ -203,6 +214,9 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     const auto ui = static_cast<std::size_t>(i);
     labels[ui] = place_label(solids[ui], mesh, thickness, std::to_string(i + 1), (*connectors)[ui], out.frame.frame, o.label);
     auto engraved = engrave_label(solids[ui], labels[ui], o.label);
+    if (std::getenv("ZOMEFAB_DEBUG_LABELS"))
+      fmt::print(stderr, "label {}: placed {} engraved {} {}\n", i + 1, labels[ui].placed, engraved.ok(),
+                 engraved.ok() ? fmt::format("{} components", analyze_mesh(*engraved).components) : engraved.error().message);
     if (engraved && analyze_mesh(*engraved).components == 1)
       solids[ui] = std::move(*engraved);
     else
@@ -365,6 +379,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
         {"problems", out.connect_problems},
         {"direction_changes", plan->direction_changes},
         {"pieces_labelled", labelled},
+        {"coverable_partition", out.coverable_partition},
         {"cut_again_along_the_motion", out.recut},
         {"second_cut_seconds", out.recut_seconds},
         {"unplaced_after_first_cut", out.recut_unplaced_before},
