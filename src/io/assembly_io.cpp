@@ -127,16 +127,18 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
                  "`assembled.3mf` shows the pieces in place.\n\n",
                  f.balls.size(), f.struts.size(), pieces.size());
   fmt::format_to(it, "## 1. The frame, in {} layers\n\n", layers);
+  int lowest = 0;
+  for (int b = 0; b < static_cast<int>(f.balls.size()); ++b)
+    if (layer[static_cast<std::size_t>(b)] == 0) {
+      lowest = b;
+      break;
+    }
   fmt::format_to(it,
-                 "Start from ball 0 of layer 0, the lowest ball (the model's up is ({:.2f}, {:.2f}, {:.2f})). "
+                 "Start from ball {} (layer 0), the lowest ball (the model's up is ({:.2f}, {:.2f}, {:.2f})). "
                  "Each later layer's balls hang one strut off the layer before. Positions are millimetres in "
-                 "the model's frame (the same as `model.stl`), measured from the lowest ball.\n\n",
-                 doc.up.x(), doc.up.y(), doc.up.z());
-  const Eigen::Vector3d origin = [&] {
-    for (int b = 0; b < static_cast<int>(f.balls.size()); ++b)
-      if (layer[static_cast<std::size_t>(b)] == 0) return f.ball_mm(b);
-    return Eigen::Vector3d(Eigen::Vector3d::Zero());
-  }();
+                 "the model's frame (the same as `model.stl`), measured from ball {}.\n\n",
+                 lowest, doc.up.x(), doc.up.y(), doc.up.z(), lowest);
+  const Eigen::Vector3d origin = f.balls.empty() ? Eigen::Vector3d(Eigen::Vector3d::Zero()) : f.ball_mm(lowest);
   std::vector<std::vector<std::string>> ball_struts(f.balls.size());
   for (const Strut& s : f.struts) {
     ball_struts[static_cast<std::size_t>(s.ball_a)].push_back(fmt::format("{} to ball {}", s.part_name(), s.ball_b));
@@ -152,17 +154,20 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
   fmt::format_to(it, "\n## 2. The pieces, in this order\n\n");
   fmt::format_to(it,
                  "Each piece's pegs are parallel: hold the piece so its pegs line up with their holes and push "
-                 "it straight in along them. The order was checked in geometry: every piece slides on without "
-                 "touching the frame or a piece already on.\n\n");
-  int step = 0;
-  for (int i : ord.order) {
+                 "it straight in along them. The order was checked in geometry: every piece listed here slides on "
+                 "without touching the frame or a piece already on.\n\n");
+  const auto piece_block = [&](int i, const std::string& title) {
     const PrintedPiece& p = pieces[static_cast<std::size_t>(i)];
-    fmt::format_to(it, "### Step {}: {}\n\n", ++step, p.name);
-    fmt::format_to(it, "Pegs point {} (direction ({:.3f}, {:.3f}, {:.3f})); push the piece in against that direction.\n\n",
-                   direction_words(-p.connectors.direction, doc.up), p.connectors.direction.x(), p.connectors.direction.y(),
-                   p.connectors.direction.z());
+    fmt::format_to(it, "### {}\n\n", title);
+    if (p.connectors.pegs.empty()) {
+      fmt::format_to(it, "No pegs{}: glue it to its neighbours.\n\n", p.connectors.problem.empty() ? "" : " (" + p.connectors.problem + ")");
+      return;
+    }
+    const Eigen::Vector3d tips = -p.connectors.direction;
+    fmt::format_to(it, "The pegs' tips point {} (towards ({:.3f}, {:.3f}, {:.3f})): push the piece that way onto the frame.\n\n",
+                   direction_words(tips, doc.up), tips.x(), tips.y(), tips.z());
     fmt::format_to(it, "| peg | into ball | ball layer | ball at (mm, from ball {}) | hole | length (mm) | the ball's struts |\n|---|---|---|---|---|---|---|\n",
-                   0);
+                   lowest);
     int k = 0;
     for (const Peg& g : p.connectors.pegs) {
       const Eigen::Vector3d at = f.ball_mm(g.ball) - origin;
@@ -173,11 +178,15 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
     }
     if (!p.connectors.problem.empty()) fmt::format_to(it, "\nNote: {}.\n", p.connectors.problem);
     fmt::format_to(it, "\n");
-  }
+  };
+  int step = 0;
+  for (int i : ord.order) piece_block(i, fmt::format("Step {}: {}", ++step, pieces[static_cast<std::size_t>(i)].name));
   if (!ord.unplaced.empty()) {
-    fmt::format_to(it, "## Pieces without a checked order\n\n");
-    for (int i : ord.unplaced) fmt::format_to(it, "- {}\n", pieces[static_cast<std::size_t>(i)].name);
-    fmt::format_to(it, "\n");
+    fmt::format_to(it, "## 3. Pieces without a checked order\n\n");
+    fmt::format_to(it,
+                   "No order was found in which these slide on without touching a piece already on (they block each "
+                   "other along their cuts); put them on last, easing them past their neighbours.\n\n");
+    for (int i : ord.unplaced) piece_block(i, pieces[static_cast<std::size_t>(i)].name);
   }
   return fmt::to_string(out);
 }
