@@ -5,5 +5,5 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 bash scripts/setup.sh
-./build/zomefab frame data/spot.obj --height 400 -o out/spot --force
+./build/zomefab build data/spot.obj --height 400 --printer ultimaker3 -o out/spot --force
 ./build/zomefab validate out/spot
