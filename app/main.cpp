@@ -416,8 +416,8 @@ int main(int argc, char** argv) {
     coupon->add_flag("-q,--quiet", ca.quiet, "No summary");
     std::string vdir;
     bool vquiet = false;
-    auto* validate = app.add_subcommand("validate", "Check an output folder: real parts, holes, collisions, free region, parts list");
-    validate->add_option("DIR", vdir, "Output folder of zomefab frame")->required();
+    auto* validate = app.add_subcommand("validate", "Check an output folder: real parts, holes, collisions, free region, parts list; pieces, pegs and the assembly order");
+    validate->add_option("DIR", vdir, "Output folder of zomefab frame or zomefab build")->required();
     validate->add_flag("-q,--quiet", vquiet, "Print only problems");
 
     try {

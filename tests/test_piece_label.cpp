@@ -12,7 +12,7 @@ TEST(PieceLabel, TheNumberGoesInTheInnerFaceAndIsEngraved) {
   const TriangleMesh model = test::make_box({0, 0, 0}, {100, 100, 50});
   const TriangleMesh slab = test::make_fine_box({0, 0, 47.5}, {100, 100, 50}, 50);
   const Frame frame;
-  const LabelPlacement l = place_label(slab, model, 2.5, "12", PieceConnectors{}, frame);
+  const LabelPlacement l = place_label(slab, SurfaceDistance(model), 2.5, "12", PieceConnectors{}, frame);
   ASSERT_TRUE(l.placed);
   EXPECT_NEAR(l.centre.z(), 47.5, 1e-9);
   EXPECT_NEAR(l.normal.z(), -1, 1e-9);  // out of the solid, towards the frame
@@ -32,7 +32,7 @@ TEST(PieceLabel, TheNumberGoesInTheInnerFaceAndIsEngraved) {
 TEST(PieceLabel, NoSpotOnAPieceTooSmallForTheLabel) {
   const TriangleMesh model = test::make_box({0, 0, 0}, {10, 10, 50});
   const TriangleMesh slab = test::make_fine_box({0, 0, 47.5}, {10, 10, 50}, 20);
-  const LabelPlacement l = place_label(slab, model, 2.5, "7", PieceConnectors{}, Frame{});
+  const LabelPlacement l = place_label(slab, SurfaceDistance(model), 2.5, "7", PieceConnectors{}, Frame{});
   EXPECT_FALSE(l.placed);
   const auto same = engrave_label(slab, l);
   ASSERT_TRUE(same.ok());

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "zomefab/frame.hpp"
+#include "zomefab/free_region.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/peg.hpp"
 #include "zomefab/status.hpp"
@@ -165,9 +166,10 @@ struct LabelPlacement {
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();   // out of the solid (towards the frame)
   Eigen::Vector3d reading = Eigen::Vector3d::Zero();  // the text's +x
 };
-// `model` is the scaled input surface and `thickness_mm` the shell's: the inner face is where
-// the piece is that deep. Not placed when no spot is flat and wide enough.
-LabelPlacement place_label(const TriangleMesh& piece, const TriangleMesh& model, double thickness_mm, const std::string& text,
+// `model` is the distance to the scaled input surface (built once for all pieces) and
+// `thickness_mm` the shell's: the inner face is where the piece is that deep. Not placed when no
+// spot is flat and wide enough.
+LabelPlacement place_label(const TriangleMesh& piece, const SurfaceDistance& model, double thickness_mm, const std::string& text,
                            const PieceConnectors& connectors, const Frame& frame, const LabelOptions& options = {});
 // The piece with the label engraved (mesh_difference); the piece unchanged when not placed.
 Result<TriangleMesh> engrave_label(const TriangleMesh& piece, const LabelPlacement& label, const LabelOptions& options = {});

@@ -54,13 +54,12 @@ class PointGrid {
 
 }  // namespace
 
-LabelPlacement place_label(const TriangleMesh& piece, const TriangleMesh& model, double thickness, const std::string& text,
+LabelPlacement place_label(const TriangleMesh& piece, const SurfaceDistance& sd, double thickness, const std::string& text,
                            const PieceConnectors& pc, const Frame& frame, const LabelOptions& o) {
   LabelPlacement out;
   out.text = text;
   const double width = text_width(text, o.height_mm);
   const double reach = 0.5 * std::hypot(width, o.height_mm) + o.margin_mm;  // the label's disc
-  const SurfaceDistance sd(model);
   const std::size_t nt = piece.triangles.size();
   std::vector<Eigen::Vector3d> centroid(nt), normal(nt);
   std::vector<char> inner(nt, 0);
@@ -138,7 +137,7 @@ Result<TriangleMesh> engrave_label(const TriangleMesh& piece, const LabelPlaceme
   // overlap where strokes meet. Engraved as a stencil: each stroke shortened at both ends until it
   // meets no other, so the tool is disjoint boxes and one exact difference cuts them all (the
   // union of overlapping strokes came out, after rounding, intersecting itself where it met the
-  // piece: measured on spot, 12 of 14 labels refused).
+  // piece: on spot at 250 mm, 6 of the first 7 labels placed were refused).
   // A stroke's ends reach half a width past its grid points; a width and 0.2 mm off each end
   // leaves 0.2 mm between strokes that meet. Strokes too short for that (the flag of a 1) go.
   const double gap = label_stroke_width(o.height_mm) + 0.2;

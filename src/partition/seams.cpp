@@ -1,5 +1,6 @@
 // Seams: tortuosity, the exact refinement, seam smoothing and the partition that uses them
 // (seams.hpp). No CGAL here: the projection onto the surface is SurfaceDistance's AABB tree.
+#include "mesh/triangle_geometry.hpp"
 #include "zomefab/seams.hpp"
 
 #include <fmt/format.h>
@@ -49,27 +50,6 @@ double smallest_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const 
   return best;
 }
 
-// Closest point to p on triangle abc (Ericson, Real-Time Collision Detection 5.1.5).
-Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                    const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  const double denom = 1 / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
 
 double polyline_length(const std::vector<Eigen::Vector3d>& p, bool closed) {
   double len = 0;
@@ -508,7 +488,7 @@ Result<SmoothSeamPartition> partition_with_smooth_seams(const TriangleMesh& mesh
       double best_d = std::numeric_limits<double>::infinity();
       for (int c : children[static_cast<std::size_t>(l.triangle)]) {
         const auto cs = static_cast<std::size_t>(c);
-        const double d = (closest_on_triangle(l.point, corner(out.mesh, cs, 0), corner(out.mesh, cs, 1), corner(out.mesh, cs, 2)) - l.point).squaredNorm();
+        const double d = (closest_point_on_triangle(l.point, corner(out.mesh, cs, 0), corner(out.mesh, cs, 1), corner(out.mesh, cs, 2)) - l.point).squaredNorm();
         if (d < best_d) best_d = d, best = c;
       }
       l.triangle = best;

@@ -210,9 +210,10 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   // Each piece's number engraved in its inner face, away from its pegs.
   say("engraving the pieces' numbers");
   std::vector<LabelPlacement> labels(static_cast<std::size_t>(n));
+  const SurfaceDistance model_distance(mesh);
   tbb::parallel_for(0, n, [&](int i) {
     const auto ui = static_cast<std::size_t>(i);
-    labels[ui] = place_label(solids[ui], mesh, thickness, std::to_string(i + 1), (*connectors)[ui], out.frame.frame, o.label);
+    labels[ui] = place_label(solids[ui], model_distance, thickness, std::to_string(i + 1), (*connectors)[ui], out.frame.frame, o.label);
     auto engraved = engrave_label(solids[ui], labels[ui], o.label);
     if (std::getenv("ZOMEFAB_DEBUG_LABELS"))
       fmt::print(stderr, "label {}: placed {} engraved {} {}\n", i + 1, labels[ui].placed, engraved.ok(),

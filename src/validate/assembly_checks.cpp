@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include "connect/sweep_grid.hpp"
 #include "validate/assembly_checks.hpp"
 #include "zomefab/connect.hpp"
 #include "zomefab/free_region.hpp"
@@ -183,6 +185,13 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
     for (const std::string& q : placed) sweep_pairs.emplace_back(n, q);
     placed.push_back(n);
   }
+  // Each piece's box and ray tree once, for all the pairs it is in.
+  std::map<std::string, std::pair<Eigen::AlignedBox3d, std::unique_ptr<SurfaceRaycaster>>> trees;
+  for (const std::string& n : placed) {
+    Eigen::AlignedBox3d box;
+    for (const auto& v : mesh_of.at(n)->vertices) box.extend(v);
+    trees[n] = {box, std::make_unique<SurfaceRaycaster>(*mesh_of.at(n))};
+  }
   std::vector<std::string> sweep_problems(sweep_pairs.size());
   tbb::parallel_for(std::size_t{0}, sweep_pairs.size(), [&](std::size_t k) {
     const auto& [n, q] = sweep_pairs[k];
@@ -196,7 +205,9 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
                                         hits.front() < nb ? "ball" : "strut", hits.front() < nb ? hits.front() : hits.front() - nb);
       return;
     }
-    const SweepHit hit = sweep_blocked(*mesh_of.at(n), lp.direction, *mesh_of.at(q));
+    const auto& [nb_box, n_rays] = trees.at(n);
+    const auto& [q_box, q_rays] = trees.at(q);
+    const SweepHit hit = sweep_blocked(*mesh_of.at(n), nb_box, *n_rays, lp.direction.normalized(), *mesh_of.at(q), q_box, *q_rays);
     if (hit.rays > 0)
       sweep_problems[k] = fmt::format("{} runs into {} (placed before it) on its way in, near ({:.1f}, {:.1f}, {:.1f}) mm", n, q, hit.at.x(),
                                       hit.at.y(), hit.at.z());
