@@ -68,6 +68,34 @@ TEST(PegPlacement, APlateOutOfReachGetsNoPegAndSaysWhy) {
   EXPECT_NE(r->front().problem.find("no peg"), std::string::npos);
 }
 
+TEST(PegPlacement, APieceNoPegFitsIsGluedAndStillGoesOnInOrder) {
+  // Out of reach of every hole: no pegs, but a direction it can come in along past the frame
+  // (upwards-ish: it lies over the balls), and so a place in the order.
+  // (Sweeps test the piece's vertices: a plate fine enough that no ball slips between them.)
+  TwoBalls t;
+  t.plate = test::make_fine_box({-60, -60, 30}, {110, 60, 32.5}, 80);
+  ConnectOptions o;
+  o.max_length_mm = 15;
+  const auto r = place_pegs(t.frame, {t.plate}, o);
+  ASSERT_TRUE(r.ok());
+  const PieceConnectors& c = r->front();
+  EXPECT_TRUE(c.pegs.empty());
+  ASSERT_GE(c.direction_hole, 0);
+  EXPECT_GT(c.direction.z(), 0.5);
+  EXPECT_NEAR(c.direction.norm(), 1, 1e-12);
+  EXPECT_FALSE(c.alternatives.empty());
+  for (int d : c.alternatives) {
+    EXPECT_TRUE(sweep_frame_hits(t.frame, t.plate, t.frame.transform.direction_to_mm(hole(d).unit), {}, o.frame_clearance_mm).empty());
+    EXPECT_NE(d, hole_towards(-Eigen::Vector3d::UnitZ()));  // down: through the balls
+  }
+  const auto plan = plan_assembly(t.frame, {t.plate}, Eigen::Vector3d::UnitZ(), o);
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  EXPECT_TRUE(plan->order.complete());
+  EXPECT_EQ(plan->order.order, std::vector<int>{0});
+  EXPECT_TRUE(plan->connectors.front().pegs.empty());
+  EXPECT_NE(plan->connectors.front().problem.find("no peg"), std::string::npos);
+}
+
 TEST(PegPlacement, AHoleIsUsedOnceAndOnlyWhenFree) {
   // Two plates, one over the other side: every peg in its own free hole.
   TwoBalls t;

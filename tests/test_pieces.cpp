@@ -131,6 +131,43 @@ TEST(Pieces, NeighboursKeepTheKerfAndDoNotOverlap) {
   EXPECT_LT(gap, 2.0 * o.kerf_mm);  // up to ~1.75 kerf below the surface (cut_pieces.cpp)
 }
 
+TEST(Pieces, ACutLeansAlongTheMotionOfThePieceThatGoesOnLater) {
+  // A slab split at x = 0. The +x piece goes on later and comes off along w, 30° from the top's
+  // normal towards the -x piece: under the top face the cut leans with w, so the +x piece's
+  // side of the cut lies d·tan 30° further out at depth d. The -x piece coming off straight up
+  // needs no lean.
+  const TriangleMesh m = make_grid_box({-40, -30, -10}, {40, 30, 10}, 2);
+  PieceCutOptions o;
+  o.kerf_mm = 0.3;
+  const auto labels = sector_labels(m, false);
+  const double tilt = 30 * 3.14159265358979323846 / 180;
+  o.label_direction = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d(-std::sin(tilt), 0, std::cos(tilt))};
+  o.label_rank = {0, 1};
+  auto cut = cut_pieces(m, labels, 2, o);
+  ASSERT_TRUE(cut) << cut.error().message;
+  ASSERT_EQ(cut->pieces.size(), 2u);
+  for (const CutPiece& p : cut->pieces) EXPECT_EQ(p.components, 1u);
+  // The +x piece's vertices near the top's middle (|y| < 20), by depth: the smallest x.
+  double at_top = 1e9, deep = 1e9;
+  for (const auto& v : cut->pieces[1].mesh.vertices) {
+    if (std::abs(v.y()) > 20) continue;
+    if (v.z() > 10 - 0.3) at_top = std::min(at_top, v.x());
+    if (std::abs(v.z() - (10 - 2.0)) < 0.3) deep = std::min(deep, v.x());
+  }
+  EXPECT_NEAR(at_top, o.kerf_mm / 2, o.voxel_mm);
+  EXPECT_NEAR(deep, o.kerf_mm / 2 + 2.0 * std::tan(tilt), o.voxel_mm);
+  // Without directions the cut is straight down.
+  PieceCutOptions straight = o;
+  straight.label_direction.clear();
+  straight.label_rank.clear();
+  auto plain = cut_pieces(m, labels, 2, straight);
+  ASSERT_TRUE(plain);
+  double plain_deep = 1e9;
+  for (const auto& v : plain->pieces[1].mesh.vertices)
+    if (std::abs(v.y()) < 20 && std::abs(v.z() - (10 - 2.0)) < 0.3) plain_deep = std::min(plain_deep, v.x());
+  EXPECT_NEAR(plain_deep, o.kerf_mm / 2, o.voxel_mm);
+}
+
 TEST(Pieces, ZeroKerfPiecesTileTheShell) {
   const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, {50, 40, 35}, 5);
   PieceCutOptions o;

@@ -87,6 +87,11 @@ class PegPlanner {
   // Piece `piece`'s pegs chosen anew in `direction_hole`, every other piece keeping its pegs in
   // `current`; nullopt when no peg fits that way or the piece cannot come in along it.
   std::optional<PieceConnectors> repick(int piece, int direction_hole, const std::vector<PieceConnectors>& current) const;
+  // For a piece no peg fits (or whose pegs did not join it): no pegs, and a direction it can come
+  // in along without touching the frame, the one nearest to the line from the nearest ball to
+  // the piece's centre first; `alternatives` holds every such direction. Direction zero (and
+  // no alternatives) when the frame is in the way of all 62.
+  PieceConnectors glue_only(int piece) const;
 
  private:
   struct Impl;
@@ -125,29 +130,35 @@ struct AssemblyOrder {
 // An order in which the pieces (with their pegs, as assembled) go on one at a time, each moving
 // in along its direction (`directions[i]`, unit, from outside) without touching a piece already
 // placed; the frame is up first. From the pairwise blocking relation (sweep_blocked), a
-// topological order; ties go to the piece lowest along `up`, then the lowest index. With
-// near_mm > 0, contacts within near_mm of the other piece do not count (the cuts between
-// neighbours, which a cut leaning along the later piece's motion removes: PieceCutOptions).
+// topological order; ties go to the piece lowest along `up`, then the lowest index.
 AssemblyOrder assembly_order(const std::vector<TriangleMesh>& pieces, const std::vector<Eigen::Vector3d>& directions,
-                             const Eigen::Vector3d& up, double near_mm = 0);
+                             const Eigen::Vector3d& up);
 
 // Everything connectors do for a build: pegs placed (PegPlanner), fused with their pieces by an
-// exact union (boolean.hpp), the order found; while pieces are left out of the order, one of
-// them at a time gets the alternative direction that leaves it the fewest pieces in its way
-// (its pegs chosen anew, fused again), at most max_direction_changes times.
+// exact union (boolean.hpp), the order found. While pieces are left out of the order, the search
+// changes one direction at a time: among the unplaced pieces' alternatives, those that leave a
+// piece fewer unplaced pieces in its way (a sampled sweep) are tried, their pegs chosen anew and
+// fused, and a change is kept when the exact order then places more pieces (or as many, with
+// fewer blocking pairs among the unplaced); at most max_direction_changes are kept. Sweep tests
+// are cached per (piece, direction, other piece) and redone only for pieces that changed.
+// A piece no peg fits still gets a direction (PegPlanner::glue_only) and a place in the order:
+// it is glued to its neighbours.
 struct AssemblyPlan {
   std::vector<PieceConnectors> connectors;  // per piece
   std::vector<TriangleMesh> solids;         // per piece, with its pegs fused in
   AssemblyOrder order;
-  int direction_changes = 0;
+  int direction_changes = 0;                // kept
+  int direction_trials = 0;                 // tried (each an exact order)
+  std::size_t sweep_tests = 0;              // pair tests run (exact and sampled)
   double seconds_place = 0, seconds_fuse = 0, seconds_order = 0, fuse_max_piece_seconds = 0;
 };
-// `preferred_direction[i]` (a hole index, -1: none) is kept for piece i when a peg fits that
-// way; order_near_mm as in assembly_order.
+// `preferred_direction[i]` (a hole index, -1: none) is kept for piece i when a peg fits that way.
+// `rank[i]` (when given): among the pieces free to go, the lowest rank goes first (the order a
+// leaning cut was made for: PieceCutOptions::label_rank); else the lowest along `up`.
 Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<TriangleMesh>& pieces, const Eigen::Vector3d& up,
                                    const ConnectOptions& options = {}, int max_direction_changes = 12,
                                    const std::function<void(std::string_view, double)>& progress = {},
-                                   const std::vector<int>& preferred_direction = {}, double order_near_mm = 0);
+                                   const std::vector<int>& preferred_direction = {}, const std::vector<int>& rank = {});
 
 // Piece labels: the piece's number engraved in its inner face (it faces the frame, unseen once
 // assembled), where that face is flattest and farthest from the piece's edges and its pegs.

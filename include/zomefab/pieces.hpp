@@ -37,11 +37,12 @@ struct PieceCutOptions {
   // Move the outer face's vertices onto the input's planes (sharp creases and corners kept;
   // cut_pieces.cpp, snap_to_input).
   bool snap_to_input = true;
-  // Cuts that let pieces slide on (connect.hpp): per label, the unit direction its piece moves
-  // in along (model frame, from outside; zero: none), and its place in the assembly order. The
-  // cut between two labels then leans from the surface normal to follow the direction of the
-  // one that goes on later (at most 45°), so it slides along the cut past the other. Empty: the
-  // cut is the seam swept along the surface normal.
+  // Cuts that let pieces slide on (connect.hpp): per label, the unit direction its piece comes
+  // off along (model frame, from the ball out; zero: none), and its place in the assembly order.
+  // Where the piece that goes on later would drag over the other on its way (its direction leans
+  // towards the other piece), the cut between them leans from the surface normal to follow that
+  // direction (at most 60°), so it slides along the cut past the other. Empty: the cut is the
+  // seam swept along the surface normal.
   std::vector<Eigen::Vector3d> label_direction;
   std::vector<int> label_rank;
 };

@@ -7,7 +7,11 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
+#include <map>
+#include <memory>
 #include <set>
+#include <tuple>
 
 #include "connect/sweep_grid.hpp"
 #include "zomefab/boolean.hpp"
@@ -28,10 +32,14 @@ Result<TriangleMesh> fuse(const Frame& frame, const TriangleMesh& piece, const P
 }
 
 // Fused, and one solid: a peg whose boss missed the shell (the rays that placed it run along the
-// corners' lines; the shell can curve away between them) is dropped from the piece.
-Result<TriangleMesh> fuse_whole(const Frame& frame, const TriangleMesh& piece, PieceConnectors& pc, const PegShapeOptions& shape) {
+// corners' lines; the shell can curve away between them) is dropped from the piece. A piece left
+// with none is glued (PegPlanner::glue_only).
+Result<TriangleMesh> fuse_whole(const Frame& frame, const PegPlanner& planner, int index, const TriangleMesh& piece, PieceConnectors& pc,
+                                const PegShapeOptions& shape) {
   auto f = fuse(frame, piece, pc, shape);
-  if (!f || analyze_mesh(*f).components == 1) return f;
+  if (f && analyze_mesh(*f).components == 1) return f;
+  // One peg at a time: those that join the piece, and whose union CGAL can make (it refuses
+  // where the piece's own triangles cross, which adaptive meshing leaves; cut_pieces.hpp).
   std::vector<Peg> kept;
   for (const Peg& g : pc.pegs) {
     PieceConnectors one = pc;
@@ -40,16 +48,127 @@ Result<TriangleMesh> fuse_whole(const Frame& frame, const TriangleMesh& piece, P
     if (t && analyze_mesh(*t).components == 1) kept.push_back(g);
   }
   pc.pegs = kept;
-  if (pc.pegs.empty()) pc.problem = "no peg fits: the pegs found did not join the shell", pc.direction = Eigen::Vector3d::Zero(), pc.direction_hole = -1;
-  else if (pc.pegs.size() < 2 && pc.problem.empty()) pc.problem = "one peg only: the others did not join the shell";
+  const std::string why = f ? "did not join the shell" : "could not be fused (" + f.error().message + ")";
+  if (pc.pegs.empty()) {
+    pc = planner.glue_only(index);
+    pc.problem = "no peg fits: the pegs found " + why;
+    return piece;
+  }
+  if (pc.pegs.size() < 2 && pc.problem.empty()) pc.problem = "one peg only: the others " + why;
+  auto again = fuse(frame, piece, pc, shape);
+  if (again) return again;
+  // Each peg alone fused, all together not: keep the first.
+  pc.pegs.resize(1);
+  pc.problem = "one peg only: the others " + why;
   return fuse(frame, piece, pc, shape);
+}
+
+// A mesh with what the sweep tests need of it.
+struct Swept {
+  const TriangleMesh* mesh = nullptr;
+  Eigen::AlignedBox3d box;
+  std::unique_ptr<SurfaceRaycaster> rays;
+  int stride = 1;  // for sampled tests
+  void set(const TriangleMesh& m, int samples) {
+    mesh = &m;
+    box.setEmpty();
+    for (const auto& v : m.vertices) box.extend(v);
+    rays = std::make_unique<SurfaceRaycaster>(m);
+    stride = std::max<int>(1, static_cast<int>(m.vertices.size()) / std::max(1, samples));
+  }
+};
+
+// The blocking relation of the order, kept as pieces change: a test is (moving piece, its
+// direction hole, still piece), exact (the piece with its pegs, every vertex) or sampled (the
+// bare piece, about `samples` vertices: a screen for directions not yet chosen); results are
+// cached and a piece's entries dropped when its solid changes.
+class Blocking {
+ public:
+  Blocking(const std::vector<TriangleMesh>& bare, const std::vector<TriangleMesh>& solids, const Frame& frame, int samples)
+      : frame_(frame), samples_(samples), bare_(bare.size()), solid_(solids.size()) {
+    tbb::parallel_for(std::size_t{0}, bare.size(), [&](std::size_t i) {
+      bare_[i].set(bare[i], samples);
+      solid_[i].set(solids[i], samples);
+    });
+  }
+  void solid_changed(int p, const TriangleMesh& m) {
+    solid_[static_cast<std::size_t>(p)].set(m, samples_);
+    for (auto it = exact_.begin(); it != exact_.end();)
+      it = std::get<0>(it->first) == p || std::get<2>(it->first) == p ? exact_.erase(it) : std::next(it);
+    for (auto it = sampled_.begin(); it != sampled_.end();) it = std::get<2>(it->first) == p ? sampled_.erase(it) : std::next(it);
+  }
+  Eigen::Vector3d dir(int d) const { return frame_.transform.direction_to_mm(hole(d).unit); }
+  bool meet(int i, int d, int j) const {
+    return swept_boxes_meet(bare_[static_cast<std::size_t>(i)].box, dir(d), solid_[static_cast<std::size_t>(j)].box);
+  }
+  // Runs the uncached tests among `tests` (i, d, j) in parallel.
+  void run(const std::vector<std::tuple<int, int, int>>& tests, bool exact) {
+    auto& cache = exact ? exact_ : sampled_;
+    std::vector<std::tuple<int, int, int>> todo;
+    for (const auto& t : tests)
+      if (!cache.count(t)) todo.push_back(t);
+    std::vector<char> hit(todo.size(), 0);
+    tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t k) {
+      const auto [i, d, j] = todo[k];
+      const Swept& m = exact ? solid_[static_cast<std::size_t>(i)] : bare_[static_cast<std::size_t>(i)];
+      const Swept& s = solid_[static_cast<std::size_t>(j)];
+      hit[k] = sweep_blocked(*m.mesh, m.box, *m.rays, dir(d), *s.mesh, s.box, *s.rays, exact ? 1 : std::max(m.stride, s.stride)).rays > 0;
+    });
+    for (std::size_t k = 0; k < todo.size(); ++k) cache[todo[k]] = hit[k];
+    tests_ += todo.size();
+  }
+  bool blocked(int i, int d, int j, bool exact) const { return (exact ? exact_ : sampled_).at({i, d, j}); }
+  // The exact relation for the directions in `pcs` and its order.
+  // `rank` (when given) orders the pieces free to go instead of their height along `up`.
+  AssemblyOrder order(const std::vector<PieceConnectors>& pcs, const Eigen::Vector3d& up, const std::vector<int>& rank) {
+    const int n = static_cast<int>(pcs.size());
+    std::vector<char> moves(static_cast<std::size_t>(n));
+    std::vector<double> height(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      moves[static_cast<std::size_t>(i)] = pcs[static_cast<std::size_t>(i)].direction_hole >= 0;
+      height[static_cast<std::size_t>(i)] = static_cast<std::size_t>(i) < rank.size() ? rank[static_cast<std::size_t>(i)]
+                                                                                      : solid_[static_cast<std::size_t>(i)].box.center().dot(up);
+    }
+    std::vector<std::tuple<int, int, int>> tests;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        if (i == j || !moves[static_cast<std::size_t>(i)] || !moves[static_cast<std::size_t>(j)]) continue;
+        const int d = pcs[static_cast<std::size_t>(i)].direction_hole;
+        if (swept_boxes_meet(solid_[static_cast<std::size_t>(i)].box, dir(d), solid_[static_cast<std::size_t>(j)].box)) tests.emplace_back(i, d, j);
+      }
+    run(tests, true);
+    std::vector<std::pair<int, int>> before;
+    for (const auto& [i, d, j] : tests)
+      if (blocked(i, d, j, true)) before.emplace_back(i, j);
+    return topological_order(before, height, moves);
+  }
+  std::size_t tests() const { return tests_; }
+
+ private:
+  const Frame& frame_;
+  int samples_;
+  std::vector<Swept> bare_, solid_;
+  std::map<std::tuple<int, int, int>, char> exact_, sampled_;
+  std::size_t tests_ = 0;
+};
+
+// Blocking pairs among the unplaced pieces: fewer is nearer to an order.
+int unplaced_pairs(const AssemblyOrder& o) {
+  const std::set<int> u(o.unplaced.begin(), o.unplaced.end());
+  int k = 0;
+  for (const auto& [a, b] : o.before) k += u.count(a) && u.count(b);
+  return k;
+}
+bool better(const AssemblyOrder& a, const AssemblyOrder& b) {
+  if (a.order.size() != b.order.size()) return a.order.size() > b.order.size();
+  return unplaced_pairs(a) < unplaced_pairs(b);
 }
 }  // namespace
 
 Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<TriangleMesh>& pieces, const Eigen::Vector3d& up,
                                    const ConnectOptions& o, int max_direction_changes,
                                    const std::function<void(std::string_view, double)>& progress,
-                                   const std::vector<int>& preferred_direction, double order_near_mm) {
+                                   const std::vector<int>& preferred_direction, const std::vector<int>& rank) {
   if (o.max_pegs_per_piece < 1) return make_error(ErrorCode::kInvalidArgument, "at least one peg per piece is needed");
   if (!(o.max_length_mm > 0)) return make_error(ErrorCode::kInvalidArgument, "the longest peg must be a positive length");
   AssemblyPlan plan;
@@ -72,7 +191,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
   tbb::parallel_for(0, n, [&](int i) {
     const auto ui = static_cast<std::size_t>(i);
     const auto start = Clock::now();
-    auto f = fuse_whole(frame, pieces[ui], plan.connectors[ui], o.shape);
+    auto f = fuse_whole(frame, planner, i, pieces[ui], plan.connectors[ui], o.shape);
     if (f)
       plan.solids[ui] = std::move(*f);
     else
@@ -88,47 +207,100 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
   for (double s : seconds) plan.fuse_max_piece_seconds = std::max(plan.fuse_max_piece_seconds, s);
 
   t = Clock::now();
-  std::vector<Eigen::Vector3d> dirs;
-  for (const PieceConnectors& pc : plan.connectors) dirs.push_back(pc.direction);
-  plan.order = assembly_order(plan.solids, dirs, up, order_near_mm);
-  // Pieces the order leaves out: give one of them another direction, the one with the fewest
-  // pieces in its way among those still unplaced or that need it first.
+  Blocking blocking(pieces, plan.solids, frame, o.sweep_samples);
+  plan.order = blocking.order(plan.connectors, up, rank);
   std::set<std::pair<int, int>> tried;
+  // Each round tries at most this many changes (an exact order each) before it gives up.
+  constexpr int kTrialsPerRound = 4;
   while (!plan.order.complete() && plan.direction_changes < max_direction_changes) {
-    const std::set<int> unplaced(plan.order.unplaced.begin(), plan.order.unplaced.end());
-    struct Change {
-      int piece = -1, dir = -1, blockers = 1 << 30;
-      PieceConnectors pc;
+    if (progress) progress("order", static_cast<double>(plan.order.order.size()) / n);
+    const std::vector<int>& unplaced = plan.order.unplaced;
+    // The unplaced pieces now in each one's way (exact).
+    std::map<int, int> now;
+    for (const auto& [a, b] : plan.order.before)
+      if (std::count(unplaced.begin(), unplaced.end(), a) && std::count(unplaced.begin(), unplaced.end(), b)) ++now[a];
+    // Candidate changes, screened with sampled sweeps of the bare piece.
+    struct Candidate {
+      int piece, dir, blockers;
     };
-    Change best;
-    for (int p : plan.order.unplaced) {
-      const auto up_ = static_cast<std::size_t>(p);
-      // Its blockers now, to beat.
-      int now = 0;
-      for (const auto& [a, b] : plan.order.before)
-        if (a == p && unplaced.count(b)) ++now;
-      for (int d : plan.connectors[up_].alternatives) {
-        if (d == plan.connectors[up_].direction_hole || tried.count({p, d})) continue;
-        const Eigen::Vector3d dir = frame.transform.direction_to_mm(hole(d).unit);
-        int blockers = 0;
-        for (int q : plan.order.unplaced)
-          if (q != p && sweep_blocked(pieces[up_], dir, plan.solids[static_cast<std::size_t>(q)]).rays > 0) ++blockers;
-        if (blockers >= now || blockers >= best.blockers) continue;
-        auto pc = planner.repick(p, d, plan.connectors);
-        if (!pc) continue;
-        best = {p, d, blockers, std::move(*pc)};
+    std::vector<std::tuple<int, int, int>> tests;
+    for (int p : unplaced) {
+      const PieceConnectors& pc = plan.connectors[static_cast<std::size_t>(p)];
+      for (int d : pc.alternatives) {
+        if (d == pc.direction_hole || tried.count({p, d})) continue;
+        for (int q : unplaced)
+          if (q != p && plan.connectors[static_cast<std::size_t>(q)].direction_hole >= 0 && blocking.meet(p, d, q)) tests.emplace_back(p, d, q);
       }
     }
-    if (best.piece < 0) break;
-    tried.insert({best.piece, best.dir});
-    auto f = fuse_whole(frame, pieces[static_cast<std::size_t>(best.piece)], best.pc, o.shape);
-    if (!f || best.pc.pegs.empty()) continue;
-    plan.connectors[static_cast<std::size_t>(best.piece)] = std::move(best.pc);
-    plan.solids[static_cast<std::size_t>(best.piece)] = std::move(*f);
-    dirs[static_cast<std::size_t>(best.piece)] = plan.connectors[static_cast<std::size_t>(best.piece)].direction;
-    ++plan.direction_changes;
-    plan.order = assembly_order(plan.solids, dirs, up, order_near_mm);
+    blocking.run(tests, false);
+    std::vector<Candidate> cands;
+    for (int p : unplaced) {
+      const PieceConnectors& pc = plan.connectors[static_cast<std::size_t>(p)];
+      for (int d : pc.alternatives) {
+        if (d == pc.direction_hole || tried.count({p, d})) continue;
+        int blockers = 0;
+        for (int q : unplaced)
+          if (q != p && plan.connectors[static_cast<std::size_t>(q)].direction_hole >= 0 && blocking.meet(p, d, q) &&
+              blocking.blocked(p, d, q, false))
+            ++blockers;
+        if (blockers < now[p]) cands.push_back({p, d, blockers - now[p]});
+      }
+    }
+    std::stable_sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.blockers < b.blockers; });
+    if (std::getenv("ZOMEFAB_DEBUG_ORDER")) {
+      std::string text;
+      for (int p : unplaced)
+        text += fmt::format(" {}(dir {}, {} alternatives, {} in its way)", p, plan.connectors[static_cast<std::size_t>(p)].direction_hole,
+                            plan.connectors[static_cast<std::size_t>(p)].alternatives.size(), now[p]);
+      fmt::print(stderr, "order: {} placed; unplaced:{}; {} candidates\n", plan.order.order.size(), text, cands.size());
+      for (const auto& [a, b] : plan.order.before)
+        if (std::count(unplaced.begin(), unplaced.end(), a) && std::count(unplaced.begin(), unplaced.end(), b)) {
+          const SweepHit h = sweep_blocked(plan.solids[static_cast<std::size_t>(a)], plan.connectors[static_cast<std::size_t>(a)].direction,
+                                           plan.solids[static_cast<std::size_t>(b)]);
+          fmt::print(stderr, "  {} before {}: {} rays, at ({:.1f}, {:.1f}, {:.1f})\n", a, b, h.rays, h.at.x(), h.at.y(), h.at.z());
+        }
+    }
+    bool kept = false;
+    int trials = 0;
+    for (const Candidate& c : cands) {
+      if (trials >= kTrialsPerRound) break;
+      tried.insert({c.piece, c.dir});
+      const auto up_ = static_cast<std::size_t>(c.piece);
+      PieceConnectors pc;
+      TriangleMesh solid;
+      if (plan.connectors[up_].pegs.empty()) {  // glued: a new direction, nothing to fuse
+        pc = plan.connectors[up_];
+        pc.direction_hole = c.dir;
+        pc.direction = frame.transform.direction_to_mm(hole(c.dir).unit);
+        solid = plan.solids[up_];
+      } else {
+        auto picked = planner.repick(c.piece, c.dir, plan.connectors);
+        if (!picked) continue;
+        pc = std::move(*picked);
+        auto f = fuse_whole(frame, planner, c.piece, pieces[up_], pc, o.shape);
+        if (!f || pc.direction_hole != c.dir) continue;
+        solid = std::move(*f);
+      }
+      ++trials;
+      ++plan.direction_trials;
+      std::vector<PieceConnectors> next = plan.connectors;
+      next[up_] = pc;
+      std::swap(plan.solids[up_], solid);
+      blocking.solid_changed(c.piece, plan.solids[up_]);
+      AssemblyOrder order = blocking.order(next, up, rank);
+      if (better(order, plan.order)) {
+        plan.connectors = std::move(next);
+        plan.order = std::move(order);
+        ++plan.direction_changes;
+        kept = true;
+        break;
+      }
+      std::swap(plan.solids[up_], solid);  // undone
+      blocking.solid_changed(c.piece, plan.solids[up_]);
+    }
+    if (!kept) break;
   }
+  plan.sweep_tests = blocking.tests();
   plan.seconds_order = since(t);
   return plan;
 }

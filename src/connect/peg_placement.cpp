@@ -354,9 +354,7 @@ std::vector<PieceConnectors> PegPlanner::place_all() const {
     PieceConnectors& pc = out[static_cast<std::size_t>(p)];
     for (const Option& opt : options) pc.alternatives.push_back(opt.dir);
     if (options.empty()) {
-      m.finish(pc, 0, {});  // sets the problem
-      pc.direction_hole = -1;
-      pc.direction = Eigen::Vector3d::Zero();
+      pc = glue_only(p);
       continue;
     }
     m.finish(pc, options.front().dir, options.front().pegs);
@@ -375,6 +373,39 @@ std::optional<PieceConnectors> PegPlanner::repick(int piece, int direction_hole,
   if (chosen.empty()) return std::nullopt;
   PieceConnectors pc = current[static_cast<std::size_t>(piece)];
   m.finish(pc, direction_hole, std::move(chosen));
+  return pc;
+}
+
+PieceConnectors PegPlanner::glue_only(int piece) const {
+  const Impl& m = *impl_;
+  PieceConnectors pc;
+  m.finish(pc, 0, {});  // the problem line: no peg
+  pc.direction_hole = -1;
+  pc.direction = Eigen::Vector3d::Zero();
+  if (piece < 0 || piece >= m.n) return pc;
+  const TriangleMesh& mesh = m.cx.pieces[static_cast<std::size_t>(piece)];
+  if (mesh.vertices.empty() || m.cx.frame.balls.empty()) return pc;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& v : mesh.vertices) centre += v;
+  centre /= static_cast<double>(mesh.vertices.size());
+  // The frame is inside the shell: from the nearest ball the piece's centre lies outwards.
+  Eigen::Vector3d ball = m.cx.frame.ball_mm(0);
+  for (int b = 1; b < m.nb; ++b)
+    if ((m.cx.frame.ball_mm(b) - centre).squaredNorm() < (ball - centre).squaredNorm()) ball = m.cx.frame.ball_mm(b);
+  const Eigen::Vector3d out = (centre - ball).norm() > 1e-9 ? Eigen::Vector3d((centre - ball).normalized()) : Eigen::Vector3d::UnitZ();
+  const int stride = std::max<int>(1, static_cast<int>(mesh.vertices.size()) / std::max(1, m.cx.o.sweep_samples));
+  std::vector<std::pair<double, int>> free;
+  for (int d = 0; d < kHoleCount; ++d) {
+    const Eigen::Vector3d dir = m.cx.frame.transform.direction_to_mm(hole(d).unit);
+    if (!sweep_frame_hits(m.cx.frame, mesh, dir, {}, m.cx.o.frame_clearance_mm, stride).empty()) continue;
+    free.emplace_back(-dir.dot(out), d);
+  }
+  std::sort(free.begin(), free.end());
+  for (const auto& f : free) pc.alternatives.push_back(f.second);
+  if (!free.empty()) {
+    pc.direction_hole = free.front().second;
+    pc.direction = m.cx.frame.transform.direction_to_mm(hole(pc.direction_hole).unit);
+  }
   return pc;
 }
 

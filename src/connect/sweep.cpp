@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <mutex>
@@ -27,7 +28,7 @@ Eigen::AlignedBox3d box_of(const TriangleMesh& m) {
 // Rays from the vertices of `from` along `dir` that hit `to`; vertices whose ray cannot reach
 // `to`'s box are skipped without a query.
 void count_hits(const TriangleMesh& from, const Eigen::Vector3d& dir, const Eigen::AlignedBox3d& tb, const SurfaceRaycaster& rays,
-                const SurfaceDistance* near, double near_mm, SweepHit& out) {
+                std::size_t stride, SweepHit& out) {
   if (tb.isEmpty()) return;
   const SweepBasis basis(dir);
   // The target's box seen along dir: a 2D box and the largest height.
@@ -39,7 +40,7 @@ void count_hits(const TriangleMesh& from, const Eigen::Vector3d& dir, const Eige
     top = std::max(top, corner.dot(dir));
   }
   std::vector<std::size_t> candidates;
-  for (std::size_t i = 0; i < from.vertices.size(); ++i) {
+  for (std::size_t i = 0; i < from.vertices.size(); i += stride) {
     const Eigen::Vector3d& p = from.vertices[i];
     if (p.dot(dir) > top || !flat.contains(basis.flat(p))) continue;
     candidates.push_back(i);
@@ -49,7 +50,6 @@ void count_hits(const TriangleMesh& from, const Eigen::Vector3d& dir, const Eige
   std::atomic<std::size_t> first{std::numeric_limits<std::size_t>::max()};
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
     const std::size_t i = candidates[k];
-    if (near && near->unsigned_distance(from.vertices[i]) < near_mm) return;
     if (rays.first_hit(from.vertices[i], dir)) {
       ++hits;
       std::size_t cur = first.load();
@@ -77,12 +77,19 @@ SweepHit sweep_blocked(const TriangleMesh& moving, const Eigen::Vector3d& dir, c
 
 SweepHit sweep_blocked(const TriangleMesh& moving, const Eigen::AlignedBox3d& moving_box, const SurfaceRaycaster& moving_rays,
                        const Eigen::Vector3d& dir, const TriangleMesh& still, const Eigen::AlignedBox3d& still_box,
-                       const SurfaceRaycaster& still_rays, const SurfaceDistance* moving_near, const SurfaceDistance* still_near,
-                       double near_mm) {
+                       const SurfaceRaycaster& still_rays, int stride) {
   SweepHit out;
-  count_hits(moving, dir, still_box, still_rays, near_mm > 0 ? still_near : nullptr, near_mm, out);
-  count_hits(still, -dir, moving_box, moving_rays, near_mm > 0 ? moving_near : nullptr, near_mm, out);
+  const auto step = static_cast<std::size_t>(std::max(1, stride));
+  count_hits(moving, dir, still_box, still_rays, step, out);
+  count_hits(still, -dir, moving_box, moving_rays, step, out);
   return out;
+}
+
+bool swept_boxes_meet(const Eigen::AlignedBox3d& moving, const Eigen::Vector3d& dir, const Eigen::AlignedBox3d& still) {
+  Eigen::AlignedBox3d swept = moving;
+  swept.extend(moving.min() + 1e4 * dir);
+  swept.extend(moving.max() + 1e4 * dir);
+  return swept.intersects(still);
 }
 
 FrameSweepGrid::FrameSweepGrid(const Frame& frame, const Eigen::Vector3d& dir, double clearance_mm, double cell_mm)

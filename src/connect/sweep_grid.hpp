@@ -27,12 +27,20 @@ struct SweepBasis {
 };
 
 // sweep_blocked with the boxes and ray trees already built (the order search tests many pairs).
-// With near_mm > 0 (and both distance trees), vertices within near_mm of the other piece cast
-// no ray: contacts along a shared cut, which a cut leaning along the motion removes.
+// `stride` > 1 casts rays from every stride-th vertex only (a screening test: a contact a few
+// rays wide can slip through).
 SweepHit sweep_blocked(const TriangleMesh& moving, const Eigen::AlignedBox3d& moving_box, const SurfaceRaycaster& moving_rays,
                        const Eigen::Vector3d& dir, const TriangleMesh& still, const Eigen::AlignedBox3d& still_box,
-                       const SurfaceRaycaster& still_rays, const SurfaceDistance* moving_near = nullptr,
-                       const SurfaceDistance* still_near = nullptr, double near_mm = 0);
+                       const SurfaceRaycaster& still_rays, int stride = 1);
+
+// Whether `moving`'s box, stretched far along +dir, meets `still`'s: the pairs worth a sweep test.
+bool swept_boxes_meet(const Eigen::AlignedBox3d& moving, const Eigen::Vector3d& dir, const Eigen::AlignedBox3d& still);
+
+// A topological order of the relation `before` ((a, b): a goes on before b) over the pieces
+// that move (`moves[i]`), the lowest along `up` (`height[i]`) first among those free to go;
+// pieces on or after a cycle, and those that do not move, are left unplaced.
+AssemblyOrder topological_order(const std::vector<std::pair<int, int>>& before, const std::vector<double>& height,
+                                const std::vector<char>& moves);
 
 class FrameSweepGrid {
  public:

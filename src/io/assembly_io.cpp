@@ -159,11 +159,15 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
   const auto piece_block = [&](int i, const std::string& title) {
     const PrintedPiece& p = pieces[static_cast<std::size_t>(i)];
     fmt::format_to(it, "### {}\n\n", title);
+    const Eigen::Vector3d tips = -p.connectors.direction;
     if (p.connectors.pegs.empty()) {
-      fmt::format_to(it, "No pegs{}: glue it to its neighbours.\n\n", p.connectors.problem.empty() ? "" : " (" + p.connectors.problem + ")");
+      fmt::format_to(it, "No pegs{}: glue it to its neighbours.", p.connectors.problem.empty() ? "" : " (" + p.connectors.problem + ")");
+      if (p.connectors.direction_hole >= 0)
+        fmt::format_to(it, " Put it on moving {} (towards ({:.3f}, {:.3f}, {:.3f})): that way it passes the frame and the pieces before it.",
+                       direction_words(tips, doc.up), tips.x(), tips.y(), tips.z());
+      fmt::format_to(it, "\n\n");
       return;
     }
-    const Eigen::Vector3d tips = -p.connectors.direction;
     fmt::format_to(it, "The pegs' tips point {} (towards ({:.3f}, {:.3f}, {:.3f})): push the piece that way onto the frame.\n\n",
                    direction_words(tips, doc.up), tips.x(), tips.y(), tips.z());
     fmt::format_to(it, "| peg | into ball | ball layer | ball at (mm, from ball {}) | hole | length (mm) | the ball's struts |\n|---|---|---|---|---|---|---|\n",

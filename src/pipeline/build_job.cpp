@@ -125,69 +125,58 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   for (const CutPiece& c : out.cut.pieces) solids.push_back(c.mesh);
   const Eigen::Vector3d up = Eigen::Vector3d::Unit(static_cast<int>(out.frame.model.up));
   const auto progress_fn = [&](std::string_view s, double f) { report(progress, s, f); };
-  // The order is found with the cuts between neighbours left out of the blocking (contacts within
-  // a shell thickness and a kerf of the other piece), then checked exactly. When that check fails,
-  // the shell is cut again with every cut leaning along the motion of the piece that goes on
-  // later (PieceCutOptions::label_direction), and the pegs placed anew in the same directions.
-  const double seam_contact_mm = thickness + co.kerf_mm + 1.0;
-  auto plan = plan_assembly(out.frame.frame, solids, up, o.connect, o.max_direction_changes, progress_fn, {}, seam_contact_mm);
+  // The order is searched with exact sweeps (plan_assembly). When pieces are left over and
+  // lean_cuts is on, the shell is cut again with every cut leaning along the motion of the piece
+  // that goes on later (PieceCutOptions::label_direction), and the pegs placed anew in the same
+  // directions; the second cut is kept when it places more pieces.
+  auto plan = plan_assembly(out.frame.frame, solids, up, o.connect, o.max_direction_changes, progress_fn);
   if (!plan) return plan.error();
-  {
-    std::vector<Eigen::Vector3d> dirs;
-    for (const PieceConnectors& pc : plan->connectors) dirs.push_back(pc.direction);
-    AssemblyOrder exact = assembly_order(plan->solids, dirs, up);
-    out.recut = !exact.complete() && o.lean_cuts;
-    if (!out.recut) {
-      plan->order = std::move(exact);
-    } else {
-      say(fmt::format("{} piece(s) cannot slide past their neighbours: cutting again along their motion", exact.unplaced.size()));
-      const auto t_recut = Clock::now();
-      const int labels = out.partition.pieces;
-      co.label_direction.assign(static_cast<std::size_t>(labels), Eigen::Vector3d::Zero());
-      co.label_rank.assign(static_cast<std::size_t>(labels), 0);
-      std::vector<int> rank(static_cast<std::size_t>(n), n);
-      for (std::size_t k = 0; k < plan->order.order.size(); ++k) rank[static_cast<std::size_t>(plan->order.order[k])] = static_cast<int>(k);
-      for (int k = 0, extra = static_cast<int>(plan->order.order.size()); k < n; ++k)
-        if (rank[static_cast<std::size_t>(k)] == n) rank[static_cast<std::size_t>(k)] = extra++;
-      std::vector<int> preferred;
-      for (int i = 0; i < n; ++i) {
-        const auto label = static_cast<std::size_t>(out.cut.pieces[static_cast<std::size_t>(i)].label);
-        co.label_direction[label] = plan->connectors[static_cast<std::size_t>(i)].direction;
-        co.label_rank[label] = rank[static_cast<std::size_t>(i)];
-        preferred.push_back(plan->connectors[static_cast<std::size_t>(i)].direction_hole);
-      }
-      auto recut = cut_pieces(out.partition_mesh, out.partition.triangle_label, out.partition.pieces, co);
-      // The leaning cut must give the same pieces, each one closed solid; otherwise the first
-      // cut stands (with the order it has) and the report says why.
-      std::string recut_failed;
-      if (!recut)
-        recut_failed = recut.error().message;
-      else if (recut->pieces.size() != out.cut.pieces.size())
-        recut_failed = "it gave a different number of pieces";
-      else
-        for (int i = 0; i < n && recut_failed.empty(); ++i) {
-          const CutPiece& c = recut->pieces[static_cast<std::size_t>(i)];
-          if (!c.closed_manifold || c.components != 1)
-            recut_failed = fmt::format("{} came out as {} components", piece_name(i, n), c.components);
-        }
-      out.recut_unplaced_before = static_cast<int>(exact.unplaced.size());
-      if (!recut_failed.empty()) {
-        out.recut = false;
-        out.recut_failure = recut_failed;
-        plan->order = std::move(exact);
-      } else {
-        out.cut = std::move(*recut);
-        solids.clear();
-        for (const CutPiece& c : out.cut.pieces) solids.push_back(c.mesh);
-        plan = plan_assembly(out.frame.frame, solids, up, o.connect, o.max_direction_changes, progress_fn, preferred, 0);
-        if (!plan) return plan.error();
-      }
-      out.recut_seconds = since(t_recut);
-      solids.clear();
-      for (const CutPiece& c : out.cut.pieces) solids.push_back(c.mesh);
-      plan = plan_assembly(out.frame.frame, solids, up, o.connect, o.max_direction_changes, progress_fn, preferred, 0);
-      if (!plan) return plan.error();
+  if (!plan->order.complete() && o.lean_cuts) {
+    say(fmt::format("{} piece(s) have no place in the order: cutting again along their motion", plan->order.unplaced.size()));
+    const auto t_recut = Clock::now();
+    const int labels = out.partition.pieces;
+    co.label_direction.assign(static_cast<std::size_t>(labels), Eigen::Vector3d::Zero());
+    co.label_rank.assign(static_cast<std::size_t>(labels), 0);
+    std::vector<int> rank(static_cast<std::size_t>(n), n);
+    for (std::size_t k = 0; k < plan->order.order.size(); ++k) rank[static_cast<std::size_t>(plan->order.order[k])] = static_cast<int>(k);
+    for (int k = 0, extra = static_cast<int>(plan->order.order.size()); k < n; ++k)
+      if (rank[static_cast<std::size_t>(k)] == n) rank[static_cast<std::size_t>(k)] = extra++;
+    std::vector<int> preferred;
+    for (int i = 0; i < n; ++i) {
+      const auto label = static_cast<std::size_t>(out.cut.pieces[static_cast<std::size_t>(i)].label);
+      co.label_direction[label] = plan->connectors[static_cast<std::size_t>(i)].direction;
+      co.label_rank[label] = rank[static_cast<std::size_t>(i)];
+      preferred.push_back(plan->connectors[static_cast<std::size_t>(i)].direction_hole);
     }
+    auto recut = cut_pieces(out.partition_mesh, out.partition.triangle_label, out.partition.pieces, co);
+    // The leaning cut must give the same pieces, each one closed solid, and place more of them;
+    // otherwise the first cut stands and the report says why.
+    std::string recut_failed;
+    if (!recut)
+      recut_failed = recut.error().message;
+    else if (recut->pieces.size() != out.cut.pieces.size())
+      recut_failed = "it gave a different number of pieces";
+    else
+      for (int i = 0; i < n && recut_failed.empty(); ++i) {
+        const CutPiece& c = recut->pieces[static_cast<std::size_t>(i)];
+        if (!c.closed_manifold || c.components != 1) recut_failed = fmt::format("{} came out as {} components", piece_name(i, n), c.components);
+      }
+    out.recut_unplaced_before = static_cast<int>(plan->order.unplaced.size());
+    if (recut_failed.empty()) {
+      std::vector<TriangleMesh> again;
+      for (const CutPiece& c : recut->pieces) again.push_back(c.mesh);
+      auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, o.max_direction_changes, progress_fn, preferred, rank);
+      if (!plan2) return plan2.error();
+      if (plan2->order.order.size() > plan->order.order.size()) {
+        out.cut = std::move(*recut);
+        plan = std::move(plan2);
+        out.recut = true;
+      } else {
+        recut_failed = fmt::format("it placed {} piece(s), the first cut {}", plan2->order.order.size(), plan->order.order.size());
+      }
+    }
+    out.recut_failure = recut_failed;
+    out.recut_seconds = since(t_recut);
   }
   std::vector<PieceConnectors>* connectors = &plan->connectors;
   solids = std::move(plan->solids);
@@ -200,7 +189,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   tbb::parallel_for(0, n, [&](int i) {
     const auto ui = static_cast<std::size_t>(i);
     const PieceConnectors& pc = (*connectors)[ui];
-    if (pc.pegs.empty()) return;
+    if (pc.direction_hole < 0) return;
     std::vector<int> own;
     for (const Peg& g : pc.pegs) own.push_back(g.ball);
     frame_hits[ui] = sweep_frame_hits(out.frame.frame, solids[ui], pc.direction, own, o.connect.frame_clearance_mm);
@@ -325,6 +314,8 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     for (const Peg& g : p.connectors.pegs) longest_peg = std::max(longest_peg, g.length_mm);
     max_peg_angle = std::max(max_peg_angle, p.peg_angle_deg);
   }
+  int glued_in_order = 0;
+  for (int i : out.order.order) glued_in_order += out.pieces[static_cast<std::size_t>(i)].connectors.pegs.empty();
   fuse_max = plan->fuse_max_piece_seconds;
   std::vector<int> sorted_counts = peg_counts;
   std::sort(sorted_counts.begin(), sorted_counts.end());
@@ -379,6 +370,9 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
         {"blocking_pairs", out.order.before.size()},
         {"problems", out.connect_problems},
         {"direction_changes", plan->direction_changes},
+        {"direction_trials", plan->direction_trials},
+        {"sweep_tests", plan->sweep_tests},
+        {"glued_pieces_in_order", glued_in_order},
         {"pieces_labelled", labelled},
         {"coverable_partition", out.coverable_partition},
         {"cut_again_along_the_motion", out.recut},

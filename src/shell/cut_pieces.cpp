@@ -153,9 +153,9 @@ int propagate_other_label(const openvdb::FloatTree& dist, const Int32Tree& close
 int label_rank(const PieceCutOptions& o, int label) {
   return label >= 0 && static_cast<std::size_t>(label) < o.label_rank.size() ? o.label_rank[static_cast<std::size_t>(label)] : label;
 }
-// The steepest a cut leans from the surface normal towards an insertion direction: tan 45°, so
-// it moves at most a shell thickness along the surface, within the seam band's reach.
-constexpr double kMaxWallTilt = 1.0;
+// The steepest a cut leans from the surface normal towards an insertion direction: tan 60°, so
+// it moves at most 1.73 shell thicknesses along the surface (the seam band reaches that far).
+constexpr double kMaxWallTilt = 1.7320508075688772;
 
 // Seam edges of the labelled surface (index space) in a hash grid: the nearest seam edge
 // bounding a given label, within `reach`.
@@ -187,6 +187,9 @@ class SeamIndex {
     int label = -1;  // the label across the seam; -1: none within reach
     double distance = 0;
     Eigen::Vector3d point = Eigen::Vector3d::Zero();  // the nearest point of the seam
+    // The seam edge, oriented so that `own`'s triangle lies on its left seen from outside:
+    // n × edge points into `own`, edge × n across the seam.
+    Eigen::Vector3d edge = Eigen::Vector3d::Zero();
   };
   Hit nearest(const Eigen::Vector3d& q, int own) const {
     Hit best;
@@ -204,7 +207,8 @@ class SeamIndex {
             const double len2 = ab.squaredNorm();
             const double s = len2 > 0 ? std::clamp((q - e.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
             const double d2 = (q - (e.a + s * ab)).squaredNorm();
-            if (d2 < best_d2) best_d2 = d2, best = {e.la == own ? e.lb : e.la, std::sqrt(d2), e.a + s * ab};
+            // Stored as it runs in lb's triangle (lb on its left).
+            if (d2 < best_d2) best_d2 = d2, best = {e.la == own ? e.lb : e.la, std::sqrt(d2), e.a + s * ab, e.lb == own ? ab : Eigen::Vector3d(-ab)};
           }
         }
     return best;
@@ -580,7 +584,9 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     out.seconds.other_label = lap();
 
     const auto ntri = static_cast<openvdb::Int32>(outer_mm.triangles.size());
-    seams.emplace(outer_mm, band.mesh, triangle_label, limit);
+    // With leaning cuts the seam band reaches as far as a cut can lean.
+    const double seam_reach = options.label_direction.empty() ? limit : (t * kMaxWallTilt + kerf) / h + 4;
+    seams.emplace(outer_mm, band.mesh, triangle_label, seam_reach);
     band_origin = band.origin;
 
     // Per voxel: its own label's value and (near a cut) the value of the label across it.
@@ -621,21 +627,33 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
             // there is one (options.label_direction): that piece then slides past the other along
             // the cut. First order: the wall through the seam point e along w lies, at depth z
             // below q, z·(w·m)/(w·n) nearer (along m, from q towards e) than e.
+            bool leaned = false;
             if (!options.label_direction.empty()) {
               const int later = label_rank(options, l1) >= label_rank(options, l2) ? l1 : l2;
               const Eigen::Vector3d w = options.label_direction[static_cast<std::size_t>(later)];
               const Eigen::Vector3d to_seam = seam.point - q, up = q - p;
               const double z = up.norm();
-              if (w.norm() > 0.5 && z > 1e-9 && to_seam.norm() > 1e-9) {
-                const Eigen::Vector3d m = to_seam.normalized(), n = up / z;
+              if (w.norm() > 0.5 && z > 1e-9) {
+                const Eigen::Vector3d n = up / z;
+                // Across the seam, in the surface: from the seam edge (on the seam itself the
+                // closest points give no direction), or towards the seam point at an edge's end.
+                Eigen::Vector3d m = seam.edge.cross(n);
+                if (to_seam.norm() > 0.5 && (m.norm() < 1e-9 || to_seam.dot(m) <= 0)) m = to_seam;
+                m = m.norm() > 1e-12 ? Eigen::Vector3d(m.normalized()) : Eigen::Vector3d::Zero();
                 const double wn = w.dot(n);
-                if (wn > 0.3) r1 += z * h * std::clamp(w.dot(m) / wn, -kMaxWallTilt, kMaxWallTilt);
+                // Only where the later piece, lifted off along w, would drag over the other
+                // (w leans towards it); leaning away, it comes off clear of a straight cut.
+                double k = w.dot(m) / wn;
+                k = later == l1 ? std::max(k, 0.0) : std::min(k, 0.0);
+                if (wn > 0.3 && k != 0) r1 += z * h * std::clamp(k, -kMaxWallTilt, kMaxWallTilt), leaned = true;
               }
             }
             // Below a convex crease the swept seams of the two sides meet along the crease's
             // bisector with no gap; the bisector's own distance (first order: (d1 - d2) over
             // the gradient difference) keeps the kerf there too.
-            if (k2 >= 0 && k2 < ntri && triangle_label[static_cast<std::size_t>(k2)] == l2) {
+            // (Not under a leaning cut: the bisector would pull the cut back upright there,
+            // cutting a sliver of the other piece off under the lean; measured on a slab.)
+            if (!leaned && k2 >= 0 && k2 < ntri && triangle_label[static_cast<std::size_t>(k2)] == l2) {
               const Eigen::Vector3d q2 = band.mesh.closest(p, static_cast<std::size_t>(k2));
               const double d1 = (p - q).norm(), d2 = (p - q2).norm();
               if (d1 > 0 && d2 > 0) {

@@ -110,8 +110,8 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
       else
         warn(fmt::format("{} has no peg ({}): glue it to its neighbours", name, p.problem));
     }
+    if (p.direction.norm() > 0 && !(std::abs(p.direction.norm() - 1) < 1e-6)) add("pegs", fmt::format("{}: its direction is not a unit vector", name));
     if (p.pegs.empty()) continue;
-    if (!(std::abs(p.direction.norm() - 1) < 1e-6)) add("pegs", fmt::format("{}: its direction is not a unit vector", name));
     for (const ListedPeg& g : p.pegs) {
       ++counts.pegs;
       const std::string where = fmt::format("{}: the peg into ball {} hole {}", name, g.ball, g.hole);
@@ -180,7 +180,8 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
   std::vector<std::string> placed;
   std::vector<std::pair<std::string, std::string>> sweep_pairs;  // (moving, still or "" for the frame)
   for (const std::string& n : a.order) {
-    if (!mesh_of.count(n) || !mesh_of[n] || !a.pieces.count(n) || a.pieces.at(n).pegs.empty()) continue;
+    // A glued piece (no pegs) in the order moves along its direction too.
+    if (!mesh_of.count(n) || !mesh_of[n] || !a.pieces.count(n) || a.pieces.at(n).direction.norm() < 0.5) continue;
     sweep_pairs.emplace_back(n, "");
     for (const std::string& q : placed) sweep_pairs.emplace_back(n, q);
     placed.push_back(n);
