@@ -37,6 +37,7 @@ add_library(zomefab_core STATIC
   io/output_folder.cpp
   io/pieces_io.cpp
   io/assembly_io.cpp
+  io/assembly_view.cpp
   validate/validate.cpp
   validate/assembly_checks.cpp
   pipeline/frame_job.cpp

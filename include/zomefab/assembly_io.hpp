@@ -29,5 +29,9 @@ struct AssemblyDoc {
 
 nlohmann::json assembly_json(const AssemblyDoc& doc);
 std::string assembly_markdown(const AssemblyDoc& doc);
+// views/piece_NN.svg: the frame seen from where piece `index` comes in (looking along its push,
+// the model's up upwards), the balls its pegs go into ringed and numbered as in assembly.md,
+// the piece's outline over them (src/io/assembly_view.cpp).
+std::string piece_view_svg(const AssemblyDoc& doc, int index);
 
 }  // namespace zomefab

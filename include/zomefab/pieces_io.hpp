@@ -18,7 +18,8 @@ namespace zomefab {
 struct PrintedPiece {
   std::string name;  // "piece_01", ... (two digits, three if there are more than 99 pieces)
   int label = -1;    // the partition label the piece was cut for
-  // Where its peg goes: ball, hole, landing point and normal on the outer surface, reach.
+  // The partition's landing for its label (the hole whose axis its patch grew around): ball,
+  // hole, landing point and normal on the outer surface, reach. Its pegs: `connectors`.
   PegLanding landing{-1, -1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
   TriangleMesh assembled;   // closed, outward, model millimetres, as assembled
   PrintOrientation print;   // assembled -> printer frame (printer.hpp)

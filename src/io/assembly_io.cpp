@@ -159,6 +159,7 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
   const auto piece_block = [&](int i, const std::string& title) {
     const PrintedPiece& p = pieces[static_cast<std::size_t>(i)];
     fmt::format_to(it, "### {}\n\n", title);
+    fmt::format_to(it, "![{0}: the frame seen from where it comes in, its pegs' balls ringed](views/{0}.svg)\n\n", p.name);
     const Eigen::Vector3d tips = -p.connectors.direction;
     if (p.connectors.pegs.empty()) {
       fmt::format_to(it, "No pegs{}: glue it to its neighbours.", p.connectors.problem.empty() ? "" : " (" + p.connectors.problem + ")");

@@ -165,7 +165,8 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     if (recut_failed.empty()) {
       std::vector<TriangleMesh> again;
       for (const CutPiece& c : recut->pieces) again.push_back(c.mesh);
-      auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, o.max_direction_changes, progress_fn, preferred, rank);
+      // The directions the cut leaned for, kept: a change would undo the lean.
+      auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, 0, progress_fn, preferred, rank);
       if (!plan2) return plan2.error();
       if (plan2->order.order.size() > plan->order.order.size()) {
         out.cut = std::move(*recut);
@@ -295,6 +296,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   doc.model_name = o.frame.model.filename().string();
   out.files.emplace_back("assembly.json", assembly_json(doc).dump(1));
   out.files.emplace_back("assembly.md", assembly_markdown(doc));
+  for (int i = 0; i < n; ++i) out.files.emplace_back("views/" + out.pieces[static_cast<std::size_t>(i)].name + ".svg", piece_view_svg(doc, i));
   const double t_write = since(t4);
 
   double largest = 0, support = 0, pieces_volume = 0;
