@@ -10,6 +10,7 @@
 #include "zomefab/free_region.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/pieces.hpp"
+#include "zomefab/connect.hpp"
 
 namespace zomefab {
 namespace {
@@ -166,6 +167,49 @@ TEST(Pieces, ACutLeansAlongTheMotionOfThePieceThatGoesOnLater) {
   for (const auto& v : plain->pieces[1].mesh.vertices)
     if (std::abs(v.y()) < 20 && std::abs(v.z() - (10 - 2.0)) < 0.3) plain_deep = std::min(plain_deep, v.x());
   EXPECT_NEAR(plain_deep, o.kerf_mm / 2, o.voxel_mm);
+}
+
+TEST(Pieces, ALeaningCutLetsTheLaterPieceSlideOffPastTheOther) {
+  // An ellipsoid cut in two at x = 0. The +x piece comes off along w, 30° from +z towards the
+  // -x piece: with the plain cut it drags over the -x piece's cut face; with the cut leaning for
+  // it (it goes on later), it slides off nearly clear.
+  const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, {50, 40, 35}, 5);
+  const auto labels = sector_labels(m, false);
+  const double tilt = 30 * 3.14159265358979323846 / 180;
+  const Eigen::Vector3d w(-std::sin(tilt), 0, std::cos(tilt));
+  PieceCutOptions o;
+  auto plain = cut_pieces(m, labels, 2, o);
+  ASSERT_TRUE(plain);
+  o.label_direction = {Eigen::Vector3d::UnitZ(), w};
+  o.label_rank = {0, 1};
+  auto leaning = cut_pieces(m, labels, 2, o);
+  ASSERT_TRUE(leaning) << leaning.error().message;
+  // The test sweeps the moving piece's cap (z > 28) against the other's (z > 22) only: lower down the seam runs along w (the
+  // surface's normal there is nearly across w) and no cut through the shell can contain w;
+  // there the +x piece has to go on first (cut_pieces.cpp).
+  const auto upper = [](const TriangleMesh& mm, double above) {
+    TriangleMesh u;
+    std::map<int, int> index;
+    for (const auto& t : mm.triangles) {
+      if (mm.vertices[static_cast<std::size_t>(t[0])].z() <= above || mm.vertices[static_cast<std::size_t>(t[1])].z() <= above ||
+          mm.vertices[static_cast<std::size_t>(t[2])].z() <= above)
+        continue;
+      std::array<int, 3> f{};
+      for (int k = 0; k < 3; ++k) {
+        const auto [it, fresh] = index.emplace(t[static_cast<std::size_t>(k)], static_cast<int>(u.vertices.size()));
+        if (fresh) u.vertices.push_back(mm.vertices[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])]);
+        f[static_cast<std::size_t>(k)] = it->second;
+      }
+      u.triangles.push_back(f);
+    }
+    return u;
+  };
+  const std::size_t before = sweep_blocked(upper(plain->pieces[1].mesh, 28), w, upper(plain->pieces[0].mesh, 22)).rays;
+  const std::size_t after = sweep_blocked(upper(leaning->pieces[1].mesh, 28), w, upper(leaning->pieces[0].mesh, 22)).rays;
+  // Measured: 710 rays hit with the plain cut, 44 with the leaning one, all at the cap's lower
+  // rim (z ~ 28, |y| ~ 22, where the seam turns down and the first-order lean falls short).
+  EXPECT_GT(before, 100u);
+  EXPECT_LT(after * 10, before);
 }
 
 TEST(Pieces, ZeroKerfPiecesTileTheShell) {

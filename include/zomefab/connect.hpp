@@ -156,7 +156,7 @@ struct AssemblyPlan {
 // `rank[i]` (when given): among the pieces free to go, the lowest rank goes first (the order a
 // leaning cut was made for: PieceCutOptions::label_rank); else the lowest along `up`.
 Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<TriangleMesh>& pieces, const Eigen::Vector3d& up,
-                                   const ConnectOptions& options = {}, int max_direction_changes = 12,
+                                   const ConnectOptions& options = {}, int max_direction_changes = 100,
                                    const std::function<void(std::string_view, double)>& progress = {},
                                    const std::vector<int>& preferred_direction = {}, const std::vector<int>& rank = {});
 

@@ -69,7 +69,7 @@ struct BuildJobOptions {
   OrientationOptions orientation;
   ConnectOptions connect;         // pegs and their directions
   LabelOptions label;             // the number engraved in each piece
-  int max_direction_changes = 12; // pieces given another direction to complete the order
+  int max_direction_changes = 100; // direction changes the order search may keep (connect.hpp)
   // Cut again, leaning the cuts along the later piece's motion, when pieces cannot slide past
   // their neighbours (see run_build_job). Off: measured on spot at 250 mm, the leaning cut left
   // pieces in two components and the pieces 1.17 % short of the shell (docs/design.md).

@@ -211,7 +211,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
   plan.order = blocking.order(plan.connectors, up, rank);
   std::set<std::pair<int, int>> tried;
   // Each round tries at most this many changes (an exact order each) before it gives up.
-  constexpr int kTrialsPerRound = 4;
+  constexpr int kTrialsPerRound = 8;
   while (!plan.order.complete() && plan.direction_changes < max_direction_changes) {
     if (progress) progress("order", static_cast<double>(plan.order.order.size()) / n);
     const std::vector<int>& unplaced = plan.order.unplaced;
