@@ -29,6 +29,9 @@ struct PrintedPiece {
   double pegs_volume_mm3 = 0;  // what the pegs add to the cut solid's volume
   // Angle between the pegs' tips and the printer's +z (0: standing up), degrees; -1 without pegs.
   double peg_angle_deg = -1;
+  // Support area the pegs (and the engraved number) add in the print orientation: the printed
+  // piece's support_area less the bare cut piece's, turned the same way.
+  double pegs_support_area_mm2 = 0;
 };
 
 struct PiecesSummary {

@@ -192,6 +192,7 @@ nlohmann::json pieces_json(const std::vector<PrintedPiece>& pieces, const Pieces
         {"pegs_volume_mm3", p.pegs_volume_mm3},
         {"direction", vec(p.connectors.direction)},
         {"peg_angle_to_printer_z_deg", p.peg_angle_deg},
+        {"pegs_support_area_mm2", p.pegs_support_area_mm2},
     });
   }
   return {

@@ -144,7 +144,10 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     std::vector<int> preferred;
     for (int i = 0; i < n; ++i) {
       const auto label = static_cast<std::size_t>(out.cut.pieces[static_cast<std::size_t>(i)].label);
-      co.label_direction[label] = plan->connectors[static_cast<std::size_t>(i)].direction;
+      // Only the cuts of the pieces left over lean: the cuts between pieces already in order
+      // stay as they are (leaning every cut placed 11 of spot's 25 pieces at 400 mm, against 21).
+      if (std::count(plan->order.unplaced.begin(), plan->order.unplaced.end(), i))
+        co.label_direction[label] = plan->connectors[static_cast<std::size_t>(i)].direction;
       co.label_rank[label] = rank[static_cast<std::size_t>(i)];
       preferred.push_back(plan->connectors[static_cast<std::size_t>(i)].direction_hole);
     }
@@ -237,6 +240,10 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     p.print = best_print_orientation(p.assembled, o.printer, oo);
     if (!p.connectors.pegs.empty())
       p.peg_angle_deg = std::acos(std::clamp((p.print.rotation * oo.peg_up).z(), -1.0, 1.0)) * 180 / 3.14159265358979323846;
+    {
+      const Eigen::Vector3d printer_up = p.print.rotation.transpose() * Eigen::Vector3d::UnitZ();
+      p.pegs_support_area_mm2 = p.print.support_area_mm2 - support_area(c.mesh, printer_up, oo.overhang_angle_deg);
+    }
     c.mesh = TriangleMesh{};
     report(progress, "orientation", static_cast<double>(++oriented) / n);
   });
@@ -367,6 +374,8 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
         {"longest_peg_mm", longest_peg},
         {"largest_peg_angle_to_printer_z_deg", max_peg_angle},
         {"pegs_volume_mm3", out.summary.pegs_volume_mm3},
+        {"pegs_support_area_mm2", std::accumulate(out.pieces.begin(), out.pieces.end(), 0.0,
+                                                  [](double a, const PrintedPiece& q) { return a + q.pegs_support_area_mm2; })},
         {"order_complete", out.order.complete()},
         {"pieces_in_order", out.order.order.size()},
         {"blocking_pairs", out.order.before.size()},
