@@ -389,8 +389,8 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(5.0, 200.0))
         ->capture_default_str();
     build->add_flag("--lean-cuts", ba.job.lean_cuts,
-                    "When pieces cannot slide past their neighbours, cut the shell again with each cut leaning along the motion of the piece "
-                    "that goes on later (experimental: refused, keeping the first cut, when a piece comes out in parts)");
+                    "When pieces are left out of the order, cut the shell again with their cuts leaning along their motion "
+                    "(experimental: kept only when it places more pieces; it placed fewer on the models measured, docs/design.md)");
     build->add_option("--max-pegs", ba.job.connect.max_pegs_per_piece, "Most pegs per piece (all parallel)")
         ->check(CLI::Range(1, 12))
         ->capture_default_str();

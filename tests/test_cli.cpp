@@ -124,7 +124,16 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
   EXPECT_EQ(assembly["order"].size() + assembly["unplaced"].size(), assembly["pieces"].size());
   EXPECT_EQ(report["build"]["connectors"]["pegs"].get<int>(), pegs);
   const std::string md = slurp((d / "out" / "assembly.md").string());
-  for (const auto& p : assembly["pieces"]) EXPECT_NE(md.find(p["name"].get<std::string>()), std::string::npos);
+  for (const auto& p : assembly["pieces"]) {
+    const std::string name = p["name"].get<std::string>();
+    EXPECT_NE(md.find(name), std::string::npos);
+    // Its picture, shown in assembly.md.
+    EXPECT_NE(md.find("(views/" + name + ".svg)"), std::string::npos);
+    EXPECT_NE(slurp((d / "out" / "views" / (name + ".svg")).string()).find("<svg"), std::string::npos);
+  }
+  // The order search places most of spot's pieces at 250 mm (measured 17 of 20; 3 before it ran
+  // on exact sweeps), glued pieces included.
+  EXPECT_GE(assembly["order"].size() * 4, assembly["pieces"].size() * 3);
   // A printer nothing fits: a clear message, no folder.
   const CliRun small = run("build " + kSpot + " --height 250 --printer custom:8x8x8 -q -o " + (d / "small").string());
   EXPECT_NE(small.code, 0);
