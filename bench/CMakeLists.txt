@@ -1,3 +1,3 @@
-add_executable(zomefab_bench bench_main.cpp bench_anneal.cpp bench_graph_cut.cpp)
+add_executable(zomefab_bench bench_main.cpp bench_anneal.cpp bench_graph_cut.cpp bench_boolean.cpp)
 target_link_libraries(zomefab_bench PRIVATE zomefab_core benchmark::benchmark)
 target_compile_definitions(zomefab_bench PRIVATE ZOMEFAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")

@@ -7,7 +7,7 @@ set -uo pipefail
 dir="$1"; work="${2:-$(mktemp -d)}"
 mkdir -p "$work"
 ok=0; total=0; errors=0; grams=0; seconds=0
-for stl in "$dir"/piece_*.stl; do
+for stl in "$dir"/pieces/piece_*.stl; do
   total=$((total + 1))
   name=$(basename "$stl" .stl)
   if prusa-slicer --export-gcode --bed-shape 0x0,215x0,215x215,0x215 --max-print-height 200 --layer-height 0.2 \
