@@ -156,7 +156,7 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
                  "Each piece's pegs are parallel: hold the piece so its pegs line up with their holes and push "
                  "it straight in along them. The order was checked in geometry: every piece listed here slides on "
                  "without touching the frame or a piece already on.\n\n");
-  const auto piece_block = [&](int i, const std::string& title) {
+  const auto piece_block = [&](int i, const std::string& title, bool placed) {
     const PrintedPiece& p = pieces[static_cast<std::size_t>(i)];
     fmt::format_to(it, "### {}\n\n", title);
     fmt::format_to(it, "![{0}: the frame seen from where it comes in, its pegs' balls ringed](views/{0}.svg)\n\n", p.name);
@@ -164,8 +164,8 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
     if (p.connectors.pegs.empty()) {
       fmt::format_to(it, "No pegs{}: glue it to its neighbours.", p.connectors.problem.empty() ? "" : " (" + p.connectors.problem + ")");
       if (p.connectors.direction_hole >= 0)
-        fmt::format_to(it, " Put it on moving {} (towards ({:.3f}, {:.3f}, {:.3f})): that way it passes the frame and the pieces before it.",
-                       direction_words(tips, doc.up), tips.x(), tips.y(), tips.z());
+        fmt::format_to(it, " Put it on moving {} (towards ({:.3f}, {:.3f}, {:.3f})){}.", direction_words(tips, doc.up), tips.x(), tips.y(), tips.z(),
+                       placed ? ": that way it passes the frame and the pieces before it" : ": that way it passes the frame");
       fmt::format_to(it, "\n\n");
       return;
     }
@@ -185,13 +185,13 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
     fmt::format_to(it, "\n");
   };
   int step = 0;
-  for (int i : ord.order) piece_block(i, fmt::format("Step {}: {}", ++step, pieces[static_cast<std::size_t>(i)].name));
+  for (int i : ord.order) piece_block(i, fmt::format("Step {}: {}", ++step, pieces[static_cast<std::size_t>(i)].name), true);
   if (!ord.unplaced.empty()) {
     fmt::format_to(it, "## 3. Pieces without a checked order\n\n");
     fmt::format_to(it,
                    "No order was found in which these slide on without touching a piece already on (they block each "
                    "other along their cuts); put them on last, easing them past their neighbours.\n\n");
-    for (int i : ord.unplaced) piece_block(i, pieces[static_cast<std::size_t>(i)].name);
+    for (int i : ord.unplaced) piece_block(i, pieces[static_cast<std::size_t>(i)].name, false);
   }
   return fmt::to_string(out);
 }
