@@ -137,7 +137,7 @@ AssemblyOrder assembly_order(const std::vector<TriangleMesh>& pieces, const std:
 // Everything connectors do for a build: pegs placed (PegPlanner), fused with their pieces by an
 // exact union (boolean.hpp), the order found. While pieces are left out of the order, the search
 // changes one direction at a time: among the unplaced pieces' alternatives, those that leave a
-// piece fewer unplaced pieces in its way (a sampled sweep) are tried, their pegs chosen anew and
+// piece no more unplaced pieces in its way (a sampled sweep) are tried, their pegs chosen anew and
 // fused, and a change is kept when the exact order then places more pieces (or as many, with
 // fewer blocking pairs among the unplaced); at most max_direction_changes are kept. Sweep tests
 // are cached per (piece, direction, other piece) and redone only for pieces that changed.

@@ -243,7 +243,9 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
           if (q != p && plan.connectors[static_cast<std::size_t>(q)].direction_hole >= 0 && blocking.meet(p, d, q) &&
               blocking.blocked(p, d, q, false))
             ++blockers;
-        if (blockers < now[p]) cands.push_back({p, d, blockers - now[p]});
+        // As many in its way as now can still break a cycle (another piece in the way instead of
+        // the one on the cycle): the exact order decides.
+        if (blockers <= now[p]) cands.push_back({p, d, blockers - now[p]});
       }
     }
     std::stable_sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.blockers < b.blockers; });
