@@ -296,7 +296,8 @@ TEST(Cli, CouponRefusesBadClearances) {
 }
 
 TEST(Cli, CouponSlicesInPrusaSlicer) {
-  if (std::system("command -v prusa-slicer >/dev/null 2>&1") != 0) GTEST_SKIP() << "prusa-slicer is not installed: the coupon was not sliced";
+  // scripts/setup.sh installs PrusaSlicer: without it this test fails rather than passing unsliced.
+  ASSERT_EQ(std::system("command -v prusa-slicer >/dev/null 2>&1"), 0) << "prusa-slicer is not installed (run scripts/setup.sh)";
   const fs::path d = temp_dir("coupon-slice");
   ASSERT_EQ(run("coupon --quiet -o " + (d / "c").string()).code, 0);
   const fs::path gcode = d / "coupon.gcode";

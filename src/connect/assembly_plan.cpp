@@ -91,11 +91,30 @@ class Blocking {
       solid_[i].set(solids[i], samples);
     });
   }
-  void solid_changed(int p, const TriangleMesh& m) {
+  // The tests a piece's solid was in, set aside when it changes (put back if the change is undone).
+  struct Entries {
+    std::map<std::tuple<int, int, int>, char> exact, sampled;
+  };
+  Entries solid_changed(int p, const TriangleMesh& m) {
     solid_[static_cast<std::size_t>(p)].set(m, samples_);
+    Entries out;
     for (auto it = exact_.begin(); it != exact_.end();)
-      it = std::get<0>(it->first) == p || std::get<2>(it->first) == p ? exact_.erase(it) : std::next(it);
-    for (auto it = sampled_.begin(); it != sampled_.end();) it = std::get<2>(it->first) == p ? sampled_.erase(it) : std::next(it);
+      if (std::get<0>(it->first) == p || std::get<2>(it->first) == p)
+        out.exact.insert(*it), it = exact_.erase(it);
+      else
+        ++it;
+    for (auto it = sampled_.begin(); it != sampled_.end();)
+      if (std::get<2>(it->first) == p)
+        out.sampled.insert(*it), it = sampled_.erase(it);
+      else
+        ++it;
+    return out;
+  }
+  // Undoes solid_changed(p, ...): p's old solid and its tests back.
+  void restore(int p, const TriangleMesh& m, Entries kept) {
+    solid_changed(p, m);
+    exact_.merge(kept.exact);
+    sampled_.merge(kept.sampled);
   }
   Eigen::Vector3d dir(int d) const { return frame_.transform.direction_to_mm(hole(d).unit); }
   bool meet(int i, int d, int j) const {
@@ -288,7 +307,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
       std::vector<PieceConnectors> next = plan.connectors;
       next[up_] = pc;
       std::swap(plan.solids[up_], solid);
-      blocking.solid_changed(c.piece, plan.solids[up_]);
+      Blocking::Entries before = blocking.solid_changed(c.piece, plan.solids[up_]);
       AssemblyOrder order = blocking.order(next, up, rank);
       if (better(order, plan.order)) {
         plan.connectors = std::move(next);
@@ -297,8 +316,8 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         kept = true;
         break;
       }
-      std::swap(plan.solids[up_], solid);  // undone
-      blocking.solid_changed(c.piece, plan.solids[up_]);
+      std::swap(plan.solids[up_], solid);  // undone, with the tests of the old solid
+      blocking.restore(c.piece, plan.solids[up_], std::move(before));
     }
     if (!kept) break;
   }

@@ -13,7 +13,6 @@
 #include "zomefab/collision.hpp"
 #include "zomefab/connect.hpp"
 #include "zomefab/coverage.hpp"
-#include "zomefab/free_region.hpp"
 #include "zomefab/frame.hpp"
 #include "zomefab/mesh.hpp"
 

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "mesh/convex_hull_2d.hpp"
 #include "zomefab/printer.hpp"
 
 namespace zomefab {
@@ -60,27 +61,6 @@ Eigen::Vector3d tri_normal_area(const TriangleMesh& m, const std::array<int, 3>&
   const Eigen::Vector3d n = (m.vertices[static_cast<std::size_t>(t[1])] - a).cross(m.vertices[static_cast<std::size_t>(t[2])] - a);
   area = 0.5 * n.norm();
   return area > 0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
-}
-
-// 2D convex hull (Andrew's monotone chain).
-std::vector<Eigen::Vector2d> hull(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  if (p.size() < 3) return p;
-  std::vector<Eigen::Vector2d> h(2 * p.size());
-  std::size_t k = 0;
-  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-  };
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
 }
 
 }  // namespace
@@ -139,7 +119,7 @@ PrintOrientation best_print_orientation(const TriangleMesh& piece, const Printer
       zmax = std::max(zmax, q.z());
     }
     const double height = zmax - zmin;
-    const auto h = hull(std::move(flat));
+    const auto h = detail::convex_hull_2d(std::move(flat));
     const double support = support_area(piece, up, o.overhang_angle_deg);
     const double tilt = pegs ? o.peg_tilt_weight * (1 - up.normalized().dot(o.peg_up.normalized())) : 0.0;
     for (int k = 0; k < o.yaw_steps; ++k) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "mesh/convex_hull_2d.hpp"
 #include "zomefab/assembly_io.hpp"
 
 namespace zomefab {
@@ -23,28 +24,6 @@ const char* strut_colour(Color c) {
     case Color::kRed: return "#c0282d";
   }
   return "#808080";
-}
-
-double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-}
-
-// Andrew's monotone chain: the convex hull, counter-clockwise.
-std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  if (p.size() < 3) return p;
-  std::vector<Eigen::Vector2d> h(2 * p.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
 }
 
 }  // namespace
@@ -76,7 +55,7 @@ std::string piece_view_svg(const AssemblyDoc& doc, int index) {
   std::vector<Eigen::Vector2d> pts;
   const std::size_t step = std::max<std::size_t>(1, mesh.vertices.size() / 4000);
   for (std::size_t i = 0; i < mesh.vertices.size(); i += step) pts.push_back(flat(mesh.vertices[i]));
-  const std::vector<Eigen::Vector2d> hull = convex_hull(pts);
+  const std::vector<Eigen::Vector2d> hull = detail::convex_hull_2d(pts);
   Eigen::AlignedBox2d box;
   for (const auto& q : hull) box.extend(q);
   for (const Peg& g : p.connectors.pegs) box.extend(flat(f.ball_mm(g.ball)));
