@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "connect/sweep_grid.hpp"
 #include "shapes.hpp"
 #include "zomefab/connect.hpp"
 
@@ -50,6 +51,28 @@ TEST(AssemblyOrder, PiecesThatBlockEachOtherAreReported) {
   EXPECT_EQ(o.unplaced, (std::vector<int>{0, 1}));
   EXPECT_TRUE(o.order.empty());
   EXPECT_EQ(o.problems.size(), 1u);
+}
+
+TEST(AssemblyOrder, PiecesGluedIntoASubassemblyGoOnTogether) {
+  // 0 and 1 stand in each other's way; 2 must go before 0, 3 after 1. Alone, 0, 1 and 3 have no
+  // place; glued together, 0 and 1 go on as one, after 2 and before 3, in the subassembly's order.
+  const std::vector<std::pair<int, int>> before{{0, 1}, {1, 0}, {2, 0}, {1, 3}};
+  const std::vector<double> height{0, 1, 2, -1};
+  const std::vector<char> moves(4, 1);
+  const AssemblyOrder alone = topological_order(before, height, moves);
+  EXPECT_EQ(alone.order, (std::vector<int>{2}));
+  EXPECT_EQ(alone.unplaced, (std::vector<int>{0, 1, 3}));
+  Subassembly s;
+  s.pieces = {1, 0};
+  s.join_direction = {Eigen::Vector3d::UnitX()};
+  const AssemblyOrder glued = topological_order(before, height, moves, {s});
+  ASSERT_TRUE(glued.complete());
+  EXPECT_EQ(glued.order, (std::vector<int>{2, 1, 0, 3}));
+  ASSERT_EQ(glued.subassemblies.size(), 1u);
+  // A subassembly with a piece that does not move does not go on.
+  std::vector<char> stuck = moves;
+  stuck[0] = 0;
+  EXPECT_EQ(topological_order(before, height, stuck, {s}).order, (std::vector<int>{2}));
 }
 
 TEST(Sweep, FrameHitsAreTheBallsInTheWay) {

@@ -6,6 +6,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -108,6 +109,8 @@ std::vector<TriangleMesh> peg_solids(const Frame& frame, const PieceConnectors& 
 struct SweepHit {
   std::size_t rays = 0;    // rays that hit
   Eigen::Vector3d at = Eigen::Vector3d::Zero();  // one vertex whose ray hits
+  // The shortest blocking ray: how far out from the seat the pieces first meet.
+  double nearest_mm = std::numeric_limits<double>::infinity();
 };
 SweepHit sweep_blocked(const TriangleMesh& moving, const Eigen::Vector3d& dir, const TriangleMesh& still);
 
@@ -118,8 +121,19 @@ SweepHit sweep_blocked(const TriangleMesh& moving, const Eigen::Vector3d& dir, c
 std::vector<int> sweep_frame_hits(const Frame& frame, const TriangleMesh& moving, const Eigen::Vector3d& dir,
                                   const std::vector<int>& own_balls, double clearance_mm, int stride = 1);
 
+// Pieces glued together off the frame and pushed on as one (their pegs all parallel): pieces[0]
+// first, then each pieces[k] slid onto those before it in the list, coming in along
+// join_direction[k - 1] (unit, from outside, as a piece's direction). For pieces that, each
+// along its own direction, stand in each other's way on the frame.
+struct Subassembly {
+  std::vector<int> pieces;
+  std::vector<Eigen::Vector3d> join_direction;
+};
+
 struct AssemblyOrder {
   std::vector<int> order;  // piece indices in the order they go on (all pieces when complete)
+  // Members of a subassembly stand together in `order`, in the subassembly's own order.
+  std::vector<Subassembly> subassemblies;
   // Pairs (a, b): a must go on before b (b, seated, stands in a's way).
   std::vector<std::pair<int, int>> before;
   std::vector<int> unplaced;  // pieces no order could place (a cycle or a frame collision)
@@ -149,6 +163,7 @@ struct AssemblyPlan {
   AssemblyOrder order;
   int direction_changes = 0;                // kept
   int direction_trials = 0;                 // tried (each an exact order)
+  int pegs_dropped = 0;                     // pieces glued instead of pegged to find them a place
   std::size_t sweep_tests = 0;              // pair tests run (exact and sampled)
   double seconds_place = 0, seconds_fuse = 0, seconds_order = 0, fuse_max_piece_seconds = 0;
 };

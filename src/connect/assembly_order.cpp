@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <limits>
 
 #include "connect/sweep_grid.hpp"
 #include "zomefab/connect.hpp"
@@ -14,31 +15,51 @@
 namespace zomefab {
 
 AssemblyOrder topological_order(const std::vector<std::pair<int, int>>& before, const std::vector<double>& height,
-                                const std::vector<char>& moves) {
+                                const std::vector<char>& moves, const std::vector<Subassembly>& subassemblies) {
   AssemblyOrder out;
   const int n = static_cast<int>(height.size());
   out.before = before;
-  std::vector<std::vector<int>> after(static_cast<std::size_t>(n));  // i -> pieces that must come after i
-  std::vector<int> indegree(static_cast<std::size_t>(n), 0);
-  for (const auto& [i, j] : before) {
-    after[static_cast<std::size_t>(i)].push_back(j);
-    ++indegree[static_cast<std::size_t>(j)];
+  out.subassemblies = subassemblies;
+  // Nodes: a subassembly, or a piece on its own.
+  std::vector<int> node(static_cast<std::size_t>(n), -1);
+  std::vector<std::vector<int>> members;
+  for (const Subassembly& s : subassemblies) {
+    for (int p : s.pieces) node[static_cast<std::size_t>(p)] = static_cast<int>(members.size());
+    members.push_back(s.pieces);
   }
-  std::vector<char> done(static_cast<std::size_t>(n), 0);
-  for (int step = 0; step < n; ++step) {
+  for (int i = 0; i < n; ++i)
+    if (node[static_cast<std::size_t>(i)] < 0) node[static_cast<std::size_t>(i)] = static_cast<int>(members.size()), members.push_back({i});
+  const std::size_t nodes = members.size();
+  std::vector<std::vector<int>> after(nodes);  // node -> nodes that must come after it
+  std::vector<int> indegree(nodes, 0);
+  for (const auto& [i, j] : before) {
+    const int a = node[static_cast<std::size_t>(i)], b = node[static_cast<std::size_t>(j)];
+    if (a == b) continue;
+    after[static_cast<std::size_t>(a)].push_back(b);
+    ++indegree[static_cast<std::size_t>(b)];
+  }
+  std::vector<double> low(nodes, std::numeric_limits<double>::infinity());
+  std::vector<char> node_moves(nodes, 1), done(nodes, 0);
+  for (std::size_t k = 0; k < nodes; ++k)
+    for (int p : members[k]) {
+      low[k] = std::min(low[k], height[static_cast<std::size_t>(p)]);
+      node_moves[k] = node_moves[k] && moves[static_cast<std::size_t>(p)];
+    }
+  for (;;) {
     int pick = -1;
-    for (int i = 0; i < n; ++i) {
-      const auto ui = static_cast<std::size_t>(i);
-      if (done[ui] || indegree[ui] != 0 || !moves[ui]) continue;
-      if (pick < 0 || height[ui] < height[static_cast<std::size_t>(pick)] - 1e-9) pick = i;
+    for (std::size_t k = 0; k < nodes; ++k) {
+      if (done[k] || indegree[k] != 0 || !node_moves[k]) continue;
+      if (pick < 0 || low[k] < low[static_cast<std::size_t>(pick)] - 1e-9) pick = static_cast<int>(k);
     }
     if (pick < 0) break;
     done[static_cast<std::size_t>(pick)] = 1;
-    out.order.push_back(pick);
-    for (int j : after[static_cast<std::size_t>(pick)]) --indegree[static_cast<std::size_t>(j)];
+    for (int p : members[static_cast<std::size_t>(pick)]) out.order.push_back(p);
+    for (int b : after[static_cast<std::size_t>(pick)]) --indegree[static_cast<std::size_t>(b)];
   }
+  std::vector<char> placed(static_cast<std::size_t>(n), 0);
+  for (int p : out.order) placed[static_cast<std::size_t>(p)] = 1;
   for (int i = 0; i < n; ++i)
-    if (!done[static_cast<std::size_t>(i)]) out.unplaced.push_back(i);
+    if (!placed[static_cast<std::size_t>(i)]) out.unplaced.push_back(i);
   if (!out.unplaced.empty()) {
     std::string list;
     for (int i : out.unplaced) list += fmt::format(" {}", i);

@@ -137,9 +137,11 @@ class Blocking {
     tests_ += todo.size();
   }
   bool blocked(int i, int d, int j, bool exact) const { return (exact ? exact_ : sampled_).at({i, d, j}); }
-  // The exact relation for the directions in `pcs` and its order.
+  // The exact relation for the directions in `pcs` and its order (the subassemblies' pieces
+  // going on together).
   // `rank` (when given) orders the pieces free to go instead of their height along `up`.
-  AssemblyOrder order(const std::vector<PieceConnectors>& pcs, const Eigen::Vector3d& up, const std::vector<int>& rank) {
+  AssemblyOrder order(const std::vector<PieceConnectors>& pcs, const Eigen::Vector3d& up, const std::vector<int>& rank,
+                      const std::vector<Subassembly>& subassemblies = {}) {
     const int n = static_cast<int>(pcs.size());
     std::vector<char> moves(static_cast<std::size_t>(n));
     std::vector<double> height(static_cast<std::size_t>(n));
@@ -159,7 +161,7 @@ class Blocking {
     std::vector<std::pair<int, int>> before;
     for (const auto& [i, d, j] : tests)
       if (blocked(i, d, j, true)) before.emplace_back(i, j);
-    return topological_order(before, height, moves);
+    return topological_order(before, height, moves, subassemblies);
   }
   std::size_t tests() const { return tests_; }
 
@@ -171,11 +173,39 @@ class Blocking {
   std::size_t tests_ = 0;
 };
 
+// The direction (a hole index) along which `piece` slides onto the pieces `base` off the frame:
+// among the 62, the nearest to `along` first (sampled screen, then exact sweeps); -1 when none.
+int join_direction(Blocking& blocking, int piece, const std::vector<int>& base, const Eigen::Vector3d& along) {
+  std::vector<std::pair<double, int>> dirs;
+  for (int e = 0; e < kHoleCount; ++e) dirs.emplace_back(-blocking.dir(e).dot(along), e);
+  std::sort(dirs.begin(), dirs.end());
+  std::vector<std::tuple<int, int, int>> screen;
+  for (const auto& [key, e] : dirs)
+    for (int b : base) screen.emplace_back(piece, e, b);
+  blocking.run(screen, false);
+  for (const auto& [key, e] : dirs) {
+    bool free = true;
+    for (int b : base) free = free && !blocking.blocked(piece, e, b, false);
+    if (!free) continue;
+    std::vector<std::tuple<int, int, int>> exact;
+    for (int b : base) exact.emplace_back(piece, e, b);
+    blocking.run(exact, true);
+    for (int b : base) free = free && !blocking.blocked(piece, e, b, true);
+    if (free) return e;
+  }
+  return -1;
+}
+
 // Blocking pairs among the unplaced pieces: fewer is nearer to an order.
+// Pairs within a subassembly do not count: its pieces go on together.
 int unplaced_pairs(const AssemblyOrder& o) {
   const std::set<int> u(o.unplaced.begin(), o.unplaced.end());
+  std::map<int, int> sub;
+  for (std::size_t k = 0; k < o.subassemblies.size(); ++k)
+    for (int p : o.subassemblies[k].pieces) sub[p] = static_cast<int>(k);
+  const auto together = [&](int a, int b) { return sub.count(a) && sub.count(b) && sub[a] == sub[b]; };
   int k = 0;
-  for (const auto& [a, b] : o.before) k += u.count(a) && u.count(b);
+  for (const auto& [a, b] : o.before) k += u.count(a) && u.count(b) && !together(a, b);
   return k;
 }
 bool better(const AssemblyOrder& a, const AssemblyOrder& b) {
@@ -229,11 +259,28 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
   Blocking blocking(pieces, plan.solids, frame, o.sweep_samples);
   plan.order = blocking.order(plan.connectors, up, rank);
   std::set<std::pair<int, int>> tried;
+  std::set<std::tuple<int, int, int>> tried_pairs;
+  std::set<std::pair<std::vector<int>, int>> tried_glue;
+  std::set<std::pair<int, int>> tried_drops;
+  // Each piece's connectors when glued (PegPlanner::glue_only: its directions free of the frame), found once.
+  std::map<int, PieceConnectors> glued_cache;
+  const auto glued = [&](int p) -> const PieceConnectors& {
+    auto it = glued_cache.find(p);
+    if (it == glued_cache.end()) it = glued_cache.emplace(p, planner.glue_only(p)).first;
+    return it->second;
+  };
+  // A subassembly of more pieces than this is hard to hold while gluing, and to push on.
+  constexpr std::size_t kMaxSubassemblyPieces = 4;
   // Each round tries at most this many changes (an exact order each) before it gives up.
   constexpr int kTrialsPerRound = 8;
   while (!plan.order.complete() && plan.direction_changes < max_direction_changes) {
     if (progress) progress("order", static_cast<double>(plan.order.order.size()) / n);
-    const std::vector<int>& unplaced = plan.order.unplaced;
+    const std::vector<int> unplaced = plan.order.unplaced;
+    const std::vector<std::pair<int, int>> before_now = plan.order.before;
+    std::vector<int> sub_of(static_cast<std::size_t>(n), -1);  // the subassembly a piece is in
+    for (std::size_t k = 0; k < plan.order.subassemblies.size(); ++k)
+      for (int p : plan.order.subassemblies[k].pieces) sub_of[static_cast<std::size_t>(p)] = static_cast<int>(k);
+    const auto single = [&](int p) { return sub_of[static_cast<std::size_t>(p)] < 0; };
     // The unplaced pieces now in each one's way (exact).
     std::map<int, int> now;
     for (const auto& [a, b] : plan.order.before)
@@ -244,6 +291,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
     };
     std::vector<std::tuple<int, int, int>> tests;
     for (int p : unplaced) {
+      if (!single(p)) continue;  // a subassembly's pieces keep their common direction
       const PieceConnectors& pc = plan.connectors[static_cast<std::size_t>(p)];
       for (int d : pc.alternatives) {
         if (d == pc.direction_hole || tried.count({p, d})) continue;
@@ -254,6 +302,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
     blocking.run(tests, false);
     std::vector<Candidate> cands;
     for (int p : unplaced) {
+      if (!single(p)) continue;
       const PieceConnectors& pc = plan.connectors[static_cast<std::size_t>(p)];
       for (int d : pc.alternatives) {
         if (d == pc.direction_hole || tried.count({p, d})) continue;
@@ -278,46 +327,202 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         if (std::count(unplaced.begin(), unplaced.end(), a) && std::count(unplaced.begin(), unplaced.end(), b)) {
           const SweepHit h = sweep_blocked(plan.solids[static_cast<std::size_t>(a)], plan.connectors[static_cast<std::size_t>(a)].direction,
                                            plan.solids[static_cast<std::size_t>(b)]);
-          fmt::print(stderr, "  {} before {}: {} rays, at ({:.1f}, {:.1f}, {:.1f})\n", a, b, h.rays, h.at.x(), h.at.y(), h.at.z());
+          fmt::print(stderr, "  {} before {}: {} rays, nearest {:.1f} mm, at ({:.1f}, {:.1f}, {:.1f})\n", a, b, h.rays, h.nearest_mm, h.at.x(), h.at.y(), h.at.z());
         }
     }
+    // A change: pieces set to new directions together (their pegs chosen anew and fused), kept
+    // when the exact order is better, else undone with the sweep tests of the old solids. With
+    // `join` (a piece, and the subassembly to glue it to: an index, or -1 with `join_base` the
+    // piece it starts one with) the piece is glued on first, along the first direction among the
+    // 62 nearest to its common one that passes the pieces it joins.
+    // -1: not tried (no pegs that way, or no way to join), 0: tried and undone, 1: kept.
+    struct Join {
+      int piece = -1, subassembly = -1, base = -1;
+    };
+    const auto attempt = [&](const std::vector<std::pair<int, int>>& change, const Join& join, bool drop_pegs = false) {
+      std::vector<PieceConnectors> next = plan.connectors;
+      std::vector<TriangleMesh> solid(change.size());
+      for (std::size_t k = 0; k < change.size(); ++k) {
+        const auto [p, d] = change[k];
+        const auto up_ = static_cast<std::size_t>(p);
+        PieceConnectors pc;
+        if (drop_pegs) {  // glued instead: the bare piece, along any direction free of the frame
+          pc = glued(p);
+          pc.direction_hole = d;
+          pc.direction = frame.transform.direction_to_mm(hole(d).unit);
+          pc.problem = "pegs dropped: with them it had no place in the assembly order";
+          solid[k] = pieces[up_];
+        } else if (plan.connectors[up_].pegs.empty()) {  // glued: a new direction, nothing to fuse
+          pc = plan.connectors[up_];
+          pc.direction_hole = d;
+          pc.direction = frame.transform.direction_to_mm(hole(d).unit);
+          solid[k] = plan.solids[up_];
+        } else {
+          auto picked = planner.repick(p, d, next);
+          if (!picked) return -1;
+          pc = std::move(*picked);
+          auto f = fuse_whole(frame, planner, p, pieces[up_], pc, o.shape);
+          if (!f || pc.direction_hole != d) return -1;
+          solid[k] = std::move(*f);
+        }
+        next[up_] = std::move(pc);
+      }
+      std::vector<Blocking::Entries> old(change.size());
+      for (std::size_t k = 0; k < change.size(); ++k) {
+        const auto up_ = static_cast<std::size_t>(change[k].first);
+        std::swap(plan.solids[up_], solid[k]);
+        old[k] = blocking.solid_changed(change[k].first, plan.solids[up_]);
+      }
+      const auto undo = [&] {
+        for (std::size_t k = change.size(); k-- > 0;) {  // in reverse (solid_changed's entries nest)
+          const auto up_ = static_cast<std::size_t>(change[k].first);
+          std::swap(plan.solids[up_], solid[k]);
+          blocking.restore(change[k].first, plan.solids[up_], std::move(old[k]));
+        }
+      };
+      std::vector<Subassembly> subs = plan.order.subassemblies;
+      if (join.piece >= 0) {
+        const std::vector<int> base = join.subassembly >= 0 ? subs[static_cast<std::size_t>(join.subassembly)].pieces : std::vector<int>{join.base};
+        const int e = join_direction(blocking, join.piece, base, next[static_cast<std::size_t>(join.piece)].direction);
+        if (e < 0) {
+          undo();
+          return -1;
+        }
+        if (join.subassembly < 0) subs.push_back({{join.base}, {}});
+        Subassembly& s = join.subassembly >= 0 ? subs[static_cast<std::size_t>(join.subassembly)] : subs.back();
+        s.pieces.push_back(join.piece);
+        s.join_direction.push_back(blocking.dir(e));
+      }
+      ++plan.direction_trials;
+      AssemblyOrder order = blocking.order(next, up, rank, subs);
+      if (std::getenv("ZOMEFAB_DEBUG_ORDER")) fmt::print(stderr, "  trial: {} placed, {} pairs among the unplaced\n", order.order.size(), unplaced_pairs(order));
+      if (better(order, plan.order)) {
+        plan.connectors = std::move(next);
+        plan.order = std::move(order);
+        ++plan.direction_changes;
+        return 1;
+      }
+      undo();
+      return 0;
+    };
     bool kept = false;
     int trials = 0;
     for (const Candidate& c : cands) {
       if (trials >= kTrialsPerRound) break;
       tried.insert({c.piece, c.dir});
-      const auto up_ = static_cast<std::size_t>(c.piece);
-      PieceConnectors pc;
-      TriangleMesh solid;
-      if (plan.connectors[up_].pegs.empty()) {  // glued: a new direction, nothing to fuse
-        pc = plan.connectors[up_];
-        pc.direction_hole = c.dir;
-        pc.direction = frame.transform.direction_to_mm(hole(c.dir).unit);
-        solid = plan.solids[up_];
-      } else {
-        auto picked = planner.repick(c.piece, c.dir, plan.connectors);
-        if (!picked) continue;
-        pc = std::move(*picked);
-        auto f = fuse_whole(frame, planner, c.piece, pieces[up_], pc, o.shape);
-        if (!f || pc.direction_hole != c.dir) continue;
-        solid = std::move(*f);
+      const int r = attempt({{c.piece, c.dir}}, {});
+      trials += r >= 0;
+      if ((kept = r > 0)) break;
+    }
+    // The nodes of the order: a subassembly (n + its index) or a piece on its own; pairs of
+    // nodes in each other's way among the unplaced.
+    const auto node = [&](int p) { return single(p) ? p : n + sub_of[static_cast<std::size_t>(p)]; };
+    std::set<std::pair<int, int>> node_before;
+    for (const auto& [a, b] : before_now)
+      if (node(a) != node(b) && std::count(unplaced.begin(), unplaced.end(), a) && std::count(unplaced.begin(), unplaced.end(), b))
+        node_before.insert({node(a), node(b)});
+    const auto directions_of = [&](int p) {
+      const PieceConnectors& pc = plan.connectors[static_cast<std::size_t>(p)];
+      std::vector<int> d = pc.alternatives;
+      d.push_back(pc.direction_hole);
+      return d;
+    };
+    // Two pieces in each other's way, each along its own direction, may both pass along one
+    // direction between them: a change of both at once (one at a time, each is worse).
+    for (const auto& [a, b] : before_now) {
+      if (kept || trials >= 2 * kTrialsPerRound) break;
+      if (a > b || !single(a) || !single(b) || !node_before.count({a, b}) || !node_before.count({b, a})) continue;
+      const PieceConnectors &pa = plan.connectors[static_cast<std::size_t>(a)], &pb = plan.connectors[static_cast<std::size_t>(b)];
+      const std::vector<int> db = directions_of(b);
+      for (int d : directions_of(a)) {
+        if (kept || trials >= 2 * kTrialsPerRound) break;
+        if (d < 0 || !std::count(db.begin(), db.end(), d) || (d == pa.direction_hole && d == pb.direction_hole) ||
+            !tried_pairs.insert({a, b, d}).second)
+          continue;
+        // Screened like a single change: along d neither is in the other's way (sampled).
+        blocking.run({{a, d, b}, {b, d, a}}, false);
+        if (blocking.blocked(a, d, b, false) && blocking.blocked(b, d, a, false)) continue;
+        const int r = attempt({{a, d}, {b, d}}, {});
+        trials += r >= 0;
+        kept = r > 0;
       }
-      ++trials;
-      ++plan.direction_trials;
-      std::vector<PieceConnectors> next = plan.connectors;
-      next[up_] = pc;
-      std::swap(plan.solids[up_], solid);
-      Blocking::Entries before = blocking.solid_changed(c.piece, plan.solids[up_]);
-      AssemblyOrder order = blocking.order(next, up, rank);
-      if (better(order, plan.order)) {
-        plan.connectors = std::move(next);
-        plan.order = std::move(order);
-        ++plan.direction_changes;
-        kept = true;
-        break;
+    }
+    // Still in each other's way: a piece glued to the other (or to the subassembly it is in)
+    // off the frame, the two going on as one along a direction common to all their pegs.
+    for (const auto& [x, y] : node_before) {
+      if (kept || trials >= 3 * kTrialsPerRound) break;
+      if (!node_before.count({y, x}) || (x >= n && y >= n)) continue;
+      // The one to glue on: a piece on its own (of two pieces, the higher index, once).
+      if (x < n && y < n && x < y) continue;
+      const int piece = x < n ? x : y, other = x < n ? y : x;
+      const int sub = other >= n ? other - n : -1;
+      const std::vector<int> base = sub >= 0 ? plan.order.subassemblies[static_cast<std::size_t>(sub)].pieces : std::vector<int>{other};
+      if (base.size() + 1 > kMaxSubassemblyPieces) continue;
+      // Directions every piece of the two can take, those most of them already have first.
+      std::vector<int> group = base;
+      group.push_back(piece);
+      std::vector<std::pair<int, int>> common;  // (-pieces already that way, hole)
+      for (int d : directions_of(piece)) {
+        if (d < 0) continue;
+        int have = 0;
+        bool all = true;
+        for (int p : group) {
+          const std::vector<int> ds = directions_of(p);
+          all = all && std::count(ds.begin(), ds.end(), d) > 0;
+          have += plan.connectors[static_cast<std::size_t>(p)].direction_hole == d;
+        }
+        if (all) common.emplace_back(-have, d);
       }
-      std::swap(plan.solids[up_], solid);  // undone, with the tests of the old solid
-      blocking.restore(c.piece, plan.solids[up_], std::move(before));
+      std::sort(common.begin(), common.end());
+      for (const auto& [minus_have, d] : common) {
+        if (kept || trials >= 3 * kTrialsPerRound) break;
+        if (!tried_glue.insert({group, d}).second) continue;
+        // A subassembly keeps its direction: only the new piece (and, starting one, its base) change.
+        if (sub >= 0 && plan.connectors[static_cast<std::size_t>(base.front())].direction_hole != d) continue;
+        std::vector<std::pair<int, int>> change;
+        for (int p : group)
+          if (plan.connectors[static_cast<std::size_t>(p)].direction_hole != d) change.emplace_back(p, d);
+        const int r = attempt(change, {piece, sub, sub >= 0 ? -1 : other});
+        if (std::getenv("ZOMEFAB_DEBUG_ORDER")) fmt::print(stderr, "  glue {} to node {} along hole {}: {}\n", piece, other, d, r);
+        trials += r >= 0;
+        kept = r > 0;
+      }
+    }
+    // Last: a piece that cannot go on with its pegs is glued instead, along the direction free
+    // of the frame that the fewest pieces stand in the way of (sampled; placed pieces in its
+    // way would have to come after it). With none, it can go on last.
+    if (!kept) {
+      std::vector<Candidate> drops;
+      std::vector<std::tuple<int, int, int>> screen;
+      for (int p : unplaced) {
+        if (!single(p) || plan.connectors[static_cast<std::size_t>(p)].pegs.empty()) continue;
+        for (int d : glued(p).alternatives)
+          for (int q = 0; q < n; ++q)
+            if (q != p && plan.connectors[static_cast<std::size_t>(q)].direction_hole >= 0 && blocking.meet(p, d, q)) screen.emplace_back(p, d, q);
+      }
+      blocking.run(screen, false);
+      for (int p : unplaced) {
+        if (!single(p) || plan.connectors[static_cast<std::size_t>(p)].pegs.empty()) continue;
+        for (int d : glued(p).alternatives) {
+          if (tried_drops.count({p, d})) continue;
+          int blockers = 0;
+          for (int q = 0; q < n; ++q)
+            blockers += q != p && plan.connectors[static_cast<std::size_t>(q)].direction_hole >= 0 && blocking.meet(p, d, q) &&
+                        blocking.blocked(p, d, q, false);
+          drops.push_back({p, d, blockers});
+        }
+      }
+      std::stable_sort(drops.begin(), drops.end(), [](const Candidate& a, const Candidate& b) { return a.blockers < b.blockers; });
+      trials = 0;
+      for (const Candidate& c : drops) {
+        if (kept || trials >= kTrialsPerRound) break;
+        tried_drops.insert({c.piece, c.dir});
+        const int r = attempt({{c.piece, c.dir}}, {}, true);
+        if (std::getenv("ZOMEFAB_DEBUG_ORDER")) fmt::print(stderr, "  glue {} without pegs along hole {}: {}\n", c.piece, c.dir, r);
+        trials += r >= 0;
+        kept = r > 0;
+        if (kept) ++plan.pegs_dropped;
+      }
     }
     if (!kept) break;
   }

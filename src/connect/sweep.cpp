@@ -47,10 +47,15 @@ void count_hits(const TriangleMesh& from, const Eigen::Vector3d& dir, const Eige
   if (candidates.empty()) return;
   std::atomic<std::size_t> hits{0};
   std::atomic<std::size_t> first{std::numeric_limits<std::size_t>::max()};
+  std::mutex nearest_lock;
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
     const std::size_t i = candidates[k];
-    if (rays.first_hit(from.vertices[i], dir)) {
+    if (const auto h = rays.first_hit(from.vertices[i], dir)) {
       ++hits;
+      {
+        const std::lock_guard<std::mutex> lock(nearest_lock);
+        out.nearest_mm = std::min(out.nearest_mm, h->t);
+      }
       std::size_t cur = first.load();
       while (i < cur && !first.compare_exchange_weak(cur, i)) {
       }

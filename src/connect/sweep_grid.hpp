@@ -37,9 +37,11 @@ bool swept_boxes_meet(const Eigen::AlignedBox3d& moving, const Eigen::Vector3d& 
 
 // A topological order of the relation `before` ((a, b): a goes on before b) over the pieces
 // that move (`moves[i]`), the lowest along `up` (`height[i]`) first among those free to go;
-// pieces on or after a cycle, and those that do not move, are left unplaced.
+// pieces on or after a cycle, and those that do not move, are left unplaced. The pieces of a
+// subassembly go as one (pairs within it are ignored), when all of them move, at the height of
+// the lowest.
 AssemblyOrder topological_order(const std::vector<std::pair<int, int>>& before, const std::vector<double>& height,
-                                const std::vector<char>& moves);
+                                const std::vector<char>& moves, const std::vector<Subassembly>& subassemblies = {});
 
 class FrameSweepGrid {
  public:

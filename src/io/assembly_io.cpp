@@ -61,8 +61,16 @@ nlohmann::json assembly_json(const AssemblyDoc& doc) {
   nlohmann::json order = nlohmann::json::array(), list = nlohmann::json::array(), unplaced = nlohmann::json::array();
   for (int i : ord.order) order.push_back(pieces[static_cast<std::size_t>(i)].name);
   for (int i : ord.unplaced) unplaced.push_back(pieces[static_cast<std::size_t>(i)].name);
-  std::vector<int> step(pieces.size(), -1);
+  std::vector<int> step(pieces.size(), -1), sub(pieces.size(), -1);
   for (std::size_t k = 0; k < ord.order.size(); ++k) step[static_cast<std::size_t>(ord.order[k])] = static_cast<int>(k + 1);
+  nlohmann::json subs = nlohmann::json::array();
+  for (std::size_t k = 0; k < ord.subassemblies.size(); ++k) {
+    const Subassembly& s = ord.subassemblies[k];
+    nlohmann::json names = nlohmann::json::array(), joins = nlohmann::json::array();
+    for (int p : s.pieces) names.push_back(pieces[static_cast<std::size_t>(p)].name), sub[static_cast<std::size_t>(p)] = static_cast<int>(k + 1);
+    for (const Eigen::Vector3d& d : s.join_direction) joins.push_back(vec(d));
+    subs.push_back({{"pieces", names}, {"join_directions", joins}});
+  }
   for (std::size_t i = 0; i < pieces.size(); ++i) {
     const PrintedPiece& p = pieces[i];
     nlohmann::json pegs = nlohmann::json::array();
@@ -83,6 +91,7 @@ nlohmann::json assembly_json(const AssemblyDoc& doc) {
                     {"step", step[i]},
                     {"direction", vec(p.connectors.direction)},
                     {"direction_hole", p.connectors.direction_hole},
+                    {"subassembly", sub[i] > 0 ? nlohmann::json(sub[i]) : nlohmann::json(nullptr)},
                     {"pegs", pegs},
                     {"after", before},
                     {"peg_angle_to_printer_z_deg", p.peg_angle_deg},
@@ -100,6 +109,7 @@ nlohmann::json assembly_json(const AssemblyDoc& doc) {
           {"complete", ord.complete()},
           {"order", order},
           {"unplaced", unplaced},
+          {"subassemblies", subs},
           {"frame_layers", layers},
           {"peg_shape",
            {{"clearance_mm", doc.peg_shape.clearance_mm},
@@ -155,7 +165,8 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
   fmt::format_to(it,
                  "Each piece's pegs are parallel: hold the piece so its pegs line up with their holes and push "
                  "it straight in along them. The order was checked in geometry: every piece listed here slides on "
-                 "without touching the frame or a piece already on.\n\n");
+                 "without touching the frame or a piece already on (a subassembly's pieces, glued to each other "
+                 "first, go on together).\n\n");
   const auto piece_block = [&](int i, const std::string& title, bool placed) {
     const PrintedPiece& p = pieces[static_cast<std::size_t>(i)];
     fmt::format_to(it, "### {}\n\n", title);
@@ -184,8 +195,32 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
     if (!p.connectors.problem.empty()) fmt::format_to(it, "\nNote: {}.\n", p.connectors.problem);
     fmt::format_to(it, "\n");
   };
+  // A subassembly: glued together at the table first, then pushed on as one.
+  std::vector<int> sub(pieces.size(), -1), sub_index(pieces.size(), -1);
+  for (std::size_t k = 0; k < ord.subassemblies.size(); ++k)
+    for (std::size_t m = 0; m < ord.subassemblies[k].pieces.size(); ++m)
+      sub[static_cast<std::size_t>(ord.subassemblies[k].pieces[m])] = static_cast<int>(k), sub_index[static_cast<std::size_t>(ord.subassemblies[k].pieces[m])] = static_cast<int>(m);
   int step = 0;
-  for (int i : ord.order) piece_block(i, fmt::format("Step {}: {}", ++step, pieces[static_cast<std::size_t>(i)].name), true);
+  for (int i : ord.order) {
+    const auto ui = static_cast<std::size_t>(i);
+    if (sub[ui] >= 0 && sub_index[ui] == 0) {
+      const Subassembly& s = ord.subassemblies[static_cast<std::size_t>(sub[ui])];
+      std::string names;
+      for (int p : s.pieces) names += (names.empty() ? "" : ", ") + pieces[static_cast<std::size_t>(p)].name;
+      fmt::format_to(it, "### Steps {}-{}: glue {} together first\n\n", step + 1, step + static_cast<int>(s.pieces.size()), names);
+      fmt::format_to(it,
+                     "Each of these, pushed on alone, would run into another: glue them to each other off the frame, "
+                     "then push them on together (all their pegs are parallel).\n\n");
+      for (std::size_t m = 1; m < s.pieces.size(); ++m) {
+        const Eigen::Vector3d toward = -s.join_direction[m - 1];
+        fmt::format_to(it, "- Slide {} onto {} moving {} (towards ({:.3f}, {:.3f}, {:.3f})) and glue it.\n",
+                       pieces[static_cast<std::size_t>(s.pieces[m])].name, m == 1 ? pieces[static_cast<std::size_t>(s.pieces[0])].name : std::string("them"),
+                       direction_words(toward, doc.up), toward.x(), toward.y(), toward.z());
+      }
+      fmt::format_to(it, "\n");
+    }
+    piece_block(i, fmt::format("Step {}: {}{}", ++step, pieces[ui].name, sub[ui] >= 0 ? fmt::format(" (subassembly {})", sub[ui] + 1) : ""), true);
+  }
   if (!ord.unplaced.empty()) {
     fmt::format_to(it, "## 3. Pieces without a checked order\n\n");
     fmt::format_to(it,

@@ -38,6 +38,14 @@ Result<ListedAssembly> read_assembly(const std::filesystem::path& dir) {
       return make_error(ErrorCode::kFormat, "assembly.json: \"format\" is not \"zomefab-assembly\"");
     for (const auto& n : j.at("order")) a.order.push_back(n.get<std::string>());
     for (const auto& n : j.value("unplaced", nlohmann::json::array())) a.unplaced.push_back(n.get<std::string>());
+    for (const auto& js : j.value("subassemblies", nlohmann::json::array())) {
+      ListedSubassembly s;
+      for (const auto& n : js.at("pieces")) s.pieces.push_back(n.get<std::string>());
+      for (const auto& d : js.at("join_directions")) s.join_direction.push_back(vec3(d));
+      if (s.pieces.size() < 2 || s.join_direction.size() + 1 != s.pieces.size())
+        return make_error(ErrorCode::kFormat, "assembly.json: a subassembly needs two or more pieces and a join direction for each but the first");
+      a.subassemblies.push_back(std::move(s));
+    }
     const auto& shape = j.at("peg_shape");
     a.clearance_mm = shape.at("clearance_mm").get<double>();
     a.nub_length_mm = shape.at("nub_length_mm").get<double>();
@@ -175,15 +183,56 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
   for (const std::string& m : nub_problems)
     if (!m.empty()) add("peg nubs", m);
 
+  // Subassemblies: each piece in one only, its pieces one after another in the order, all
+  // coming in along one direction (every peg of the subassembly parallel).
+  std::map<std::string, std::pair<std::size_t, std::size_t>> in_sub;  // piece -> (subassembly, index in it)
+  for (std::size_t k = 0; k < a.subassemblies.size(); ++k) {
+    const ListedSubassembly& s = a.subassemblies[k];
+    for (std::size_t m = 0; m < s.pieces.size(); ++m) {
+      const std::string& n = s.pieces[m];
+      if (!a.pieces.count(n)) {
+        add("subassembly", fmt::format("subassembly {} names {}, which assembly.json does not list", k + 1, n));
+        continue;
+      }
+      if (!in_sub.emplace(n, std::make_pair(k, m)).second) add("subassembly", fmt::format("{} is in two subassemblies", n));
+      const Eigen::Vector3d d0 = a.pieces.count(s.pieces[0]) ? a.pieces.at(s.pieces[0]).direction : Eigen::Vector3d::Zero();
+      if (a.pieces.at(n).direction.normalized().dot(d0.normalized()) < std::cos(0.1 * 3.14159265358979323846 / 180))
+        add("subassembly", fmt::format("{} and {} are glued together but come in along different directions", s.pieces[0], n));
+    }
+    const auto first = std::find(a.order.begin(), a.order.end(), s.pieces[0]);
+    const bool together = first != a.order.end() && static_cast<std::size_t>(a.order.end() - first) >= s.pieces.size() &&
+                          std::equal(s.pieces.begin(), s.pieces.end(), first);
+    const bool listed = std::any_of(s.pieces.begin(), s.pieces.end(), [&](const std::string& n) { return std::count(a.order.begin(), a.order.end(), n) > 0; });
+    if (listed && !together) add("subassembly", fmt::format("subassembly {}'s pieces do not go on together, in its order", k + 1));
+  }
+  const auto same_sub = [&](const std::string& x, const std::string& y) {
+    return in_sub.count(x) && in_sub.count(y) && in_sub.at(x).first == in_sub.at(y).first;
+  };
+
   // The order replayed: each piece swept in along its direction against the frame (but the
-  // balls its pegs plug into) and every piece before it.
+  // balls its pegs plug into) and every piece before it but those glued to it; a subassembly's
+  // pieces first swept along their join directions against the pieces they are glued onto.
   std::vector<std::string> placed;
-  std::vector<std::pair<std::string, std::string>> sweep_pairs;  // (moving, still or "" for the frame)
+  struct SweepPair {
+    std::string moving, still;  // still "": the frame
+    Eigen::Vector3d dir;
+    bool join;
+  };
+  std::vector<SweepPair> sweep_pairs;
   for (const std::string& n : a.order) {
     // A glued piece (no pegs) in the order moves along its direction too.
     if (!mesh_of.count(n) || !mesh_of[n] || !a.pieces.count(n) || a.pieces.at(n).direction.norm() < 0.5) continue;
-    sweep_pairs.emplace_back(n, "");
-    for (const std::string& q : placed) sweep_pairs.emplace_back(n, q);
+    const Eigen::Vector3d dir = a.pieces.at(n).direction.normalized();
+    sweep_pairs.push_back({n, "", dir, false});
+    for (const std::string& q : placed)
+      if (!same_sub(n, q)) sweep_pairs.push_back({n, q, dir, false});
+    if (in_sub.count(n) && in_sub.at(n).second > 0) {
+      const ListedSubassembly& s = a.subassemblies[in_sub.at(n).first];
+      const std::size_t m = in_sub.at(n).second;
+      for (std::size_t k = 0; k < m; ++k)
+        if (std::count(placed.begin(), placed.end(), s.pieces[k]))
+          sweep_pairs.push_back({n, s.pieces[k], s.join_direction[m - 1].normalized(), true});
+    }
     placed.push_back(n);
   }
   // Each piece's box and ray tree once, for all the pairs it is in.
@@ -195,12 +244,12 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
   }
   std::vector<std::string> sweep_problems(sweep_pairs.size());
   tbb::parallel_for(std::size_t{0}, sweep_pairs.size(), [&](std::size_t k) {
-    const auto& [n, q] = sweep_pairs[k];
+    const std::string &n = sweep_pairs[k].moving, &q = sweep_pairs[k].still;
     const ListedPiece& lp = a.pieces.at(n);
     if (q.empty()) {
       std::vector<int> own;
       for (const ListedPeg& g : lp.pegs) own.push_back(g.ball);
-      const auto hits = sweep_frame_hits(f, *mesh_of.at(n), lp.direction, own, 0.0);
+      const auto hits = sweep_frame_hits(f, *mesh_of.at(n), sweep_pairs[k].dir, own, 0.0);
       if (!hits.empty())
         sweep_problems[k] = fmt::format("{} touches {} frame part(s) on its way in (e.g. {} {})", n, hits.size(),
                                         hits.front() < nb ? "ball" : "strut", hits.front() < nb ? hits.front() : hits.front() - nb);
@@ -208,10 +257,10 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
     }
     const auto& [nb_box, n_rays] = trees.at(n);
     const auto& [q_box, q_rays] = trees.at(q);
-    const SweepHit hit = sweep_blocked(*mesh_of.at(n), nb_box, *n_rays, lp.direction.normalized(), *mesh_of.at(q), q_box, *q_rays);
+    const SweepHit hit = sweep_blocked(*mesh_of.at(n), nb_box, *n_rays, sweep_pairs[k].dir, *mesh_of.at(q), q_box, *q_rays);
     if (hit.rays > 0)
-      sweep_problems[k] = fmt::format("{} runs into {} (placed before it) on its way in, near ({:.1f}, {:.1f}, {:.1f}) mm", n, q, hit.at.x(),
-                                      hit.at.y(), hit.at.z());
+      sweep_problems[k] = fmt::format("{} runs into {} ({}) on its way in, near ({:.1f}, {:.1f}, {:.1f}) mm", n, q,
+                                      sweep_pairs[k].join ? "joining the subassembly" : "placed before it", hit.at.x(), hit.at.y(), hit.at.z());
   });
   counts.sweeps = static_cast<int>(sweep_pairs.size());
   for (const std::string& m : sweep_problems)

@@ -1,6 +1,7 @@
 // The validator's checks of assembly.json (private to src/validate): pegs in free holes of the
 // right shape at the right depth, parallel per piece, and the order replayed by sweeping every
-// piece in against the frame and the pieces already on.
+// piece in against the frame and the pieces already on (a subassembly's pieces first joined to
+// each other, then pushed on together).
 #pragma once
 #include <Eigen/Core>
 #include <filesystem>
@@ -28,8 +29,16 @@ struct ListedPiece {
   std::vector<ListedPeg> pegs;
 };
 
+// Pieces glued together before they go on (assembly.json "subassemblies"): pieces[k] (k >= 1)
+// slides onto those before it coming in along join_direction[k - 1].
+struct ListedSubassembly {
+  std::vector<std::string> pieces;
+  std::vector<Eigen::Vector3d> join_direction;
+};
+
 struct ListedAssembly {
   std::vector<std::string> order;
+  std::vector<ListedSubassembly> subassemblies;
   std::vector<std::string> unplaced;  // declared: pieces no order could place
   std::map<std::string, ListedPiece> pieces;
   double clearance_mm = 0, nub_length_mm = 0, chamfer_mm = 0;
