@@ -131,9 +131,21 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
     EXPECT_NE(md.find("(views/" + name + ".svg)"), std::string::npos);
     EXPECT_NE(slurp((d / "out" / "views" / (name + ".svg")).string()).find("<svg"), std::string::npos);
   }
-  // The order search places most of spot's pieces at 250 mm (measured 17 of 20; 3 before it ran
-  // on exact sweeps), glued pieces included.
-  EXPECT_GE(assembly["order"].size() * 4, assembly["pieces"].size() * 3);
+  // Every piece has a place in the order (pieces whose pegs left them none glued instead, or
+  // glued to others first).
+  EXPECT_TRUE(assembly["complete"].get<bool>());
+  EXPECT_EQ(assembly["order"].size(), assembly["pieces"].size());
+  // The order is checked, not assumed: reversed, pieces run into each other and validate says so.
+  ASSERT_GT(report["build"]["connectors"]["blocking_pairs"].get<int>(), 0);
+  {
+    auto reversed = assembly;
+    std::reverse(reversed["order"].begin(), reversed["order"].end());
+    fs::copy(d / "out", d / "reversed", fs::copy_options::recursive);
+    std::ofstream(d / "reversed" / "assembly.json") << reversed.dump(1);
+    const CliRun bad = run("validate " + (d / "reversed").string());
+    EXPECT_EQ(bad.code, 1) << bad.out;
+    EXPECT_NE(bad.out.find("on its way in"), std::string::npos) << bad.out;
+  }
   // A printer nothing fits: a clear message, no folder.
   const CliRun small = run("build " + kSpot + " --height 250 --printer custom:8x8x8 -q -o " + (d / "small").string());
   EXPECT_NE(small.code, 0);

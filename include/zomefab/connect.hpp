@@ -164,6 +164,9 @@ struct AssemblyPlan {
   int direction_changes = 0;                // kept
   int direction_trials = 0;                 // tried (each an exact order)
   int pegs_dropped = 0;                     // pieces glued instead of pegged to find them a place
+  // Left without a place: (p, q) where q stands in p's way along every direction p could take
+  // (sampled sweeps of the bare piece): only joining the two into one piece parts them.
+  std::vector<std::pair<int, int>> interlocked;
   std::size_t sweep_tests = 0;              // pair tests run (exact and sampled)
   double seconds_place = 0, seconds_fuse = 0, seconds_order = 0, fuse_max_piece_seconds = 0;
 };

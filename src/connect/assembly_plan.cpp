@@ -117,8 +117,9 @@ class Blocking {
     sampled_.merge(kept.sampled);
   }
   Eigen::Vector3d dir(int d) const { return frame_.transform.direction_to_mm(hole(d).unit); }
-  bool meet(int i, int d, int j) const {
-    return swept_boxes_meet(bare_[static_cast<std::size_t>(i)].box, dir(d), solid_[static_cast<std::size_t>(j)].box);
+  // Whether i's box (bare, or with its pegs) swept along hole d meets j's (with its pegs).
+  bool meet(int i, int d, int j, bool exact = false) const {
+    return swept_boxes_meet((exact ? solid_ : bare_)[static_cast<std::size_t>(i)].box, dir(d), solid_[static_cast<std::size_t>(j)].box);
   }
   // Runs the uncached tests among `tests` (i, d, j) in parallel.
   void run(const std::vector<std::tuple<int, int, int>>& tests, bool exact) {
@@ -261,14 +262,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
   std::set<std::pair<int, int>> tried;
   std::set<std::tuple<int, int, int>> tried_pairs;
   std::set<std::pair<std::vector<int>, int>> tried_glue;
-  std::set<std::pair<int, int>> tried_drops;
-  // Each piece's connectors when glued (PegPlanner::glue_only: its directions free of the frame), found once.
-  std::map<int, PieceConnectors> glued_cache;
-  const auto glued = [&](int p) -> const PieceConnectors& {
-    auto it = glued_cache.find(p);
-    if (it == glued_cache.end()) it = glued_cache.emplace(p, planner.glue_only(p)).first;
-    return it->second;
-  };
+
   // A subassembly of more pieces than this is hard to hold while gluing, and to push on.
   constexpr std::size_t kMaxSubassemblyPieces = 4;
   // Each round tries at most this many changes (an exact order each) before it gives up.
@@ -339,20 +333,14 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
     struct Join {
       int piece = -1, subassembly = -1, base = -1;
     };
-    const auto attempt = [&](const std::vector<std::pair<int, int>>& change, const Join& join, bool drop_pegs = false) {
+    const auto attempt = [&](const std::vector<std::pair<int, int>>& change, const Join& join) {
       std::vector<PieceConnectors> next = plan.connectors;
       std::vector<TriangleMesh> solid(change.size());
       for (std::size_t k = 0; k < change.size(); ++k) {
         const auto [p, d] = change[k];
         const auto up_ = static_cast<std::size_t>(p);
         PieceConnectors pc;
-        if (drop_pegs) {  // glued instead: the bare piece, along any direction free of the frame
-          pc = glued(p);
-          pc.direction_hole = d;
-          pc.direction = frame.transform.direction_to_mm(hole(d).unit);
-          pc.problem = "pegs dropped: with them it had no place in the assembly order";
-          solid[k] = pieces[up_];
-        } else if (plan.connectors[up_].pegs.empty()) {  // glued: a new direction, nothing to fuse
+        if (plan.connectors[up_].pegs.empty()) {  // glued: a new direction, nothing to fuse
           pc = plan.connectors[up_];
           pc.direction_hole = d;
           pc.direction = frame.transform.direction_to_mm(hole(d).unit);
@@ -488,43 +476,188 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         kept = r > 0;
       }
     }
-    // Last: a piece that cannot go on with its pegs is glued instead, along the direction free
-    // of the frame that the fewest pieces stand in the way of (sampled; placed pieces in its
-    // way would have to come after it). With none, it can go on last.
-    if (!kept) {
-      std::vector<Candidate> drops;
-      std::vector<std::tuple<int, int, int>> screen;
-      for (int p : unplaced) {
-        if (!single(p) || plan.connectors[static_cast<std::size_t>(p)].pegs.empty()) continue;
-        for (int d : glued(p).alternatives)
-          for (int q = 0; q < n; ++q)
-            if (q != p && plan.connectors[static_cast<std::size_t>(q)].direction_hole >= 0 && blocking.meet(p, d, q)) screen.emplace_back(p, d, q);
+    if (!kept) break;
+  }
+  // While pieces are without a place, the order is found from the end backwards (disassembly):
+  // a piece no other piece still there stands in the way of can go on after all of them. Along
+  // its own direction first; else along another of its directions, its pegs chosen anew; else
+  // glued instead of pegged, along a direction free of the frame. Taking a piece away only frees
+  // the others, so the first that can go is taken; the cheapest kind of change is tried on
+  // every piece before a dearer one.
+  if (!plan.order.complete()) {
+    // Every piece, not only those left over: a piece placed early may stand in a leftover one's
+    // way and yet be free to go on after it.
+    std::vector<int> rest;  // not yet given a place at the end
+    for (int p = 0; p < n; ++p)
+      if (plan.connectors[static_cast<std::size_t>(p)].direction_hole >= 0) rest.push_back(p);
+    std::vector<char> gone(static_cast<std::size_t>(n), 0);
+    std::vector<int> sub_of(static_cast<std::size_t>(n), -1);
+    for (std::size_t k = 0; k < plan.order.subassemblies.size(); ++k)
+      for (int p : plan.order.subassemblies[k].pieces) sub_of[static_cast<std::size_t>(p)] = static_cast<int>(k);
+    // Whether the pieces `moving` (a piece, or a subassembly's), along hole d, pass every piece
+    // still there but themselves (exact sweeps).
+    const auto free_along = [&](const std::vector<int>& moving, int d) {
+      std::vector<std::tuple<int, int, int>> tests;
+      for (int p : moving)
+        for (int q = 0; q < n; ++q)
+          if (!gone[static_cast<std::size_t>(q)] && !std::count(moving.begin(), moving.end(), q) &&
+              plan.connectors[static_cast<std::size_t>(q)].direction_hole >= 0 && blocking.meet(p, d, q, true))
+            tests.emplace_back(p, d, q);
+      blocking.run(tests, true);
+      for (const auto& [p, dd, q] : tests)
+        if (blocking.blocked(p, dd, q, true)) return false;
+      return true;
+    };
+    const auto members = [&](int p) {
+      return sub_of[static_cast<std::size_t>(p)] < 0 ? std::vector<int>{p} : plan.order.subassemblies[static_cast<std::size_t>(sub_of[static_cast<std::size_t>(p)])].pieces;
+    };
+    const auto take = [&](int p) {
+      for (int m : members(p)) {
+        gone[static_cast<std::size_t>(m)] = 1;
+        rest.erase(std::remove(rest.begin(), rest.end(), m), rest.end());
       }
-      blocking.run(screen, false);
-      for (int p : unplaced) {
-        if (!single(p) || plan.connectors[static_cast<std::size_t>(p)].pegs.empty()) continue;
-        for (int d : glued(p).alternatives) {
-          if (tried_drops.count({p, d})) continue;
-          int blockers = 0;
+    };
+    // Sets p's connectors (and solid) when they let it pass; else leaves it as it was.
+    const auto change_to = [&](int p, PieceConnectors pc, TriangleMesh solid) {
+      const auto up_ = static_cast<std::size_t>(p);
+      std::swap(plan.solids[up_], solid);
+      Blocking::Entries old = blocking.solid_changed(p, plan.solids[up_]);
+      if (free_along({p}, pc.direction_hole)) {
+        plan.connectors[up_] = std::move(pc);
+        ++plan.direction_changes;
+        return true;
+      }
+      std::swap(plan.solids[up_], solid);
+      blocking.restore(p, plan.solids[up_], std::move(old));
+      return false;
+    };
+    while (!rest.empty()) {
+      if (progress) progress("order", static_cast<double>(n - static_cast<int>(rest.size())) / n);
+      bool took = false;
+      // 1. As it is.
+      for (int p : rest)
+        if (plan.connectors[static_cast<std::size_t>(p)].direction_hole >= 0 && free_along(members(p), plan.connectors[static_cast<std::size_t>(p)].direction_hole)) {
+          take(p), took = true;
+          break;
+        }
+      // 2. Another direction, pegs chosen anew (a glued piece: another direction).
+      for (std::size_t k = 0; !took && k < rest.size(); ++k) {
+        const int p = rest[k];
+        const auto up_ = static_cast<std::size_t>(p);
+        if (sub_of[up_] >= 0) continue;
+        for (int d : plan.connectors[up_].alternatives) {
+          if (d == plan.connectors[up_].direction_hole) continue;
+          if (plan.connectors[up_].pegs.empty()) {
+            PieceConnectors pc = plan.connectors[up_];
+            pc.direction_hole = d;
+            pc.direction = frame.transform.direction_to_mm(hole(d).unit);
+            if (free_along({p}, d)) {
+              plan.connectors[up_] = pc, ++plan.direction_changes;
+              take(p), took = true;
+              break;
+            }
+            continue;
+          }
+          // Screened on the bare piece first (sampled): a change that cannot pass is not fused.
+          std::vector<std::tuple<int, int, int>> screen;
           for (int q = 0; q < n; ++q)
-            blockers += q != p && plan.connectors[static_cast<std::size_t>(q)].direction_hole >= 0 && blocking.meet(p, d, q) &&
-                        blocking.blocked(p, d, q, false);
-          drops.push_back({p, d, blockers});
+            if (q != p && !gone[static_cast<std::size_t>(q)] && plan.connectors[static_cast<std::size_t>(q)].direction_hole >= 0 && blocking.meet(p, d, q))
+              screen.emplace_back(p, d, q);
+          blocking.run(screen, false);
+          if (std::any_of(screen.begin(), screen.end(), [&](const auto& t) { return blocking.blocked(std::get<0>(t), std::get<1>(t), std::get<2>(t), false); }))
+            continue;
+          auto picked = planner.repick(p, d, plan.connectors);
+          if (!picked) continue;
+          PieceConnectors pc = std::move(*picked);
+          auto f = fuse_whole(frame, planner, p, pieces[up_], pc, o.shape);
+          if (!f || pc.direction_hole != d) continue;
+          ++plan.direction_trials;
+          if (change_to(p, std::move(pc), std::move(*f))) {
+            take(p), took = true;
+            break;
+          }
         }
       }
-      std::stable_sort(drops.begin(), drops.end(), [](const Candidate& a, const Candidate& b) { return a.blockers < b.blockers; });
-      trials = 0;
-      for (const Candidate& c : drops) {
-        if (kept || trials >= kTrialsPerRound) break;
-        tried_drops.insert({c.piece, c.dir});
-        const int r = attempt({{c.piece, c.dir}}, {}, true);
-        if (std::getenv("ZOMEFAB_DEBUG_ORDER")) fmt::print(stderr, "  glue {} without pegs along hole {}: {}\n", c.piece, c.dir, r);
-        trials += r >= 0;
-        kept = r > 0;
-        if (kept) ++plan.pegs_dropped;
+      // 3. Glued instead of pegged.
+      for (std::size_t k = 0; !took && k < rest.size(); ++k) {
+        const int p = rest[k];
+        const auto up_ = static_cast<std::size_t>(p);
+        if (sub_of[up_] >= 0 || plan.connectors[up_].pegs.empty()) continue;
+        PieceConnectors base = planner.glue_only(p);
+        for (int d : base.alternatives) {
+          PieceConnectors pc = base;
+          pc.direction_hole = d;
+          pc.direction = frame.transform.direction_to_mm(hole(d).unit);
+          pc.problem = "pegs dropped: with them it had no place in the assembly order";
+          ++plan.direction_trials;
+          if (change_to(p, std::move(pc), pieces[up_])) {
+            ++plan.pegs_dropped;
+            take(p), took = true;
+            break;
+          }
+        }
       }
+      // 4. Glued, without pegs, onto another piece off the frame (a subassembly): the two go on
+      // along the other's direction when that passes every piece still there. For a piece every
+      // direction of which runs into one neighbour (a notch in it).
+      for (std::size_t k = 0; !took && k < rest.size(); ++k) {
+        const int p = rest[k];
+        const auto up_ = static_cast<std::size_t>(p);
+        if (sub_of[up_] >= 0) continue;
+        for (int q : rest) {
+          const auto uq = static_cast<std::size_t>(q);
+          if (q == p || sub_of[uq] >= 0 || plan.connectors[uq].direction_hole < 0) continue;
+          const int d = plan.connectors[uq].direction_hole;
+          PieceConnectors pc = planner.glue_only(p);
+          pc.direction_hole = d;
+          pc.direction = frame.transform.direction_to_mm(hole(d).unit);
+          pc.problem = plan.connectors[up_].pegs.empty() ? plan.connectors[up_].problem : "pegs dropped: with them it had no place in the assembly order";
+          TriangleMesh solid = pieces[up_];
+          std::swap(plan.solids[up_], solid);
+          Blocking::Entries old = blocking.solid_changed(p, plan.solids[up_]);
+          ++plan.direction_trials;
+          const int e = free_along({q, p}, d) ? join_direction(blocking, p, {q}, pc.direction) : -1;
+          if (e >= 0) {
+            if (!plan.connectors[up_].pegs.empty()) ++plan.pegs_dropped;
+            plan.connectors[up_] = std::move(pc);
+            ++plan.direction_changes;
+            plan.order.subassemblies.push_back({{q, p}, {blocking.dir(e)}});
+            sub_of[up_] = sub_of[uq] = static_cast<int>(plan.order.subassemblies.size()) - 1;
+            take(q), took = true;
+            break;
+          }
+          std::swap(plan.solids[up_], solid);
+          blocking.restore(p, plan.solids[up_], std::move(old));
+        }
+      }
+      // Stuck: a piece one neighbour stands in the way of along every direction free of the
+      // frame is interlocked with it (a notch; no order, gluing or direction can part them: the
+      // partition must). Reported for the caller to join the two.
+      if (!took)
+        for (int p : rest) {
+          std::vector<int> always;  // in p's way along every direction so far
+          bool first = true;
+          for (int d : planner.glue_only(p).alternatives) {
+            std::vector<std::tuple<int, int, int>> tests;
+            for (int q = 0; q < n; ++q)
+              if (q != p && !gone[static_cast<std::size_t>(q)] && blocking.meet(p, d, q)) tests.emplace_back(p, d, q);
+            blocking.run(tests, false);
+            std::vector<int> by;
+            for (const auto& [a, dd, q] : tests)
+              if (blocking.blocked(a, dd, q, false)) by.push_back(q);
+            if (first) always = by, first = false;
+            std::vector<int> both;
+            std::set_intersection(always.begin(), always.end(), by.begin(), by.end(), std::back_inserter(both));
+            always = both;
+            if (always.empty()) break;
+          }
+          if (std::getenv("ZOMEFAB_DEBUG_ORDER")) fmt::print(stderr, "order: piece {} stuck, {} piece(s) in its way along every direction\n", p, always.size());
+          if (always.size() == 1) plan.interlocked.emplace_back(p, always.front());
+        }
+      if (!took) break;  // what is left is reported
     }
-    if (!kept) break;
+    // The relation and order for the directions now: the pieces taken form no cycle.
+    plan.order = blocking.order(plan.connectors, up, rank, plan.order.subassemblies);
   }
   plan.sweep_tests = blocking.tests();
   plan.seconds_order = since(t);

@@ -323,6 +323,10 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     for (const Peg& g : p.connectors.pegs) longest_peg = std::max(longest_peg, g.length_mm);
     max_peg_angle = std::max(max_peg_angle, p.peg_angle_deg);
   }
+  // What is left: pieces a neighbour stands in the way of along every direction (a notch in the
+  // partition that no order, direction or gluing undoes).
+  nlohmann::json interlocked = nlohmann::json::array();
+  for (const auto& [p, q] : plan->interlocked) interlocked.push_back({out.pieces[static_cast<std::size_t>(p)].name, out.pieces[static_cast<std::size_t>(q)].name});
   int glued_in_order = 0;
   for (int i : out.order.order) glued_in_order += out.pieces[static_cast<std::size_t>(i)].connectors.pegs.empty();
   fuse_max = plan->fuse_max_piece_seconds;
@@ -394,6 +398,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
         {"second_cut_seconds", out.recut_seconds},
         {"unplaced_after_first_cut", out.recut_unplaced_before},
         {"second_cut_refused", out.recut_failure},
+        {"interlocked", interlocked},
         {"fuse_seconds_max_piece", fuse_max}}},
       {"timing_s", {{"frame", t_frame}, {"partition", t_partition}, {"cut", t_cut}, {"pegs", t_pegs}, {"fuse", t_fuse}, {"order", t_order},
                     {"orientation", t_orient}, {"write", t_write}, {"total", since(t0)}}},
