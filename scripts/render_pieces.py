@@ -5,7 +5,7 @@ A small software renderer (point splatting with a z-buffer, Lambert shading): no
 browser. Needs Debian's python3-numpy and python3-pil (`apt-get install python3-numpy
 python3-pil`; run it with /usr/bin/python3 when another Python comes first on PATH).
 
-  render_pieces.py DIR OUT.png [--size 560] [--yaw 35] [--pitch 15] [--up y]
+  render_pieces.py DIR OUT.png [--size 560] [--yaw 35] [--pitch 15] [--up y] [--pieces piece_10,piece_11]
 
 Reads DIR/assembled.3mf (the pieces in model millimetres). Deterministic.
 """
@@ -27,12 +27,13 @@ def read_3mf(path):
         name = next(n for n in z.namelist() if n.endswith(".model"))
         text = z.read(name).decode()
     pieces = []
-    for obj in re.finditer(r"<object [^>]*>(.*?)</object>", text, re.S):
-        body = obj.group(1)
+    for obj in re.finditer(r"<object ([^>]*)>(.*?)</object>", text, re.S):
+        name = re.search(r'name="([^"]*)"', obj.group(1))
+        body = obj.group(2)
         v = np.array(re.findall(r'<vertex x="([^"]+)" y="([^"]+)" z="([^"]+)"', body), dtype=float)
         t = np.array(re.findall(r'<triangle v1="(\d+)" v2="(\d+)" v3="(\d+)"', body), dtype=np.int64)
         if len(v) and len(t):
-            pieces.append((v, t))
+            pieces.append((name.group(1) if name else "", v, t))
     return pieces
 
 
@@ -60,10 +61,18 @@ def main():
     ap.add_argument("--yaw", type=float, default=35.0)
     ap.add_argument("--pitch", type=float, default=15.0)
     ap.add_argument("--up", default="y", choices="xyz")
+    ap.add_argument("--pieces", default="", help="only these pieces (names, comma separated)")
     a = ap.parse_args()
 
     pieces = read_3mf(f"{a.dir}/assembled.3mf")
     colours = palette(len(pieces))
+    if a.pieces:
+        wanted = set(a.pieces.split(","))
+        kept = [(p, c) for p, c in zip(pieces, colours) if p[0] in wanted]
+        if not kept:
+            sys.exit(f"render_pieces.py: none of {a.pieces} in {a.dir}/assembled.3mf")
+        pieces, colours = [p for p, _ in kept], np.array([c for _, c in kept])
+    pieces = [(v, t) for _, v, t in pieces]
     # View: the model's up axis on screen up, turned by yaw about it and tilted by pitch.
     up = {"x": 0, "y": 1, "z": 2}[a.up]
     perm = [(up + 1) % 3, up, (up + 2) % 3]  # (screen x, screen up, depth) before turning

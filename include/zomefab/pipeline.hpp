@@ -92,6 +92,10 @@ struct BuildJobResult {
   double recut_seconds = 0;
   int recut_unplaced_before = 0;  // pieces the exact order left out after the first cut
   std::string recut_failure;      // why the second cut was not kept (empty: kept or not tried)
+  // Pieces joined because they were interlocked ("piece_04 into piece_03": names before joining).
+  std::vector<std::string> joined_pieces;
+  double join_seconds = 0;
+  std::string join_failure;       // why the last joining was not kept (empty: kept or not tried)
   // What the connectors could not do (pieces with one peg or none, a sweep that touches the
   // frame, pieces left out of the order), one line each; written to report.json.
   std::vector<std::string> connect_problems;

@@ -1,6 +1,7 @@
 // `zomefab build`: frame, partition, pieces. Every stage's time and the peak memory after it go
 // into report.json's "build" section; the figures docs/results.md tabulates come from there.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <sys/resource.h>
 
 #include <tbb/parallel_for.h>
@@ -107,7 +108,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
 
   // Connectors (connect.hpp): every piece's direction and pegs, fused with the piece by an exact
   // boolean; then the order the pieces go on, checked by sweeping each one in.
-  const int n = static_cast<int>(out.cut.pieces.size());
+  int n = static_cast<int>(out.cut.pieces.size());  // fewer when interlocked pieces are joined (below)
   std::vector<std::string> bad;
   for (int i = 0; i < n; ++i) {
     const CutPiece& c = out.cut.pieces[static_cast<std::size_t>(i)];
@@ -130,6 +131,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   // that goes on later (PieceCutOptions::label_direction), and the pegs placed anew in the same
   // directions; the second cut is kept when it places more pieces.
   auto plan = plan_assembly(out.frame.frame, solids, up, o.connect, o.max_direction_changes, progress_fn);
+  double earlier_place = 0, earlier_fuse = 0, earlier_order = 0;
   if (!plan) return plan.error();
   if (!plan->order.complete() && o.lean_cuts) {
     say(fmt::format("{} piece(s) have no place in the order: cutting again along their motion", plan->order.unplaced.size()));
@@ -173,6 +175,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       if (!plan2) return plan2.error();
       if (plan2->order.order.size() > plan->order.order.size()) {
         out.cut = std::move(*recut);
+        earlier_place += plan->seconds_place, earlier_fuse += plan->seconds_fuse, earlier_order += plan->seconds_order;
         plan = std::move(plan2);
         out.recut = true;
       } else {
@@ -182,10 +185,97 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     out.recut_failure = recut_failed;
     out.recut_seconds = since(t_recut);
   }
+  // Pieces interlocked with a neighbour (it stands in their way along every direction they
+  // could take) are joined with it into one piece when the two fit the printer as one: the
+  // partition changed, the shell cut again, and the pegs and the order found anew, every other
+  // piece starting from the direction it had. Kept when fewer pieces are left without a place;
+  // up to three rounds.
+  for (int round = 0; round < 3 && !plan->order.complete() && !plan->interlocked.empty(); ++round) {
+    const auto t_join = Clock::now();
+    const int labels = out.partition.pieces;
+    std::vector<int> into(static_cast<std::size_t>(labels));
+    std::iota(into.begin(), into.end(), 0);
+    const auto root = [&](int l) {
+      while (into[static_cast<std::size_t>(l)] != l) l = into[static_cast<std::size_t>(l)];
+      return l;
+    };
+    std::vector<std::string> joined;
+    for (const auto& [p, q] : plan->interlocked) {
+      const auto up = static_cast<std::size_t>(p), uq = static_cast<std::size_t>(q);
+      const int lp = root(out.cut.pieces[up].label), lq = root(out.cut.pieces[uq].label);
+      if (lp == lq) continue;
+      // The two as one must fit the printer (their cut solids together, as the orientation stage sees them).
+      TriangleMesh both = out.cut.pieces[up].mesh;
+      const TriangleMesh& other = out.cut.pieces[uq].mesh;
+      const int offset = static_cast<int>(both.vertices.size());
+      both.vertices.insert(both.vertices.end(), other.vertices.begin(), other.vertices.end());
+      for (const auto& t : other.triangles) both.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+      if (!best_print_orientation(both, o.printer, o.orientation).fits) continue;
+      into[static_cast<std::size_t>(lp)] = lq;
+      joined.push_back(fmt::format("{} into {}", piece_name(p, n), piece_name(q, n)));
+    }
+    if (joined.empty()) break;
+    std::vector<int> renumber(static_cast<std::size_t>(labels), -1);
+    SurfacePartition merged = out.partition;
+    merged.labels.clear();
+    merged.piece_info.clear();
+    for (int l = 0; l < labels; ++l)
+      if (root(l) == l) {
+        renumber[static_cast<std::size_t>(l)] = static_cast<int>(merged.labels.size());
+        merged.labels.push_back(out.partition.labels[static_cast<std::size_t>(l)]);
+        if (static_cast<std::size_t>(l) < out.partition.piece_info.size()) merged.piece_info.push_back(out.partition.piece_info[static_cast<std::size_t>(l)]);
+      }
+    for (int& l : merged.triangle_label) l = renumber[static_cast<std::size_t>(root(l))];
+    merged.pieces = static_cast<int>(merged.labels.size());
+    say(fmt::format("{} piece(s) interlocked with a neighbour: joining {}", joined.size(), fmt::join(joined, ", ")));
+    PieceCutOptions jo = co;
+    jo.label_direction.clear();
+    jo.label_rank.clear();
+    auto recut = cut_pieces(out.partition_mesh, merged.triangle_label, merged.pieces, jo);
+    std::string failed;
+    if (!recut)
+      failed = recut.error().message;
+    else if (static_cast<int>(recut->pieces.size()) != merged.pieces)
+      failed = "the joined cut gave another number of pieces";
+    for (std::size_t i = 0; failed.empty() && i < recut->pieces.size(); ++i)
+      if (!recut->pieces[i].closed_manifold || recut->pieces[i].components != 1) failed = fmt::format("a joined piece came out as {} components", recut->pieces[i].components);
+    if (failed.empty()) {
+      std::vector<TriangleMesh> again;
+      for (const CutPiece& c : recut->pieces) again.push_back(c.mesh);
+      // Every piece starts from the direction it had (a joined one: its neighbour's).
+      std::vector<int> preferred(static_cast<std::size_t>(merged.pieces), -1);
+      for (int i = n - 1; i >= 0; --i) {
+        const int l = out.cut.pieces[static_cast<std::size_t>(i)].label;
+        if (root(l) == l) preferred[static_cast<std::size_t>(renumber[static_cast<std::size_t>(l)])] = plan->connectors[static_cast<std::size_t>(i)].direction_hole;
+      }
+      auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, o.max_direction_changes, progress_fn, preferred);
+      if (!plan2) return plan2.error();
+      if (plan2->order.unplaced.size() < plan->order.unplaced.size()) {
+        if (auto seams = measure_seam_tortuosity(out.partition_mesh, merged.triangle_label, o.seams.measure)) {
+          merged.seam_length_mm = seams->total_length_mm;
+          out.seam_tortuosity = std::move(*seams);
+        }
+        out.partition = std::move(merged);
+        out.cut = std::move(*recut);
+        earlier_place += plan->seconds_place, earlier_fuse += plan->seconds_fuse, earlier_order += plan->seconds_order;
+        plan = std::move(plan2);
+        out.joined_pieces.insert(out.joined_pieces.end(), joined.begin(), joined.end());
+        n = static_cast<int>(out.cut.pieces.size());
+      } else {
+        failed = fmt::format("{} piece(s) still without a place, {} before", plan2->order.unplaced.size(), plan->order.unplaced.size());
+      }
+    }
+    out.join_seconds += since(t_join);
+    if (!failed.empty()) {
+      out.join_failure = failed;
+      break;
+    }
+  }
   std::vector<PieceConnectors>* connectors = &plan->connectors;
   solids = std::move(plan->solids);
   out.order = plan->order;
-  const double t_pegs = plan->seconds_place, t_fuse = plan->seconds_fuse;
+  // Every plan's times (the first, and those a second cut or a joining replaced).
+  const double t_pegs = earlier_place + plan->seconds_place, t_fuse = earlier_fuse + plan->seconds_fuse;
   const auto t_order0 = Clock::now();
   // The pieces that have pegs, swept in along them against the frame with every vertex (place_pegs
   // compared directions on a sample).
@@ -198,7 +288,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     for (const Peg& g : pc.pegs) own.push_back(g.ball);
     frame_hits[ui] = sweep_frame_hits(out.frame.frame, solids[ui], pc.direction, own, o.connect.frame_clearance_mm);
   });
-  const double t_order = plan->seconds_order + since(t_order0);
+  const double t_order = earlier_order + plan->seconds_order + since(t_order0);
 
   // Each piece's number engraved in its inner face, away from its pegs.
   say("engraving the pieces' numbers");
@@ -399,6 +489,9 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
         {"unplaced_after_first_cut", out.recut_unplaced_before},
         {"second_cut_refused", out.recut_failure},
         {"interlocked", interlocked},
+        {"interlocked_pieces_joined", out.joined_pieces},
+        {"joining_seconds", out.join_seconds},
+        {"joining_refused", out.join_failure},
         {"fuse_seconds_max_piece", fuse_max}}},
       {"timing_s", {{"frame", t_frame}, {"partition", t_partition}, {"cut", t_cut}, {"pegs", t_pegs}, {"fuse", t_fuse}, {"order", t_order},
                     {"orientation", t_orient}, {"write", t_write}, {"total", since(t0)}}},
