@@ -27,6 +27,15 @@ TEST(Sweep, SideBySideBoxesSlideAlongTheirWall) {
   EXPECT_GT(sweep_blocked(b, Eigen::Vector3d(-1, 0, 1).normalized(), a).rays, 0u);  // tilted towards
 }
 
+TEST(Sweep, TheNearestBlockingRayIsHowFarOutThePiecesFirstMeet) {
+  // b's top (z = 2) coming in from +z under a's bottom (z = 10): they meet 8 mm out.
+  const TriangleMesh a = make_box({0, 0, 10}, {10, 10, 12}), b = make_box({5, 0, 0}, {15, 10, 2});
+  const SweepHit h = sweep_blocked(b, Eigen::Vector3d::UnitZ(), a);
+  ASSERT_GT(h.rays, 0u);
+  EXPECT_NEAR(h.nearest_mm, 8.0, 1e-9);
+  EXPECT_TRUE(std::isinf(sweep_blocked(b, -Eigen::Vector3d::UnitZ(), a).nearest_mm));  // nothing below
+}
+
 TEST(AssemblyOrder, APieceThatStandsInAnothersWayGoesOnAfterIt) {
   // b lies under a's overhang: coming in from +z, b would pass through a, so b goes first,
   // although the tie-break (lowest along `up` = -z first) would put a first.

@@ -131,8 +131,9 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
     EXPECT_NE(md.find("(views/" + name + ".svg)"), std::string::npos);
     EXPECT_NE(slurp((d / "out" / "views" / (name + ".svg")).string()).find("<svg"), std::string::npos);
   }
-  // The order search places most of spot's pieces at 250 mm (measured 17 of 20; 3 before it ran
-  // on exact sweeps), glued pieces included; the rest are declared.
+  // The order search places most of spot's pieces at 250 mm (measured 18 of 18 after joining two
+  // interlocked pairs, 17 of 20 without; 3 before it ran on exact sweeps), glued pieces
+  // included; the rest are declared.
   EXPECT_GE(assembly["order"].size() * 4, assembly["pieces"].size() * 3);
   EXPECT_EQ(assembly["complete"].get<bool>(), assembly["unplaced"].empty());
   // The order is checked, not assumed: reversed, pieces run into each other and validate says so.

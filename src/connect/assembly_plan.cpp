@@ -174,6 +174,14 @@ class Blocking {
   std::size_t tests_ = 0;
 };
 
+// `pc` coming in along hole d instead (its pegs, if any, are the caller's to choose anew).
+PieceConnectors along_hole(PieceConnectors pc, const Frame& frame, int d) {
+  pc.direction_hole = d;
+  pc.direction = frame.transform.direction_to_mm(hole(d).unit);
+  return pc;
+}
+constexpr const char* kPegsDropped = "pegs dropped: with them it had no place in the assembly order";
+
 // The direction (a hole index) along which `piece` slides onto the pieces `base` off the frame:
 // among the 62, the nearest to `along` first (sampled screen, then exact sweeps); -1 when none.
 int join_direction(Blocking& blocking, int piece, const std::vector<int>& base, const Eigen::Vector3d& along) {
@@ -341,9 +349,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         const auto up_ = static_cast<std::size_t>(p);
         PieceConnectors pc;
         if (plan.connectors[up_].pegs.empty()) {  // glued: a new direction, nothing to fuse
-          pc = plan.connectors[up_];
-          pc.direction_hole = d;
-          pc.direction = frame.transform.direction_to_mm(hole(d).unit);
+          pc = along_hole(plan.connectors[up_], frame, d);
           solid[k] = plan.solids[up_];
         } else {
           auto picked = planner.repick(p, d, next);
@@ -531,6 +537,14 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
       blocking.restore(p, plan.solids[up_], std::move(old));
       return false;
     };
+    // Each piece's directions free of the frame when glued (PegPlanner::glue_only sweeps all 62),
+    // found once.
+    std::map<int, PieceConnectors> glued_cache;
+    const auto glued = [&](int p) -> const PieceConnectors& {
+      auto it = glued_cache.find(p);
+      if (it == glued_cache.end()) it = glued_cache.emplace(p, planner.glue_only(p)).first;
+      return it->second;
+    };
     while (!rest.empty()) {
       if (progress) progress("order", static_cast<double>(n - static_cast<int>(rest.size())) / n);
       bool took = false;
@@ -548,11 +562,8 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         for (int d : plan.connectors[up_].alternatives) {
           if (d == plan.connectors[up_].direction_hole) continue;
           if (plan.connectors[up_].pegs.empty()) {
-            PieceConnectors pc = plan.connectors[up_];
-            pc.direction_hole = d;
-            pc.direction = frame.transform.direction_to_mm(hole(d).unit);
             if (free_along({p}, d)) {
-              plan.connectors[up_] = pc, ++plan.direction_changes;
+              plan.connectors[up_] = along_hole(plan.connectors[up_], frame, d), ++plan.direction_changes;
               take(p), took = true;
               break;
             }
@@ -583,12 +594,10 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         const int p = rest[k];
         const auto up_ = static_cast<std::size_t>(p);
         if (sub_of[up_] >= 0 || plan.connectors[up_].pegs.empty()) continue;
-        PieceConnectors base = planner.glue_only(p);
+        const PieceConnectors& base = glued(p);
         for (int d : base.alternatives) {
-          PieceConnectors pc = base;
-          pc.direction_hole = d;
-          pc.direction = frame.transform.direction_to_mm(hole(d).unit);
-          pc.problem = "pegs dropped: with them it had no place in the assembly order";
+          PieceConnectors pc = along_hole(base, frame, d);
+          pc.problem = kPegsDropped;
           ++plan.direction_trials;
           if (change_to(p, std::move(pc), pieces[up_])) {
             ++plan.pegs_dropped;
@@ -608,10 +617,8 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
           const auto uq = static_cast<std::size_t>(q);
           if (q == p || sub_of[uq] >= 0 || plan.connectors[uq].direction_hole < 0) continue;
           const int d = plan.connectors[uq].direction_hole;
-          PieceConnectors pc = planner.glue_only(p);
-          pc.direction_hole = d;
-          pc.direction = frame.transform.direction_to_mm(hole(d).unit);
-          pc.problem = plan.connectors[up_].pegs.empty() ? plan.connectors[up_].problem : "pegs dropped: with them it had no place in the assembly order";
+          PieceConnectors pc = along_hole(glued(p), frame, d);
+          pc.problem = plan.connectors[up_].pegs.empty() ? plan.connectors[up_].problem : kPegsDropped;
           TriangleMesh solid = pieces[up_];
           std::swap(plan.solids[up_], solid);
           Blocking::Entries old = blocking.solid_changed(p, plan.solids[up_]);
@@ -637,7 +644,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         for (int p : rest) {
           std::vector<int> always;  // in p's way along every direction so far
           bool first = true;
-          for (int d : planner.glue_only(p).alternatives) {
+          for (int d : glued(p).alternatives) {
             std::vector<std::tuple<int, int, int>> tests;
             for (int q = 0; q < n; ++q)
               if (q != p && !gone[static_cast<std::size_t>(q)] && blocking.meet(p, d, q)) tests.emplace_back(p, d, q);

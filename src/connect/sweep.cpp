@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <mutex>
 
 #include "connect/sweep_grid.hpp"
 #include "zomefab/collision.hpp"
@@ -47,14 +46,12 @@ void count_hits(const TriangleMesh& from, const Eigen::Vector3d& dir, const Eige
   if (candidates.empty()) return;
   std::atomic<std::size_t> hits{0};
   std::atomic<std::size_t> first{std::numeric_limits<std::size_t>::max()};
-  std::mutex nearest_lock;
+  std::atomic<double> nearest{out.nearest_mm};
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
     const std::size_t i = candidates[k];
     if (const auto h = rays.first_hit(from.vertices[i], dir)) {
       ++hits;
-      {
-        const std::lock_guard<std::mutex> lock(nearest_lock);
-        out.nearest_mm = std::min(out.nearest_mm, h->t);
+      for (double cur = nearest.load(); h->t < cur && !nearest.compare_exchange_weak(cur, h->t);) {
       }
       std::size_t cur = first.load();
       while (i < cur && !first.compare_exchange_weak(cur, i)) {
@@ -62,6 +59,7 @@ void count_hits(const TriangleMesh& from, const Eigen::Vector3d& dir, const Eige
     }
   });
   out.rays += hits.load();
+  out.nearest_mm = nearest.load();
   if (hits.load() > 0 && out.at == Eigen::Vector3d::Zero()) out.at = from.vertices[first.load()];
 }
 
