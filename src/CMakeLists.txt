@@ -48,6 +48,7 @@ add_library(zomefab_core STATIC
   partition/surface_partition.cpp
   connect/peg_placement.cpp
   connect/sweep.cpp
+  connect/push_direction.cpp
   connect/assembly_order.cpp
   connect/assembly_plan.cpp
   connect/piece_label.cpp

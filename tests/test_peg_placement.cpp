@@ -37,11 +37,11 @@ TEST(PegPlacement, TwoBallsUnderAPlateGiveTwoParallelPegsStraightUp) {
   ASSERT_EQ(r->size(), 1u);
   const PieceConnectors& c = r->front();
   EXPECT_TRUE(c.problem.empty()) << c.problem;
-  EXPECT_EQ(c.direction_hole, hole_towards(Eigen::Vector3d::UnitZ()));  // the shortest pegs
+  EXPECT_EQ(c.direction_index, hole_towards(Eigen::Vector3d::UnitZ()));  // the shortest pegs
   ASSERT_EQ(c.pegs.size(), 2u);
   const double mouth = hole_section(Color::kBlue).mouth_mm;
   for (const Peg& g : c.pegs) {
-    EXPECT_EQ(g.hole, c.direction_hole);  // parallel: one hole direction for the piece
+    EXPECT_EQ(g.hole, c.direction_index);  // parallel: one hole direction for the piece
     EXPECT_NEAR(g.length_mm, 30 - mouth, 1e-9);
     EXPECT_NEAR(g.root_mm, 30 + ConnectOptions{}.shape.sink_mm, 1e-9);
     EXPECT_NEAR(g.landing_angle_deg, 0, 1e-9);
@@ -80,7 +80,7 @@ TEST(PegPlacement, APieceNoPegFitsIsGluedAndStillGoesOnInOrder) {
   ASSERT_TRUE(r.ok());
   const PieceConnectors& c = r->front();
   EXPECT_TRUE(c.pegs.empty());
-  ASSERT_GE(c.direction_hole, 0);
+  ASSERT_GE(c.direction_index, 0);
   EXPECT_GT(c.direction.z(), 0.5);
   EXPECT_NEAR(c.direction.norm(), 1, 1e-12);
   EXPECT_FALSE(c.alternatives.empty());
@@ -96,6 +96,54 @@ TEST(PegPlacement, APieceNoPegFitsIsGluedAndStillGoesOnInOrder) {
   EXPECT_NE(plan->connectors.front().problem.find("no peg"), std::string::npos);
 }
 
+TEST(PegPlacement, AGluedPieceThatPassesTheFrameOnlyBetweenHoleDirectionsGetsAFinerOne) {
+  // A square sleeve round one ball (inner half-width 11.5 mm, 24 mm long; the ball and the
+  // clearance take 9.9): it slides off along its axis, within ~10° of it, and along no hole's
+  // direction. The axis: the finer direction farthest from every hole's.
+  Frame one;
+  one.add_ball(GVec3{});
+  int best = -1;
+  double best_gap = -1;
+  for (int d = kHoleCount; d < kPushDirections; ++d) {
+    double gap = 1;
+    for (int h = 0; h < kHoleCount; ++h) gap = std::min(gap, 1 - std::abs(push_direction(one, d).dot(push_direction(one, h))));
+    if (gap > best_gap) best_gap = gap, best = d;
+  }
+  const Eigen::Vector3d axis = push_direction(one, best);
+  ASSERT_GT(std::acos(1 - best_gap) * 180 / 3.14159265358979, 15.0);  // every hole is > 15° off the axis
+  TriangleMesh sleeve;
+  const double w = 11.5, t = 2.5, half = 12;
+  for (const auto& [lo, hi] : std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>{
+           {{w, -w - t, -half}, {w + t, w + t, half}},
+           {{-w - t, -w - t, -half}, {-w, w + t, half}},
+           {{-w, w, -half}, {w, w + t, half}},
+           {{-w, -w - t, -half}, {w, -w, half}}})
+    test::append_mesh(sleeve, test::make_fine_box(lo, hi, 40));
+  const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis);
+  for (Eigen::Vector3d& v : sleeve.vertices) v = turn * v;
+  ConnectOptions o;
+  o.max_length_mm = 0.5;  // no peg reaches
+  for (int h = 0; h < kHoleCount; ++h)
+    EXPECT_FALSE(sweep_frame_hits(one, sleeve, push_direction(one, h), {}, o.frame_clearance_mm).empty()) << "hole " << h;
+  const auto r = place_pegs(one, {sleeve}, o);
+  ASSERT_TRUE(r.ok());
+  const PieceConnectors& c = r->front();
+  EXPECT_TRUE(c.pegs.empty());
+  ASSERT_GE(c.direction_index, kHoleCount);
+  EXPECT_GT(std::abs(c.direction.dot(axis)), std::cos(12 * 3.14159265358979 / 180));
+  EXPECT_NEAR(c.direction.norm(), 1, 1e-12);
+  ASSERT_FALSE(c.alternatives.empty());
+  EXPECT_LE(c.alternatives.size(), static_cast<std::size_t>(kFineAlternatives));
+  for (int d : c.alternatives) {
+    EXPECT_GT(std::abs(push_direction(one, d).dot(axis)), std::cos(12 * 3.14159265358979 / 180));  // 4.6-9.3° measured
+    EXPECT_GE(d, kHoleCount);
+    EXPECT_TRUE(sweep_frame_hits(one, sleeve, push_direction(one, d), {}, o.frame_clearance_mm).empty());
+  }
+  const auto plan = plan_assembly(one, {sleeve}, Eigen::Vector3d::UnitZ(), o);
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  EXPECT_TRUE(plan->order.complete());
+}
+
 TEST(PegPlacement, AHoleIsUsedOnceAndOnlyWhenFree) {
   // Two plates, one over the other side: every peg in its own free hole.
   TwoBalls t;
@@ -109,7 +157,7 @@ TEST(PegPlacement, AHoleIsUsedOnceAndOnlyWhenFree) {
       for (const Strut& s : t.frame.struts) EXPECT_FALSE((s.ball_a == g.ball && s.hole_a == g.hole) || (s.ball_b == g.ball && s.hole_b == g.hole));
     }
   EXPECT_EQ(used.size(), 4u);
-  EXPECT_EQ((*r)[1].direction_hole, hole_towards(-Eigen::Vector3d::UnitZ()));
+  EXPECT_EQ((*r)[1].direction_index, hole_towards(-Eigen::Vector3d::UnitZ()));
 }
 
 TEST(PegPlacement, PegsFuseIntoOneSolidWithThePiece) {

@@ -52,12 +52,26 @@ struct Peg {
   Eigen::Vector3d landing_mm = Eigen::Vector3d::Zero();  // where the axis meets the inner surface
 };
 
+// The directions a piece may come in along, by index: the 62 holes' first (a piece with pegs
+// comes in along its pegs' hole), then kFineDirections more, spread evenly over the sphere
+// (Fibonacci points, model frame), for pieces without pegs: a glued piece is not bound to a hole,
+// and some pass the frame only within a few degrees (homer at 400 mm: two pieces free of the
+// frame along 3 of 4,000 directions and none of the 62).
+inline constexpr int kFineDirections = 4000;
+inline constexpr int kPushDirections = kHoleCount + kFineDirections;
+inline constexpr int kFineAlternatives = 8;
+// Unit, model frame, from the ball out (as PieceConnectors::direction); index in [0, kPushDirections).
+Eigen::Vector3d push_direction(const Frame& frame, int index);
+
 struct PieceConnectors {
-  int direction_hole = -1;          // the hole every peg of the piece uses (one direction)
+  // The way it comes in, an index of push_direction: below kHoleCount the hole every peg of the
+  // piece uses (one direction); above, a finer direction a piece without pegs may take; -1 none.
+  int direction_index = -1;
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();  // unit, model frame: from the ball out
   std::vector<Peg> pegs;
-  // Directions that had at least one valid peg and a sweep free of the frame, best first
-  // (the order search falls back on them).
+  // Directions (push_direction indices) that had at least one valid peg and a sweep free of the
+  // frame, best first (the order search falls back on them); for a piece without pegs, the
+  // directions it passes the frame along.
   std::vector<int> alternatives;
   std::string problem;              // empty, or why the piece has fewer than two pegs / none
 };
@@ -90,8 +104,10 @@ class PegPlanner {
   std::optional<PieceConnectors> repick(int piece, int direction_hole, const std::vector<PieceConnectors>& current) const;
   // For a piece no peg fits (or whose pegs did not join it): no pegs, and a direction it can come
   // in along without touching the frame, the one nearest to the line from the nearest ball to
-  // the piece's centre first; `alternatives` holds every such direction. Direction zero (and
-  // no alternatives) when the frame is in the way of all 62.
+  // the piece's centre first; `alternatives` holds every such direction of the 62 holes. When
+  // the frame is in the way of all 62, the kFineDirections are tried, and up to
+  // kFineAlternatives of those it passes along, spread apart, are kept. Direction zero (and no
+  // alternatives) when none passes.
   PieceConnectors glue_only(int piece) const;
 
  private:

@@ -116,7 +116,7 @@ class Blocking {
     exact_.merge(kept.exact);
     sampled_.merge(kept.sampled);
   }
-  Eigen::Vector3d dir(int d) const { return frame_.transform.direction_to_mm(hole(d).unit); }
+  Eigen::Vector3d dir(int d) const { return push_direction(frame_, d); }
   // Whether i's box (bare, or with its pegs) swept along hole d meets j's (with its pegs).
   bool meet(int i, int d, int j, bool exact = false) const {
     return swept_boxes_meet((exact ? solid_ : bare_)[static_cast<std::size_t>(i)].box, dir(d), solid_[static_cast<std::size_t>(j)].box);
@@ -147,7 +147,7 @@ class Blocking {
     std::vector<char> moves(static_cast<std::size_t>(n));
     std::vector<double> height(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) {
-      moves[static_cast<std::size_t>(i)] = pcs[static_cast<std::size_t>(i)].direction_hole >= 0;
+      moves[static_cast<std::size_t>(i)] = pcs[static_cast<std::size_t>(i)].direction_index >= 0;
       height[static_cast<std::size_t>(i)] = static_cast<std::size_t>(i) < rank.size() ? rank[static_cast<std::size_t>(i)]
                                                                                       : solid_[static_cast<std::size_t>(i)].box.center().dot(up);
     }
@@ -155,7 +155,7 @@ class Blocking {
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
         if (i == j || !moves[static_cast<std::size_t>(i)] || !moves[static_cast<std::size_t>(j)]) continue;
-        const int d = pcs[static_cast<std::size_t>(i)].direction_hole;
+        const int d = pcs[static_cast<std::size_t>(i)].direction_index;
         if (swept_boxes_meet(solid_[static_cast<std::size_t>(i)].box, dir(d), solid_[static_cast<std::size_t>(j)].box)) tests.emplace_back(i, d, j);
       }
     run(tests, true);
@@ -174,10 +174,11 @@ class Blocking {
   std::size_t tests_ = 0;
 };
 
-// `pc` coming in along hole d instead (its pegs, if any, are the caller's to choose anew).
-PieceConnectors along_hole(PieceConnectors pc, const Frame& frame, int d) {
-  pc.direction_hole = d;
-  pc.direction = frame.transform.direction_to_mm(hole(d).unit);
+// `pc` coming in along direction d (push_direction) instead (its pegs, if any, are the caller's
+// to choose anew).
+PieceConnectors coming_along(PieceConnectors pc, const Frame& frame, int d) {
+  pc.direction_index = d;
+  pc.direction = push_direction(frame, d);
   return pc;
 }
 constexpr const char* kPegsDropped = "pegs dropped: with them it had no place in the assembly order";
@@ -236,7 +237,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
   plan.connectors = planner.place_all();
   for (int i = 0; i < n && static_cast<std::size_t>(i) < preferred_direction.size(); ++i) {
     const int d = preferred_direction[static_cast<std::size_t>(i)];
-    if (d < 0 || d == plan.connectors[static_cast<std::size_t>(i)].direction_hole) continue;
+    if (d < 0 || d == plan.connectors[static_cast<std::size_t>(i)].direction_index) continue;
     if (auto pc = planner.repick(i, d, plan.connectors)) plan.connectors[static_cast<std::size_t>(i)] = std::move(*pc);
   }
   plan.seconds_place = since(t);
@@ -296,9 +297,9 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
       if (!single(p)) continue;  // a subassembly's pieces keep their common direction
       const PieceConnectors& pc = plan.connectors[static_cast<std::size_t>(p)];
       for (int d : pc.alternatives) {
-        if (d == pc.direction_hole || tried.count({p, d})) continue;
+        if (d == pc.direction_index || tried.count({p, d})) continue;
         for (int q : unplaced)
-          if (q != p && plan.connectors[static_cast<std::size_t>(q)].direction_hole >= 0 && blocking.meet(p, d, q)) tests.emplace_back(p, d, q);
+          if (q != p && plan.connectors[static_cast<std::size_t>(q)].direction_index >= 0 && blocking.meet(p, d, q)) tests.emplace_back(p, d, q);
       }
     }
     blocking.run(tests, false);
@@ -307,10 +308,10 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
       if (!single(p)) continue;
       const PieceConnectors& pc = plan.connectors[static_cast<std::size_t>(p)];
       for (int d : pc.alternatives) {
-        if (d == pc.direction_hole || tried.count({p, d})) continue;
+        if (d == pc.direction_index || tried.count({p, d})) continue;
         int blockers = 0;
         for (int q : unplaced)
-          if (q != p && plan.connectors[static_cast<std::size_t>(q)].direction_hole >= 0 && blocking.meet(p, d, q) &&
+          if (q != p && plan.connectors[static_cast<std::size_t>(q)].direction_index >= 0 && blocking.meet(p, d, q) &&
               blocking.blocked(p, d, q, false))
             ++blockers;
         // As many in its way as now can still break a cycle (another piece in the way instead of
@@ -322,7 +323,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
     if (std::getenv("ZOMEFAB_DEBUG_ORDER")) {
       std::string text;
       for (int p : unplaced)
-        text += fmt::format(" {}(dir {}, {} alternatives, {} in its way)", p, plan.connectors[static_cast<std::size_t>(p)].direction_hole,
+        text += fmt::format(" {}(dir {}, {} alternatives, {} in its way)", p, plan.connectors[static_cast<std::size_t>(p)].direction_index,
                             plan.connectors[static_cast<std::size_t>(p)].alternatives.size(), now[p]);
       fmt::print(stderr, "order: {} placed; unplaced:{}; {} candidates\n", plan.order.order.size(), text, cands.size());
       for (const auto& [a, b] : plan.order.before)
@@ -349,14 +350,14 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         const auto up_ = static_cast<std::size_t>(p);
         PieceConnectors pc;
         if (plan.connectors[up_].pegs.empty()) {  // glued: a new direction, nothing to fuse
-          pc = along_hole(plan.connectors[up_], frame, d);
+          pc = coming_along(plan.connectors[up_], frame, d);
           solid[k] = plan.solids[up_];
         } else {
           auto picked = planner.repick(p, d, next);
           if (!picked) return -1;
           pc = std::move(*picked);
           auto f = fuse_whole(frame, planner, p, pieces[up_], pc, o.shape);
-          if (!f || pc.direction_hole != d) return -1;
+          if (!f || pc.direction_index != d) return -1;
           solid[k] = std::move(*f);
         }
         next[up_] = std::move(pc);
@@ -418,7 +419,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
     const auto directions_of = [&](int p) {
       const PieceConnectors& pc = plan.connectors[static_cast<std::size_t>(p)];
       std::vector<int> d = pc.alternatives;
-      d.push_back(pc.direction_hole);
+      d.push_back(pc.direction_index);
       return d;
     };
     // Two pieces in each other's way, each along its own direction, may both pass along one
@@ -430,7 +431,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
       const std::vector<int> db = directions_of(b);
       for (int d : directions_of(a)) {
         if (kept || trials >= 2 * kTrialsPerRound) break;
-        if (d < 0 || !std::count(db.begin(), db.end(), d) || (d == pa.direction_hole && d == pb.direction_hole) ||
+        if (d < 0 || !std::count(db.begin(), db.end(), d) || (d == pa.direction_index && d == pb.direction_index) ||
             !tried_pairs.insert({a, b, d}).second)
           continue;
         // Screened like a single change: along d neither is in the other's way (sampled).
@@ -463,7 +464,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         for (int p : group) {
           const std::vector<int> ds = directions_of(p);
           all = all && std::count(ds.begin(), ds.end(), d) > 0;
-          have += plan.connectors[static_cast<std::size_t>(p)].direction_hole == d;
+          have += plan.connectors[static_cast<std::size_t>(p)].direction_index == d;
         }
         if (all) common.emplace_back(-have, d);
       }
@@ -472,10 +473,10 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         if (kept || trials >= 3 * kTrialsPerRound) break;
         if (!tried_glue.insert({group, d}).second) continue;
         // A subassembly keeps its direction: only the new piece (and, starting one, its base) change.
-        if (sub >= 0 && plan.connectors[static_cast<std::size_t>(base.front())].direction_hole != d) continue;
+        if (sub >= 0 && plan.connectors[static_cast<std::size_t>(base.front())].direction_index != d) continue;
         std::vector<std::pair<int, int>> change;
         for (int p : group)
-          if (plan.connectors[static_cast<std::size_t>(p)].direction_hole != d) change.emplace_back(p, d);
+          if (plan.connectors[static_cast<std::size_t>(p)].direction_index != d) change.emplace_back(p, d);
         const int r = attempt(change, {piece, sub, sub >= 0 ? -1 : other});
         if (std::getenv("ZOMEFAB_DEBUG_ORDER")) fmt::print(stderr, "  glue {} to node {} along hole {}: {}\n", piece, other, d, r);
         trials += r >= 0;
@@ -495,7 +496,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
     // way and yet be free to go on after it.
     std::vector<int> rest;  // not yet given a place at the end
     for (int p = 0; p < n; ++p)
-      if (plan.connectors[static_cast<std::size_t>(p)].direction_hole >= 0) rest.push_back(p);
+      if (plan.connectors[static_cast<std::size_t>(p)].direction_index >= 0) rest.push_back(p);
     std::vector<char> gone(static_cast<std::size_t>(n), 0);
     std::vector<int> sub_of(static_cast<std::size_t>(n), -1);
     for (std::size_t k = 0; k < plan.order.subassemblies.size(); ++k)
@@ -507,7 +508,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
       for (int p : moving)
         for (int q = 0; q < n; ++q)
           if (!gone[static_cast<std::size_t>(q)] && !std::count(moving.begin(), moving.end(), q) &&
-              plan.connectors[static_cast<std::size_t>(q)].direction_hole >= 0 && blocking.meet(p, d, q, true))
+              plan.connectors[static_cast<std::size_t>(q)].direction_index >= 0 && blocking.meet(p, d, q, true))
             tests.emplace_back(p, d, q);
       blocking.run(tests, true);
       for (const auto& [p, dd, q] : tests)
@@ -528,7 +529,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
       const auto up_ = static_cast<std::size_t>(p);
       std::swap(plan.solids[up_], solid);
       Blocking::Entries old = blocking.solid_changed(p, plan.solids[up_]);
-      if (free_along({p}, pc.direction_hole)) {
+      if (free_along({p}, pc.direction_index)) {
         plan.connectors[up_] = std::move(pc);
         ++plan.direction_changes;
         return true;
@@ -550,7 +551,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
       bool took = false;
       // 1. As it is.
       for (int p : rest)
-        if (plan.connectors[static_cast<std::size_t>(p)].direction_hole >= 0 && free_along(members(p), plan.connectors[static_cast<std::size_t>(p)].direction_hole)) {
+        if (plan.connectors[static_cast<std::size_t>(p)].direction_index >= 0 && free_along(members(p), plan.connectors[static_cast<std::size_t>(p)].direction_index)) {
           take(p), took = true;
           break;
         }
@@ -560,10 +561,10 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         const auto up_ = static_cast<std::size_t>(p);
         if (sub_of[up_] >= 0) continue;
         for (int d : plan.connectors[up_].alternatives) {
-          if (d == plan.connectors[up_].direction_hole) continue;
+          if (d == plan.connectors[up_].direction_index) continue;
           if (plan.connectors[up_].pegs.empty()) {
             if (free_along({p}, d)) {
-              plan.connectors[up_] = along_hole(plan.connectors[up_], frame, d), ++plan.direction_changes;
+              plan.connectors[up_] = coming_along(plan.connectors[up_], frame, d), ++plan.direction_changes;
               take(p), took = true;
               break;
             }
@@ -572,7 +573,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
           // Screened on the bare piece first (sampled): a change that cannot pass is not fused.
           std::vector<std::tuple<int, int, int>> screen;
           for (int q = 0; q < n; ++q)
-            if (q != p && !gone[static_cast<std::size_t>(q)] && plan.connectors[static_cast<std::size_t>(q)].direction_hole >= 0 && blocking.meet(p, d, q))
+            if (q != p && !gone[static_cast<std::size_t>(q)] && plan.connectors[static_cast<std::size_t>(q)].direction_index >= 0 && blocking.meet(p, d, q))
               screen.emplace_back(p, d, q);
           blocking.run(screen, false);
           if (std::any_of(screen.begin(), screen.end(), [&](const auto& t) { return blocking.blocked(std::get<0>(t), std::get<1>(t), std::get<2>(t), false); }))
@@ -581,7 +582,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
           if (!picked) continue;
           PieceConnectors pc = std::move(*picked);
           auto f = fuse_whole(frame, planner, p, pieces[up_], pc, o.shape);
-          if (!f || pc.direction_hole != d) continue;
+          if (!f || pc.direction_index != d) continue;
           ++plan.direction_trials;
           if (change_to(p, std::move(pc), std::move(*f))) {
             take(p), took = true;
@@ -596,7 +597,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         if (sub_of[up_] >= 0 || plan.connectors[up_].pegs.empty()) continue;
         const PieceConnectors& base = glued(p);
         for (int d : base.alternatives) {
-          PieceConnectors pc = along_hole(base, frame, d);
+          PieceConnectors pc = coming_along(base, frame, d);
           pc.problem = kPegsDropped;
           ++plan.direction_trials;
           if (change_to(p, std::move(pc), pieces[up_])) {
@@ -615,9 +616,9 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         if (sub_of[up_] >= 0) continue;
         for (int q : rest) {
           const auto uq = static_cast<std::size_t>(q);
-          if (q == p || sub_of[uq] >= 0 || plan.connectors[uq].direction_hole < 0) continue;
-          const int d = plan.connectors[uq].direction_hole;
-          PieceConnectors pc = along_hole(glued(p), frame, d);
+          if (q == p || sub_of[uq] >= 0 || plan.connectors[uq].direction_index < 0) continue;
+          const int d = plan.connectors[uq].direction_index;
+          PieceConnectors pc = coming_along(glued(p), frame, d);
           pc.problem = plan.connectors[up_].pegs.empty() ? plan.connectors[up_].problem : kPegsDropped;
           TriangleMesh solid = pieces[up_];
           std::swap(plan.solids[up_], solid);

@@ -247,7 +247,7 @@ struct PegPlanner::Impl {
     }
   }
   void finish(PieceConnectors& pc, int d, std::vector<Peg> pegs) const {
-    pc.direction_hole = d;
+    pc.direction_index = d;
     pc.direction = cx.frame.transform.direction_to_mm(hole(d).unit);
     pc.pegs = std::move(pegs);
     std::sort(pc.pegs.begin(), pc.pegs.end(), [](const Peg& a, const Peg& b) { return std::tie(a.ball, a.hole) < std::tie(b.ball, b.hole); });
@@ -380,7 +380,7 @@ PieceConnectors PegPlanner::glue_only(int piece) const {
   const Impl& m = *impl_;
   PieceConnectors pc;
   m.finish(pc, 0, {});  // the problem line: no peg
-  pc.direction_hole = -1;
+  pc.direction_index = -1;
   pc.direction = Eigen::Vector3d::Zero();
   if (piece < 0 || piece >= m.n) return pc;
   const TriangleMesh& mesh = m.cx.pieces[static_cast<std::size_t>(piece)];
@@ -400,11 +400,35 @@ PieceConnectors PegPlanner::glue_only(int piece) const {
     if (!sweep_frame_hits(m.cx.frame, mesh, dir, {}, m.cx.o.frame_clearance_mm, stride).empty()) continue;
     free.emplace_back(-dir.dot(out), d);
   }
-  std::sort(free.begin(), free.end());
+  if (free.empty()) {
+    // Not bound to a hole: the finer directions, and of those it passes along, a few spread
+    // apart (farthest-point order from the best), so the order search has real choices.
+    std::vector<std::pair<double, int>> fine;
+    for (int d = kHoleCount; d < kPushDirections; ++d) {
+      const Eigen::Vector3d dir = push_direction(m.cx.frame, d);
+      if (sweep_frame_hits(m.cx.frame, mesh, dir, {}, m.cx.o.frame_clearance_mm, stride).empty()) fine.emplace_back(-dir.dot(out), d);
+    }
+    std::sort(fine.begin(), fine.end());
+    std::vector<char> taken(fine.size(), 0);
+    for (std::size_t k = 0; k < fine.size() && free.size() < static_cast<std::size_t>(kFineAlternatives); ++k) {
+      std::size_t pick = 0;
+      double far = -1;
+      for (std::size_t c = 0; c < fine.size(); ++c) {
+        if (taken[c]) continue;
+        double near = 4;  // 1 - cos of the angle to the nearest kept one
+        for (const auto& f : free) near = std::min(near, 1 - push_direction(m.cx.frame, f.second).dot(push_direction(m.cx.frame, fine[c].second)));
+        if (near > far + 1e-12) far = near, pick = c;
+      }
+      taken[pick] = 1;
+      free.push_back(fine[pick]);
+    }
+  } else {
+    std::sort(free.begin(), free.end());
+  }
   for (const auto& f : free) pc.alternatives.push_back(f.second);
   if (!free.empty()) {
-    pc.direction_hole = free.front().second;
-    pc.direction = m.cx.frame.transform.direction_to_mm(hole(pc.direction_hole).unit);
+    pc.direction_index = free.front().second;
+    pc.direction = push_direction(m.cx.frame, pc.direction_index);
   }
   return pc;
 }

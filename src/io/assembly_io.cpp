@@ -90,7 +90,8 @@ nlohmann::json assembly_json(const AssemblyDoc& doc) {
     list.push_back({{"name", p.name},
                     {"step", step[i]},
                     {"direction", vec(p.connectors.direction)},
-                    {"direction_hole", p.connectors.direction_hole},
+                    {"direction_hole", p.connectors.direction_index >= 0 && p.connectors.direction_index < kHoleCount ? nlohmann::json(p.connectors.direction_index)
+                                                                                                                  : nlohmann::json(nullptr)},
                     {"subassembly", sub[i] > 0 ? nlohmann::json(sub[i]) : nlohmann::json(nullptr)},
                     {"pegs", pegs},
                     {"after", before},
@@ -174,7 +175,7 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
     const Eigen::Vector3d tips = -p.connectors.direction;
     if (p.connectors.pegs.empty()) {
       fmt::format_to(it, "No pegs{}: glue it to its neighbours.", p.connectors.problem.empty() ? "" : " (" + p.connectors.problem + ")");
-      if (p.connectors.direction_hole >= 0)
+      if (p.connectors.direction_index >= 0)
         fmt::format_to(it, " Put it on moving {} (towards ({:.3f}, {:.3f}, {:.3f})){}.", direction_words(tips, doc.up), tips.x(), tips.y(), tips.z(),
                        placed ? ": that way it passes the frame and the pieces before it" : ": that way it passes the frame");
       fmt::format_to(it, "\n\n");

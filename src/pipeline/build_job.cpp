@@ -151,7 +151,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       if (std::count(plan->order.unplaced.begin(), plan->order.unplaced.end(), i))
         co.label_direction[label] = plan->connectors[static_cast<std::size_t>(i)].direction;
       co.label_rank[label] = rank[static_cast<std::size_t>(i)];
-      preferred.push_back(plan->connectors[static_cast<std::size_t>(i)].direction_hole);
+      preferred.push_back(plan->connectors[static_cast<std::size_t>(i)].direction_index);
     }
     auto recut = cut_pieces(out.partition_mesh, out.partition.triangle_label, out.partition.pieces, co);
     // The leaning cut must give the same pieces, each one closed solid, and place more of them;
@@ -246,7 +246,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       std::vector<int> preferred(static_cast<std::size_t>(merged.pieces), -1);
       for (int i = n - 1; i >= 0; --i) {
         const int l = out.cut.pieces[static_cast<std::size_t>(i)].label;
-        if (root(l) == l) preferred[static_cast<std::size_t>(renumber[static_cast<std::size_t>(l)])] = plan->connectors[static_cast<std::size_t>(i)].direction_hole;
+        if (root(l) == l) preferred[static_cast<std::size_t>(renumber[static_cast<std::size_t>(l)])] = plan->connectors[static_cast<std::size_t>(i)].direction_index;
       }
       auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, o.max_direction_changes, progress_fn, preferred);
       if (!plan2) return plan2.error();
@@ -283,7 +283,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   tbb::parallel_for(0, n, [&](int i) {
     const auto ui = static_cast<std::size_t>(i);
     const PieceConnectors& pc = (*connectors)[ui];
-    if (pc.direction_hole < 0) return;
+    if (pc.direction_index < 0) return;
     std::vector<int> own;
     for (const Peg& g : pc.pegs) own.push_back(g.ball);
     frame_hits[ui] = sweep_frame_hits(out.frame.frame, solids[ui], pc.direction, own, o.connect.frame_clearance_mm);
