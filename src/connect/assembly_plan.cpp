@@ -618,6 +618,9 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
           const auto uq = static_cast<std::size_t>(q);
           if (q == p || sub_of[uq] >= 0 || plan.connectors[uq].direction_index < 0) continue;
           const int d = plan.connectors[uq].direction_index;
+          // p goes on with q, along q's direction: that must take p past the frame too.
+          const std::vector<int>& passes = glued(p).alternatives;
+          if (std::find(passes.begin(), passes.end(), d) == passes.end()) continue;
           PieceConnectors pc = coming_along(glued(p), frame, d);
           pc.problem = plan.connectors[up_].pegs.empty() ? plan.connectors[up_].problem : kPegsDropped;
           TriangleMesh solid = pieces[up_];
