@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <map>
 #include <set>
 
@@ -195,6 +197,60 @@ TEST(Partition, ModelLargerThanThePrinterYieldsPiecesThatFit) {
     EXPECT_GT(p->pieces, spec == "ultimaker3" ? 4 : 12);
     expect_all_constraints(m, *p, o);
   }
+}
+
+TEST(Partition, APieceThatNoPushTakesPastTheFrameIsSplit) {
+  // A stand-in for the frame: it lets a piece off along w only when every point of its inner
+  // face lies within 40° of w as seen from the centre (a piece wrapping farther round the
+  // inside is held by it). Every piece must end so, where without it some wrap farther.
+  const Eigen::Vector3d r(300, 200, 150);
+  const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, r, 4);
+  const auto landings = spread_landings(r, 1);
+  PartitionOptions o;
+  o.printer = *parse_printer("custom:500x500x500");
+  o.label_cost = 1e5;
+  const double cos40 = std::cos(40 * 3.14159265358979 / 180);
+  auto free = partition_surface(m, landings, o);
+  ASSERT_TRUE(free) << free.error().message;
+  std::atomic<int> calls{0};
+  o.passes_frame = [&](const std::vector<Eigen::Vector3d>& inner, const Eigen::Vector3d& w) {
+    ++calls;
+    return std::all_of(inner.begin(), inner.end(), [&](const Eigen::Vector3d& q) { return q.normalized().dot(w) >= cos40; });
+  };
+  auto framed = partition_surface(m, landings, o);
+  ASSERT_TRUE(framed) << framed.error().message;
+  EXPECT_GT(calls.load(), 0);
+  EXPECT_GT(framed->pieces, free->pieces);  // 20 -> 32 measured
+  expect_all_constraints(m, *framed, o);
+  // Pieces held by the stand-in along each of the directions tested (its mean normal and the 26
+  // spread ones): many before, few after. (A small piece merged into a neighbour when no
+  // neighbour that passes takes it is kept so: small pieces are worse; those remain.)
+  const auto held = [&](const SurfacePartition& p) {
+    int count = 0;
+    for (int l = 0; l < p.pieces; ++l) {
+      const TriangleMesh patch = patch_of(m, p.triangle_label, l);
+      std::vector<Eigen::Vector3d> inner, dirs;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& t : patch.triangles) {
+        const Eigen::Vector3d a = patch.vertices[static_cast<std::size_t>(t[0])], b = patch.vertices[static_cast<std::size_t>(t[1])],
+                              c = patch.vertices[static_cast<std::size_t>(t[2])];
+        const Eigen::Vector3d n = (b - a).cross(c - a);
+        mean += 0.5 * n;
+        inner.push_back((a + b + c) / 3 - o.solid_growth_mm * n.normalized());
+      }
+      dirs.push_back(mean.normalized());
+      for (int x = -1; x <= 1; ++x)
+        for (int y = -1; y <= 1; ++y)
+          for (int z = -1; z <= 1; ++z)
+            if (x || y || z) dirs.push_back(Eigen::Vector3d(x, y, z).normalized());
+      count += std::none_of(dirs.begin(), dirs.end(), [&](const Eigen::Vector3d& w) {
+        return std::all_of(inner.begin(), inner.end(), [&](const Eigen::Vector3d& q) { return q.normalized().dot(w) >= cos40 - 1e-9; });
+      });
+    }
+    return count;
+  };
+  EXPECT_GE(held(*free), 10);  // 15 measured
+  EXPECT_LE(held(*framed), 3);  // 3 measured
 }
 
 TEST(Partition, SameInputSameResult) {

@@ -3,6 +3,7 @@
 // Boykov-Kolmogorov max-flow) over the triangle adjacency graph; then pieces are split, merged
 // and re-labelled until each one meets the hard constraints (see partition_surface).
 #pragma once
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,14 @@ struct PartitionOptions {
   // area) are all within this angle of, so a patch wrapping around a limb from one side is split
   // (0 = off). 95°: sides parallel to the push (a sock over a leg) pass, with 5° of slack.
   double max_normal_spread_deg = 95.0;
+  // With that constraint on, and the frame inside given: a piece must also pass the frame along
+  // some direction (the 27 the normals are tested against, or one of `frame_directions`, e.g.
+  // the 62 holes'). `passes_frame(points, out)`: whether points of the piece's inner face moved
+  // out along the unit direction `out` miss every frame part (called from several threads).
+  // A patch wrapped round a few balls passes the normal test and no push takes it off (bunny at
+  // 400 mm had one). Empty: not tested.
+  std::function<bool(const std::vector<Eigen::Vector3d>& inner_points, const Eigen::Vector3d& out)> passes_frame;
+  std::vector<Eigen::Vector3d> frame_directions;
   // Rounds of connectivity repair, splitting and merging; 0 = the graph cut alone (its
   // violations of the constraints listed as problems).
   int max_rounds = 40;

@@ -226,14 +226,28 @@ class Constrainer {
         for (int z = -1; z <= 1; ++z)
           if (x || y || z) dirs.push_back(Eigen::Vector3d(x, y, z).normalized());
     const double limit = std::cos(s_.o.max_normal_spread_deg * 3.14159265358979323846 / 180);
+    bool normals = false;
     for (const Eigen::Vector3d& w : dirs) {
       double away = 0;
       for (int t : tris) {
         if (s_.normal[static_cast<std::size_t>(t)].dot(w) < limit) away += s_.area[static_cast<std::size_t>(t)];
         if (away > 0.01 * total) break;
       }
-      if (away <= 0.01 * total) return true;
+      if ((normals = away <= 0.01 * total)) break;
     }
+    if (!normals || !s_.o.passes_frame) return normals;
+    // The frame: the inner face's points (a shell thickness below each triangle's centroid; at
+    // most ~4,000 of them) moved out along some direction miss it.
+    std::vector<Eigen::Vector3d> inner;
+    const std::size_t stride = std::max<std::size_t>(1, tris.size() / 4000);
+    for (std::size_t k = 0; k < tris.size(); k += stride) {
+      const auto t = static_cast<std::size_t>(tris[k]);
+      inner.push_back(s_.centroid[t] - s_.o.solid_growth_mm * s_.normal[t]);
+    }
+    for (const Eigen::Vector3d& w : dirs)
+      if (s_.o.passes_frame(inner, w)) return true;
+    for (const Eigen::Vector3d& w : s_.o.frame_directions)
+      if (s_.o.passes_frame(inner, w)) return true;
     return false;
   }
 

@@ -71,6 +71,16 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   po.printer = o.printer;
   po.solid_growth_mm = thickness;
   po.orientation = o.orientation;
+  // One push must also take each piece past the frame (along one of the 27 normal-test
+  // directions or the 62 holes'), tested as the order search tests it (sweep_frame_hits).
+  const Frame& zome = out.frame.frame;
+  const double frame_clearance = o.connect.frame_clearance_mm;
+  po.passes_frame = [&zome, frame_clearance](const std::vector<Eigen::Vector3d>& inner, const Eigen::Vector3d& w) {
+    TriangleMesh points;
+    points.vertices = inner;
+    return sweep_frame_hits(zome, points, w, {}, frame_clearance).empty();
+  };
+  for (int h = 0; h < kHoleCount; ++h) po.frame_directions.push_back(push_direction(zome, h));
   // Seams (seams.hpp): the partition runs on the model refined to short edges, then its seams
   // are smoothed; the cut follows that surface (out.partition_mesh).
   auto seamed = partition_with_smooth_seams(mesh, landings, po, o.seams);
@@ -214,7 +224,10 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       into[static_cast<std::size_t>(lp)] = lq;
       joined.push_back(fmt::format("{} into {}", piece_name(p, n), piece_name(q, n)));
     }
-    if (joined.empty()) break;
+    if (joined.empty()) {
+      if (round == 0) out.join_failure = fmt::format("no interlocked pair fits the printer as one piece ({} pair(s))", plan->interlocked.size());
+      break;
+    }
     std::vector<int> renumber(static_cast<std::size_t>(labels), -1);
     SurfacePartition merged = out.partition;
     merged.labels.clear();
