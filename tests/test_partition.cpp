@@ -223,8 +223,8 @@ TEST(Partition, APieceThatNoPushTakesPastTheFrameIsSplit) {
   EXPECT_GT(framed->pieces, free->pieces);  // 20 -> 32 measured
   expect_all_constraints(m, *framed, o);
   // Pieces held by the stand-in along each of the directions tested (its mean normal and the 26
-  // spread ones): many before, few after. (A small piece merged into a neighbour when no
-  // neighbour that passes takes it is kept so: small pieces are worse; those remain.)
+  // spread ones): many before, few after (the constraint loop splits between landings, and
+  // cannot always split a piece so that both halves pass).
   const auto held = [&](const SurfacePartition& p) {
     int count = 0;
     for (int l = 0; l < p.pieces; ++l) {

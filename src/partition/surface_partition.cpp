@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -235,7 +236,21 @@ class Constrainer {
       }
       if ((normals = away <= 0.01 * total)) break;
     }
-    if (!normals || !s_.o.passes_frame) return normals;
+    return normals && passes_frame(tris);
+  }
+  // Whether some direction (of the normal test's 27 or frame_directions) takes the patch past
+  // the frame (true when no frame is given).
+  bool passes_frame(const Tris& tris) const {
+    if (!s_.o.passes_frame || !(s_.o.max_normal_spread_deg > 0)) return true;
+    std::vector<Eigen::Vector3d> dirs;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    double total = 0;
+    for (int t : tris) mean += s_.area[static_cast<std::size_t>(t)] * s_.normal[static_cast<std::size_t>(t)], total += s_.area[static_cast<std::size_t>(t)];
+    if (mean.norm() > 1e-9 * std::max(total, 1e-300)) dirs.push_back(mean.normalized());
+    for (int x = -1; x <= 1; ++x)
+      for (int y = -1; y <= 1; ++y)
+        for (int z = -1; z <= 1; ++z)
+          if (x || y || z) dirs.push_back(Eigen::Vector3d(x, y, z).normalized());
     // The frame: the inner face's points (a shell thickness below each triangle's centroid; at
     // most ~4,000 of them) moved out along some direction miss it.
     std::vector<Eigen::Vector3d> inner;
@@ -411,7 +426,12 @@ class Constrainer {
           const Tris& other = pieces.at(m);
           Tris joined;
           std::merge(here->second.begin(), here->second.end(), other.begin(), other.end(), std::back_inserter(joined));
+          // The frame is not waived: a piece no push takes off cannot be put on at all.
           if (pass == 0 ? !fits(joined) : !fits_printer(joined)) continue;
+          if (pass == 1 && !passes_frame(joined)) {
+            if (std::getenv("ZOMEFAB_DEBUG_PARTITION")) fmt::print(stderr, "partition: merge of {} into {} refused: the frame holds it\n", l, m);
+            continue;
+          }
           const double cost = shrunk_ ? orientation(joined).support_area_mm2 - orientation(other).support_area_mm2 : 0;
           if (cost < best_cost - 1e-6 || (cost <= best_cost + 1e-6 && len > best_seam))
             best = m, best_cost = cost, best_seam = len, best_union = std::move(joined);
