@@ -83,8 +83,10 @@ struct ScaleOptions {
 };
 
 int run_info(const std::string& path) {
-  auto mesh = read_mesh(path);
+  std::vector<std::string> skipped;
+  auto mesh = read_mesh(path, &skipped);
   if (!mesh) return fail(mesh.error());
+  for (const auto& w : skipped) fmt::print(stderr, "zomefab: warning: {}\n", w);
   MeshReport r = analyze_mesh(*mesh);
   check_self_intersections(*mesh, r);
   fmt::print("{}\n{}", path, format_report(r));
@@ -202,6 +204,7 @@ int run_frame(FrameArgs& a) {
   auto out = stage_files(a.out, a.force, result->files);
   if (!out) return fail(out.error());
   if (Status st = out->commit(); !st) return fail(st.error());
+  for (const auto& w : result->model.read_warnings) fmt::print(stderr, "zomefab: warning: {}\n", w);
 
   if (!a.quiet) {
     print_frame_summary(a, *result);
@@ -279,6 +282,7 @@ int run_build(BuildArgs& b) {
   }
   if (Status st = out->commit(); !st) return fail(st.error());
   progress.done();
+  for (const auto& w : result->frame.model.read_warnings) fmt::print(stderr, "zomefab: warning: {}\n", w);
   for (const auto& w : check->warnings) fmt::print(stderr, "zomefab: warning: {}\n", w);
 
   if (!a.quiet) {

@@ -605,6 +605,34 @@ TEST_F(MeshFiles, MissingFileAndDirectoryAreIoErrors) {
   EXPECT_TRUE(contains(m.error().message, "directory")) << m.error().message;
 }
 
+TEST_F(MeshFiles, ObjStatementsTheReaderDoesNotKnowAreSkippedWithAWarning) {
+  // A head scan had `c 98 1.5` lines between its faces; other readers skip such statements.
+  const TriangleMesh cube = unit_cube();
+  std::string text = obj_text(cube);
+  const std::size_t faces = text.find("\nf ");
+  ASSERT_NE(faces, std::string::npos);
+  text.insert(faces + 1, "c 98 1.5\nweird statement\n");
+  text += "c 1 2\n";
+  std::vector<std::string> warnings;
+  Result<TriangleMesh> m = read_mesh(write("scan.obj", text), &warnings);
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_EQ(m->triangles.size(), cube.triangles.size());
+  EXPECT_EQ(m->vertices.size(), cube.vertices.size());
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_TRUE(contains(warnings[0], "skipped 3 line(s)")) << warnings[0];
+  EXPECT_TRUE(contains(warnings[0], "line 10, 'c 98 1.5'")) << warnings[0];
+  // A clean file warns of nothing; a bad vertex is still refused, with its line.
+  warnings.clear();
+  ASSERT_TRUE(read_mesh(write("clean.obj", obj_text(cube)), &warnings).ok());
+  EXPECT_TRUE(warnings.empty());
+  std::string bad = obj_text(cube);
+  bad.insert(bad.find("\nf ") + 1, "c 98 1.5\nv 1 2\n");
+  m = read_mesh(write("bad.obj", bad), &warnings);
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.error().code, ErrorCode::kFormat);
+  EXPECT_TRUE(contains(m.error().message, "bad vertex")) << m.error().message;
+}
+
 TEST_F(MeshFiles, EmptyAndUnknownFilesAreFormatErrors) {
   for (const char* name : {"empty.obj", "empty.stl", "empty.ply", "empty.off"}) {
     Result<TriangleMesh> m = read_mesh(write(name, ""));
@@ -664,7 +692,6 @@ TEST_F(MeshFiles, PlausibleHeadersWithGarbageGiveErrors) {
       {"zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"},
       {"line.obj", "v 0 0 0\nv 1 0 0\nf 1 2\n"},
       {"words.obj", "hello world\nv 0 0 0\n"},
-      {"frob.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nfrob 1 2\nf 1 2 3\n"},
       {"badv.obj", "v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"},
       {"nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"},
       {"solid.stl", "solid broken\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 0\n"},

@@ -54,7 +54,9 @@ struct MeshReport {
 // Reads OBJ, STL (ASCII or binary), PLY or OFF by extension (case-insensitive). Coincident
 // vertices of STL files are merged (STL stores each triangle's corners separately).
 // The file is never modified.
-Result<TriangleMesh> read_mesh(const std::filesystem::path& path);
+// `warnings` (when given) gets what was skipped: lines of an OBJ whose statement is unknown
+// (other readers skip them too).
+Result<TriangleMesh> read_mesh(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr);
 
 MeshReport analyze_mesh(const TriangleMesh& mesh);
 
@@ -98,6 +100,7 @@ struct PreparedModel {
   bool flipped = false;
   std::size_t repaired_self_intersections = 0;  // triangle pairs of the input the repair removed
   Axis up = Axis::kY;
+  std::vector<std::string> read_warnings;  // what the reader skipped (read_mesh)
 };
 Result<PreparedModel> prepare_model(const std::filesystem::path& path, const ScaleRequest& request);
 

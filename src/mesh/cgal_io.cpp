@@ -226,6 +226,44 @@ Status check_off_header(const std::filesystem::path& path, std::uintmax_t size) 
 
 // ---- OBJ ---------------------------------------------------------------------------------
 
+// The statements CGAL's OBJ reader accepts (and ignores), besides v and f.
+bool known_obj_statement(const std::string& word) {
+  static const char* const known[] = {
+      "vt", "vn", "vp", "bevel", "lod", "ctech", "c_interp", "usemap", "usemtl", "stech", "d_interp", "mtllib",
+      "shadow_obj", "trace_obj", "o", "g", "s", "p", "cstype", "deg", "step", "bmat", "con", "curv", "curv2",
+      "surf", "parm", "trim", "hole", "scrv", "sp", "end", "surf_1", "q0_1", "q1_1", "curv2d_1", "surf_2",
+      "q0_2", "q1_2", "curv2d_2", "bsp", "bzp", "cdc", "cdp", "res", "v", "f", "l"};
+  return std::any_of(std::begin(known), std::end(known), [&](const char* k) { return word == k; });
+}
+
+// The file without the lines whose statement CGAL's reader does not know (readers people use
+// skip those: `c 98 1.5` in a head scan), and how many there were and the first one.
+struct FilteredObj {
+  std::string text;
+  std::size_t skipped = 0;
+  std::size_t first_line = 0;
+  std::string first;
+};
+FilteredObj filter_obj(const std::filesystem::path& path) {
+  FilteredObj out;
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::size_t number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    std::istringstream iss(line);
+    std::string word;
+    if ((iss >> word) && word[0] != '#' && !known_obj_statement(word) &&
+        std::all_of(word.begin(), word.end(), [](char c) { return std::isprint(static_cast<unsigned char>(c)) != 0; })) {
+      if (out.skipped++ == 0) out.first_line = number, out.first = line.substr(0, 60);
+      continue;
+    }
+    out.text += line;
+    out.text += '\n';
+  }
+  return out;
+}
+
 // Why CGAL's OBJ reader refused the file: the first offending line, for a useful message.
 Error diagnose_obj(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -256,19 +294,11 @@ Error diagnose_obj(const std::filesystem::path& path) {
                                       path.string(), number));
     } else if (word == "f") {
       any_face = true;
-    } else {
-      // The statements CGAL's reader accepts (and ignores).
-      static const char* const known[] = {
-          "vt", "vn", "vp", "bevel", "lod", "ctech", "c_interp", "usemap", "usemtl", "stech", "d_interp", "mtllib",
-          "shadow_obj", "trace_obj", "o", "g", "s", "p", "cstype", "deg", "step", "bmat", "con", "curv", "curv2",
-          "surf", "parm", "trim", "hole", "scrv", "sp", "end", "surf_1", "q0_1", "q1_1", "curv2d_1", "surf_2",
-          "q0_2", "q1_2", "curv2d_2", "bsp", "bzp", "cdc", "cdp", "res"};
-      if (std::none_of(std::begin(known), std::end(known), [&](const char* k) { return word == k; }))
-        return format_error(path, fmt::format("line {}: unrecognised line '{}'", number, line.substr(0, 60)));
     }
+    // Other statements are skipped (filter_obj); they are not why the file was refused.
   }
   if (!any_vertex || !any_face) return format_error(path, "no vertices or no faces in the OBJ file");
-  return format_error(path, "not a valid OBJ file (bad face or unrecognised line)");
+  return format_error(path, "not a valid OBJ file (a bad face line?)");
 }
 
 // ---- Common ------------------------------------------------------------------------------
@@ -298,7 +328,7 @@ Result<TriangleMesh> to_mesh(const std::filesystem::path& path, Soup& soup) {
 
 }  // namespace
 
-Result<TriangleMesh> read_mesh(const std::filesystem::path& path) {
+Result<TriangleMesh> read_mesh(const std::filesystem::path& path, std::vector<std::string>* warnings) {
   std::error_code ec;
   const auto st = std::filesystem::status(path, ec);
   if (ec && ec != std::errc::no_such_file_or_directory)
@@ -334,7 +364,20 @@ Result<TriangleMesh> read_mesh(const std::filesystem::path& path) {
         Silence quiet;
         ok = CGAL::IO::read_OBJ(in, soup.points, soup.polygons, CGAL::parameters::verbose(false));
       }
-      if (!ok) return diagnose_obj(path);
+      if (!ok) {
+        // CGAL refuses statements it does not know; other readers skip them with a warning.
+        const FilteredObj filtered = filter_obj(path);
+        if (filtered.skipped > 0) {
+          soup = {};
+          std::istringstream again(filtered.text);
+          Silence quiet;
+          ok = CGAL::IO::read_OBJ(again, soup.points, soup.polygons, CGAL::parameters::verbose(false));
+        }
+        if (!ok) return diagnose_obj(path);
+        if (warnings)
+          warnings->push_back(fmt::format("{}: skipped {} line(s) with a statement the OBJ reader does not know (first: line {}, '{}')",
+                                          path.filename().string(), filtered.skipped, filtered.first_line, filtered.first));
+      }
     } else if (ext == ".ply") {
       if (Status s = check_ply_header(path, size); !s) return s.error();
       std::ifstream in(path, std::ios::binary);

@@ -106,9 +106,9 @@ Result<double> scale_factor(const MeshReport& report, const ScaleRequest& reques
 
 Result<PreparedModel> prepare_model(const std::filesystem::path& path, const ScaleRequest& request) {
   if (Status s = check_request(request); !s) return s.error();
-  Result<TriangleMesh> mesh = read_mesh(path);
-  if (!mesh) return mesh.error();
   PreparedModel model;
+  Result<TriangleMesh> mesh = read_mesh(path, &model.read_warnings);
+  if (!mesh) return mesh.error();
   model.input_report = analyze_mesh(*mesh);
   if (Status s = check_usable(model.input_report); !s)
     return make_error(s.error().code, path.filename().string() + ": " + s.error().message);

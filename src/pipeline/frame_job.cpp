@@ -283,7 +283,7 @@ Result<FrameJobResult> run_frame_job(const FrameJobOptions& o, const ProgressFn&
   out.report = {
       {"zomefab_version", kVersion},
       {"command", "frame"},
-      {"input", {{"path", std::filesystem::absolute(o.model).string()}, {"mesh", mesh_json(out.model.input_report)}}},
+      {"input", {{"path", std::filesystem::absolute(o.model).string()}, {"mesh", mesh_json(out.model.input_report)}, {"read_warnings", out.model.read_warnings}}},
       {"scale", {{"mm_per_file_unit", out.model.scale},
                  {"up", axis_name(out.model.up)},
                  {"requested_height_mm", o.scale.height_mm ? nlohmann::json(*o.scale.height_mm) : nlohmann::json(nullptr)},
