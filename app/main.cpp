@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
@@ -115,15 +116,19 @@ Status parse_weights(const std::string& text, EnergyWeights& w) {
     try {
       std::size_t used = 0;
       v[n] = std::stod(part, &used);
-      if (used != part.size() || v[n] < 0) throw std::invalid_argument(part);
+      if (used != part.size() || !std::isfinite(v[n]) || v[n] < 0) throw std::invalid_argument(part);
     } catch (...) {
       return make_error(ErrorCode::kInvalidArgument, "--weights takes four numbers >= 0: dist,reg,val,sim");
     }
     ++n;
-    if (comma == std::string::npos) break;
+    if (comma == std::string::npos) {
+      pos = std::string::npos;
+      break;
+    }
     pos = comma + 1;
   }
-  if (n != 4 || pos > text.size()) return make_error(ErrorCode::kInvalidArgument, "--weights takes four numbers >= 0: dist,reg,val,sim");
+  // Four numbers and nothing after them (a fifth is an error, not ignored).
+  if (n != 4 || pos != std::string::npos) return make_error(ErrorCode::kInvalidArgument, "--weights takes four numbers >= 0: dist,reg,val,sim");
   w = {v[0], v[1], v[2], v[3]};
   return {};
 }
@@ -230,11 +235,11 @@ void add_frame_options(CLI::App* cmd, FrameArgs& fa) {
   cmd->add_flag("--no-optimize", fa.no_optimize, "Keep the cube lattice (the paper's initialization) as it is");
   cmd->add_flag("--no-segments", fa.no_segments, "Do not give the model's SDF segments cubes of their own");
   cmd->add_option("--seed", fa.job.anneal.seed, "Random seed of the optimizer")->capture_default_str();
-  cmd->add_option("--t-end", fa.job.anneal.t_end, "Final temperature (T starts at --t-init, x0.99 every 100 proposals)")->capture_default_str();
-  cmd->add_option("--t-init", fa.job.anneal.t_init, "Initial temperature")->capture_default_str();
+  cmd->add_option("--t-end", fa.job.anneal.t_end, "Final temperature, > 0 (T starts at --t-init, x0.99 every --cooling-every proposals)")->capture_default_str();
+  cmd->add_option("--t-init", fa.job.anneal.t_init, "Initial temperature, > 0")->capture_default_str();
   cmd->add_option("--cooling-every", fa.job.anneal.cooling_every, "Proposals between two coolings (x0.99); more = a longer, better search")
       ->capture_default_str();
-  cmd->add_option("--weights", fa.weights, "Energy weights dist,reg,val,sim (default 1,100,1,1)");
+  cmd->add_option("--weights", fa.weights, "Energy weights dist,reg,val,sim, each >= 0 (default 1,10,0.1,1; the paper's authors used 1,100,1,1)");
   cmd->add_option("--distance", fa.distance, "Distance term: surface (each surface sample to its nearest ball) or nodes (paper Eq. 2)")
       ->check(CLI::IsMember({"surface", "nodes"}))->capture_default_str();
   cmd->add_option("--n-target", fa.job.anneal.energy.n_target, "Target number of parts (balls + struts); 0 = from the model")

@@ -172,5 +172,11 @@ TEST(Anneal, ParseInventory) {
   EXPECT_FALSE(parse_inventory("nosuchkit"));
   EXPECT_EQ(*parse_inventory("creator1:2")->balls, 120);
   EXPECT_FALSE(parse_inventory("basic:0"));
+  { std::ofstream(dir / "trailing.csv") << "part,count\nball,12abc\n"; }
+  { std::ofstream(dir / "crlf.csv") << "part,count\r\nball,12 \r\n"; }
+  EXPECT_FALSE(parse_inventory((dir / "trailing.csv").string()));  // not read as 12
+  auto crlf = parse_inventory((dir / "crlf.csv").string());
+  ASSERT_TRUE(crlf) << crlf.error().message;
+  EXPECT_EQ(*crlf->balls, 12);
   std::filesystem::remove_all(dir);
 }

@@ -222,6 +222,16 @@ TEST(Cli, BadInputGetsAOneLineReason) {
   EXPECT_EQ(run("frame " + kSpot + " --height -5 -o " + (d / "x").string()).code, 2);    // negative
   EXPECT_EQ(run("frame " + kSpot + " --height 400 --cube R1 -o " + (d / "x").string()).code, 2);
   EXPECT_EQ(run("nonsense").code, 2);
+  // Values the issue found slipping through: each refused with a one-line reason, nothing written.
+  { std::ofstream(d / "inv.csv") << "part,count\nball,12abc\n"; }
+  for (const std::string& bad : std::vector<std::string>{"--t-end 0", "--t-init 0", "--t-end -1", "--weights 1,2,3,4,5", "--weights 1,2,3", "--weights 1,nan,1,1",
+                                "--inventory " + (d / "inv.csv").string()}) {
+    const CliRun r = run("frame " + kSpot + " --height 400 -q " + bad + " -o " + (d / "x").string());
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.out;
+    EXPECT_EQ(r.out.rfind("zomefab: ", 0), 0u) << bad << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << bad << ": " << r.out;
+    EXPECT_FALSE(fs::exists(d / "x")) << bad;
+  }
   fs::remove_all(d);
 }
 

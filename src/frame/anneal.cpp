@@ -82,7 +82,10 @@ Result<Inventory> parse_inventory(const std::string& spec) {
     long long n = 0;
     try {
       std::size_t used = 0;
-      n = std::stoll(line.substr(comma + 1), &used);
+      std::string count = line.substr(comma + 1);
+      while (!count.empty() && std::isspace(static_cast<unsigned char>(count.back()))) count.pop_back();
+      n = std::stoll(count, &used);
+      if (used != count.size()) throw std::invalid_argument(count);  // "12abc" is not 12
     } catch (...) {
       return make_error(ErrorCode::kFormat, fmt::format("inventory {}: the count is not a number", where));
     }
