@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -232,6 +233,40 @@ TEST(Cli, BadInputGetsAOneLineReason) {
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << bad << ": " << r.out;
     EXPECT_FALSE(fs::exists(d / "x")) << bad;
   }
+  fs::remove_all(d);
+}
+
+TEST(Cli, AnInterruptedBuildLeavesTheOldFolderAndNoPartialOne) {
+  // SIGINT while the staged folder is being written or validated (`build --force` over an
+  // existing folder): the process ends by the signal, no staging folder stays, the old folder is
+  // untouched.
+  const fs::path d = temp_dir("interrupt");
+  fs::create_directories(d / "out");
+  { std::ofstream(d / "out" / "mine.txt") << "keep me"; }
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string out = (d / "out").string();
+    ::freopen("/dev/null", "w", stdout);
+    ::execl(ZOMEFAB_BINARY, ZOMEFAB_BINARY, "build", kSpot.c_str(), "--height", "250", "--force", "-q", "-o", out.c_str(), nullptr);
+    ::_exit(127);
+  }
+  const fs::path staging = d / (".out.partial-" + std::to_string(child));
+  bool seen = false;
+  int status = 0;
+  for (int k = 0; k < 600 * 200 && !seen; ++k) {  // up to 10 minutes
+    if (::waitpid(child, &status, WNOHANG) == child) break;
+    seen = fs::exists(staging);
+    if (!seen) ::usleep(5000);
+  }
+  ASSERT_TRUE(seen) << "the build ended before its staging folder appeared";
+  ::usleep(20000);
+  ::kill(child, SIGINT);
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << status;
+  EXPECT_FALSE(fs::exists(staging));
+  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().filename().string().find(".out."), std::string::npos) << e.path();
+  EXPECT_EQ(slurp(d / "out" / "mine.txt"), "keep me");
   fs::remove_all(d);
 }
 
