@@ -267,6 +267,8 @@ TEST(IoVzome, RejectsMalformedInput) {
       head + R"(<StrutCreation anchor="2 2 0 0 0 0" index="0" len="2 2"/>)" + tail,  // anchor not a ball
       head + R"(<StrutCreation anchor="0 0 0 0 0 0" index="0"/>)" + tail,
       head + R"(<SelectManifestation point="2 2 0 0 0 0"/>)" + tail,
+      head + R"(<ShowPoint point="4000000000000000000 0 0 0 0 0"/>)" + tail,  // past the bound
+      head + R"(<ShowPoint point="0 1000000 0 0 0 0"/><StrutCreation anchor="0 1000000 0 0 0 0" index="0" len="2 2"/>)" + tail,
       head + R"(<Symmetry/>)" + tail,
   };
   for (const std::string& xml : bad) {
@@ -330,6 +332,7 @@ TEST(IoVef, RejectsMalformedInput) {
       "vZome VEF 6 field golden 1 (0,1) (0,0) (0,0) (0,0) 0 0 1 5",                  // ball index out of range
       "vZome VEF 6 field golden 1 (0,1) (0,0) (x,0) (0,0) 0",                        // bad number
       "vZome VEF 6 field golden 1 (0,1) (1/2,0) (0,0) (0,0) 0",                      // not integral
+      "vZome VEF 6 field golden 1 (0,1) (0,4000000000000) (0,0) (0,0) 0",            // past the bound
       "vZome VEF 6 field golden 1 (0,1) (0,0) (0,0) (0,0) -1",                       // negative count
       "vZome VEF 6 field golden 1 (0,1) (0,0) (0,0) (0,0) 0 0 1 0 trailing",         // junk
   };
@@ -444,6 +447,9 @@ TEST(IoFrameJson, RejectsMalformedInput) {
   with("hole out of range", [](nlohmann::json& j) { j["struts"][0]["holes"][0] = 62; });
   with("position not integers", [](nlohmann::json& j) { j["balls"][1]["position"][0][0] = 1.5; });
   with("position wrong shape", [](nlohmann::json& j) { j["balls"][1]["position"] = "0 0 0 0 0 0"; });
+  // Coordinates past the bound (golden.hpp): they overflowed 64-bit arithmetic in validate.
+  with("position too far", [](nlohmann::json& j) { j["balls"][1]["position"][0][0] = 4000000000000000000LL; });
+  with("position just past the bound", [](nlohmann::json& j) { j["balls"][1]["position"][2][1] = kMaxFileCoordinate + 1; });
   with("missing transform", [](nlohmann::json& j) { j.erase("transform"); });
   with("bad rotation", [](nlohmann::json& j) { j["transform"]["rotation"][0][0] = 2.0; });
   with("rotation wrong type", [](nlohmann::json& j) { j["transform"]["rotation"] = 1; });

@@ -12,6 +12,12 @@ namespace zomefab {
 
 inline constexpr double kPhi = 1.6180339887498948482;
 
+// Largest |a| or |b| of a coordinate read from a file (frame.json, .vZome, VEF). A 2 m frame's
+// balls lie within a few thousand lattice units of the origin; with both parts below 10^6, the
+// products and sums of squares the geometry takes (about 10 terms of a·b) stay far inside 64 bits,
+// where unbounded input overflowed them in `validate` (undefined behaviour).
+inline constexpr std::int64_t kMaxFileCoordinate = 1'000'000;
+
 struct Golden {
   std::int64_t a = 0;  // rational part
   std::int64_t b = 0;  // coefficient of φ
@@ -26,6 +32,8 @@ struct Golden {
   // Exact sign (-1, 0, +1) of a + bφ.
   int sign() const;
   bool is_zero() const { return a == 0 && b == 0; }
+  // Both parts within ±kMaxFileCoordinate.
+  bool within_file_bound() const { return a >= -kMaxFileCoordinate && a <= kMaxFileCoordinate && b >= -kMaxFileCoordinate && b <= kMaxFileCoordinate; }
 
   friend constexpr Golden operator+(Golden x, Golden y) { return {x.a + y.a, x.b + y.b}; }
   friend constexpr Golden operator-(Golden x, Golden y) { return {x.a - y.a, x.b - y.b}; }

@@ -65,6 +65,8 @@ Result<GVec3> exact_position(const json& v, const std::string& where) {
     auto b = integer(c[1], where + "[" + std::to_string(i) + "][1]");
     if (!b) return b.error();
     g[i] = Golden{*a, *b};
+    if (!g[i].within_file_bound())
+      return bad(where + "[" + std::to_string(i) + "] is outside ±" + std::to_string(kMaxFileCoordinate) + " (no frame reaches that far)");
   }
   return GVec3{g[0], g[1], g[2]};
 }

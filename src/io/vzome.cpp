@@ -311,6 +311,8 @@ Status strut_creation(const pugi::xml_node& n, int edit, Model& model) {
   auto half = [](Golden g) { return Golden{g.a / 2, g.b / 2}; };
   const GVec3 end{half(end2.x), half(end2.y), half(end2.z)};
   if (end == *anchor) return format_error(where(n, edit) + " has zero length");
+  if (!end.x.within_file_bound() || !end.y.within_file_bound() || !end.z.within_file_bound())
+    return format_error(where(n, edit) + " ends outside ±" + std::to_string(kMaxFileCoordinate) + " lattice units (no frame reaches that far)");
   model.add_ball(end);
   model.add_strut(*anchor, end);
   return {};

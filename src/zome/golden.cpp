@@ -65,7 +65,9 @@ std::optional<Golden> Golden::parse(std::string_view a_text, std::string_view b_
   auto a = parse_integer(a_text);
   auto b = parse_integer(b_text);
   if (!a || !b) return std::nullopt;
-  return Golden{*a, *b};
+  const Golden g{*a, *b};
+  if (!g.within_file_bound()) return std::nullopt;  // text comes from files: bounded (golden.hpp)
+  return g;
 }
 
 bool operator<(const GVec3& p, const GVec3& q) {
