@@ -24,6 +24,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <new>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 
@@ -45,6 +47,14 @@
 #pragma GCC diagnostic ignored "-Wuse-after-free"
 
 namespace zomefab {
+
+namespace {
+// libmaxflow's error callback (an allocation failed), as an exception alpha_expansion turns into an error.
+struct MaxflowFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+[[noreturn]] void maxflow_failed(const char* message) { throw MaxflowFailed(message ? message : "allocation failed"); }
+}  // namespace
 namespace {
 
 Error invalid(const std::string& m) { return make_error(ErrorCode::kInvalidArgument, "graph cut: " + m); }
@@ -199,7 +209,9 @@ class Solver {
   template <class Cap>
   void run(int max_cycles, double scale, LabelingResult& out) {
     using G = maxflow::Graph<Cap, Cap, Cap>;
-    G g(static_cast<int>(std::min<int64_t>(max_nodes_, 1 << 30)), static_cast<int>(std::min<int64_t>(max_arcs_, 1 << 29)));
+    // Without an error function libmaxflow prints and calls exit(1) when an allocation fails
+    // (exit 1 means "validate found problems"); this one throws, and alpha_expansion reports it.
+    G g(static_cast<int>(std::min<int64_t>(max_nodes_, 1 << 30)), static_cast<int>(std::min<int64_t>(max_arcs_, 1 << 29)), &maxflow_failed);
     out.cycle_energy.push_back(energy_);
     for (int cycle = 0; cycle < max_cycles; ++cycle) {
       bool improved = false;
@@ -466,10 +478,17 @@ Result<LabelingResult> alpha_expansion(const LabelingProblem& problem, const Lab
 
   LabelingResult out;
   Solver solver(problem, std::move(initial));
-  if (options.integer_scale > 0)
-    solver.run<long long>(options.max_cycles, options.integer_scale, out);
-  else
-    solver.run<double>(options.max_cycles, 0.0, out);
+  try {
+    if (options.integer_scale > 0)
+      solver.run<long long>(options.max_cycles, options.integer_scale, out);
+    else
+      solver.run<double>(options.max_cycles, 0.0, out);
+  } catch (const MaxflowFailed& e) {
+    return make_error(ErrorCode::kInvalidArgument, std::string("graph cut: the max-flow graph could not be allocated (") + e.what() +
+                                                       "); out of memory: use a smaller model or a machine with more memory");
+  } catch (const std::bad_alloc&) {
+    return make_error(ErrorCode::kInvalidArgument, "graph cut: out of memory: use a smaller model or a machine with more memory");
+  }
 
   out.label = solver.label();
   Energy e = energy_of(problem, out.label);
