@@ -611,7 +611,7 @@ TEST_F(MeshFiles, ObjStatementsTheReaderDoesNotKnowAreSkippedWithAWarning) {
   std::string text = obj_text(cube);
   const std::size_t faces = text.find("\nf ");
   ASSERT_NE(faces, std::string::npos);
-  text.insert(faces + 1, "c 98 1.5\nweird statement\n");
+  text.insert(faces + 1, "c 98 1.5\nweird statement\nl 1 2\n");  // l: a polyline, not part of a surface
   text += "c 1 2\n";
   std::vector<std::string> warnings;
   Result<TriangleMesh> m = read_mesh(write("scan.obj", text), &warnings);
@@ -619,7 +619,7 @@ TEST_F(MeshFiles, ObjStatementsTheReaderDoesNotKnowAreSkippedWithAWarning) {
   EXPECT_EQ(m->triangles.size(), cube.triangles.size());
   EXPECT_EQ(m->vertices.size(), cube.vertices.size());
   ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_TRUE(contains(warnings[0], "skipped 3 line(s)")) << warnings[0];
+  EXPECT_TRUE(contains(warnings[0], "skipped 4 line(s)")) << warnings[0];
   EXPECT_TRUE(contains(warnings[0], "line 10, 'c 98 1.5'")) << warnings[0];
   // A clean file warns of nothing; a bad vertex is still refused, with its line.
   warnings.clear();

@@ -73,6 +73,10 @@ struct AnnealResult {
   double final_temperature = 0;
 };
 
+// The schedule's values: t_init and t_end finite and > 0, 0 < cooling < 1, cooling_every >= 1
+// (anneal_frame refuses others; callers that derive the schedule's length check first).
+Status check_schedule(const AnnealOptions& options);
+
 Result<AnnealResult> anneal_frame(const Frame& initial, const FreeRegion& region, const SurfaceSamples& samples,
                                   const AnnealOptions& options, const ProgressFn& progress = {});
 

@@ -107,10 +107,18 @@ std::vector<std::string> inventory_excess(const Frame& frame, const Inventory& i
   return out;
 }
 
+Status check_schedule(const AnnealOptions& o) {
+  if (!(std::isfinite(o.t_init) && o.t_init > 0) || !(std::isfinite(o.t_end) && o.t_end > 0) || !(o.cooling > 0 && o.cooling < 1) ||
+      o.cooling_every < 1)
+    return make_error(ErrorCode::kInvalidArgument,
+                      fmt::format("annealing needs --t-init > 0, --t-end > 0 (got {} and {}), a cooling between 0 and 1 and --cooling-every >= 1",
+                                  o.t_init, o.t_end));
+  return {};
+}
+
 Result<AnnealResult> anneal_frame(const Frame& initial, const FreeRegion& region, const SurfaceSamples& samples,
                                   const AnnealOptions& options, const ProgressFn& progress) {
-  if (!(options.t_init > 0) || !(options.t_end > 0) || !(options.cooling > 0 && options.cooling < 1) || options.cooling_every < 1)
-    return make_error(ErrorCode::kInvalidArgument, "annealing needs t_init > 0, t_end > 0, 0 < cooling < 1, cooling_every >= 1");
+  if (Status st = check_schedule(options); !st) return st.error();
   if (initial.balls.size() < 2) return make_error(ErrorCode::kInvalidArgument, "the frame to optimize has fewer than two balls");
   double weight_sum = 0;
   for (double w : options.move_weights) {

@@ -218,8 +218,9 @@ Status StagedOutput::commit() {
       return io_error("cannot move the old " + target_.string() + " aside: " + ec.message());
     }
   }
-  g_undo.active.store(false);  // the rename below either happens or not: nothing half-made stays
-  if (!old.empty()) g_undo.count.store(0), g_undo.active.store(true);  // only the move back
+  // A signal during this rename: before it, the staging folder goes and the old one comes back;
+  // after it, the unlinks find nothing and the old folder cannot move onto the new one (it stays
+  // beside it as .old-PID): the new folder is complete either way.
   fs::rename(staging_, target_, ec);
   g_undo.active.store(false);
   g_undo.old_aside.store(nullptr);

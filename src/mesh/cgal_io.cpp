@@ -232,7 +232,7 @@ bool known_obj_statement(const std::string& word) {
       "vt", "vn", "vp", "bevel", "lod", "ctech", "c_interp", "usemap", "usemtl", "stech", "d_interp", "mtllib",
       "shadow_obj", "trace_obj", "o", "g", "s", "p", "cstype", "deg", "step", "bmat", "con", "curv", "curv2",
       "surf", "parm", "trim", "hole", "scrv", "sp", "end", "surf_1", "q0_1", "q1_1", "curv2d_1", "surf_2",
-      "q0_2", "q1_2", "curv2d_2", "bsp", "bzp", "cdc", "cdp", "res", "v", "f", "l"};
+      "q0_2", "q1_2", "curv2d_2", "bsp", "bzp", "cdc", "cdp", "res", "v", "f"};
   return std::any_of(std::begin(known), std::end(known), [&](const char* k) { return word == k; });
 }
 

@@ -215,10 +215,10 @@ class Constrainer {
   // over a horn, a sock over a leg pass; a patch wrapping around a limb from one side fails:
   // no push puts it on over the frame inside. Drives splits and merges like the printer's fit;
   // not itself a failure at the end.
-  bool coverable(const Tris& tris) const {
-    if (!(s_.o.max_normal_spread_deg > 0)) return true;
+  // The directions a patch is tested along: its area-weighted mean normal and 26 spread ones.
+  std::vector<Eigen::Vector3d> push_directions(const Tris& tris, double& total) const {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    double total = 0;
+    total = 0;
     for (int t : tris) mean += s_.area[static_cast<std::size_t>(t)] * s_.normal[static_cast<std::size_t>(t)], total += s_.area[static_cast<std::size_t>(t)];
     std::vector<Eigen::Vector3d> dirs;
     if (mean.norm() > 1e-9 * std::max(total, 1e-300)) dirs.push_back(mean.normalized());
@@ -226,6 +226,12 @@ class Constrainer {
       for (int y = -1; y <= 1; ++y)
         for (int z = -1; z <= 1; ++z)
           if (x || y || z) dirs.push_back(Eigen::Vector3d(x, y, z).normalized());
+    return dirs;
+  }
+  bool coverable(const Tris& tris) const {
+    if (!(s_.o.max_normal_spread_deg > 0)) return true;
+    double total = 0;
+    const std::vector<Eigen::Vector3d> dirs = push_directions(tris, total);
     const double limit = std::cos(s_.o.max_normal_spread_deg * 3.14159265358979323846 / 180);
     bool normals = false;
     for (const Eigen::Vector3d& w : dirs) {
@@ -242,15 +248,8 @@ class Constrainer {
   // the frame (true when no frame is given).
   bool passes_frame(const Tris& tris) const {
     if (!s_.o.passes_frame || !(s_.o.max_normal_spread_deg > 0)) return true;
-    std::vector<Eigen::Vector3d> dirs;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     double total = 0;
-    for (int t : tris) mean += s_.area[static_cast<std::size_t>(t)] * s_.normal[static_cast<std::size_t>(t)], total += s_.area[static_cast<std::size_t>(t)];
-    if (mean.norm() > 1e-9 * std::max(total, 1e-300)) dirs.push_back(mean.normalized());
-    for (int x = -1; x <= 1; ++x)
-      for (int y = -1; y <= 1; ++y)
-        for (int z = -1; z <= 1; ++z)
-          if (x || y || z) dirs.push_back(Eigen::Vector3d(x, y, z).normalized());
+    const std::vector<Eigen::Vector3d> dirs = push_directions(tris, total);
     // The frame: the inner face's points (a shell thickness below each triangle's centroid; at
     // most ~4,000 of them) moved out along some direction miss it.
     std::vector<Eigen::Vector3d> inner;

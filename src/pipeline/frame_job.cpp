@@ -181,11 +181,7 @@ Result<FrameJobResult> run_frame_job(const FrameJobOptions& o, const ProgressFn&
   if (o.optimize) {
     AnnealOptions anneal = o.anneal;
     // Checked before the schedule's length is computed from them (log of 0 or of a negative ratio).
-    if (!(std::isfinite(anneal.t_init) && anneal.t_init > 0) || !(std::isfinite(anneal.t_end) && anneal.t_end > 0) ||
-        !(anneal.cooling > 0 && anneal.cooling < 1) || anneal.cooling_every < 1)
-      return make_error(ErrorCode::kInvalidArgument,
-                        fmt::format("annealing needs --t-init > 0, --t-end > 0 (got {} and {}), a cooling between 0 and 1 and --cooling-every >= 1",
-                                    anneal.t_init, anneal.t_end));
+    if (Status st = check_schedule(anneal); !st) return st.error();
     anneal.energy = energy;
     say(fmt::format("optimizing: N_target {:.0f}, {} proposals scheduled", energy.n_target,
                     static_cast<long long>(std::ceil(std::log(anneal.t_end / anneal.t_init) / std::log(anneal.cooling)) *
