@@ -31,9 +31,25 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MAXFLOW REQUIRED IMPORTED_TARGET maxflow)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 
-add_subdirectory(src)
-add_subdirectory(app)
+# libFuzzer targets for the readers of untrusted input (fuzz/, scripts/fuzz.sh): clang only, in a
+# build folder of their own. Off by default: the normal build and CI neither need nor see them.
+option(ZOMEFAB_FUZZ "Build the libFuzzer targets in fuzz/ (clang; library with ASan and UBSan)" OFF)
+if(ZOMEFAB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ZOMEFAB_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14); see scripts/fuzz.sh")
+  endif()
+  # The library is instrumented for coverage without libFuzzer's main; the targets add it.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
-enable_testing()
-add_subdirectory(tests)
-add_subdirectory(bench)
+add_subdirectory(src)
+if(ZOMEFAB_FUZZ)
+  add_subdirectory(fuzz)
+else()
+  add_subdirectory(app)
+
+  enable_testing()
+  add_subdirectory(tests)
+  add_subdirectory(bench)
+endif()
