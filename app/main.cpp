@@ -101,6 +101,7 @@ struct FrameArgs {
   std::string inventory;
   std::string weights;
   std::string distance = "surface";
+  std::string repair = "auto";
   bool no_optimize = false;
   bool no_segments = false;
   bool force = false, quiet = false;
@@ -161,6 +162,9 @@ Status prepare_frame_job(FrameArgs& a) {
     if (!inv) return inv.error();
     a.job.anneal.inventory = *inv;
   }
+  a.job.repair.mode = *parse_repair_mode(a.repair);  // CLI::IsMember checked the name
+  if (!(a.job.repair.alpha_mm >= 0) || !std::isfinite(a.job.repair.alpha_mm))
+    return make_error(ErrorCode::kInvalidArgument, "--wrap-alpha must be a number >= 0 (0 = from the model's size)");
   a.job.model = a.model;
   a.job.scale = a.scale.request();
   a.job.optimize = !a.no_optimize;
@@ -175,6 +179,11 @@ void print_frame_summary(const FrameArgs& a, const FrameJobResult& r) {
   for (const auto& v : m.mesh.vertices) box.extend(v);
   fmt::print("{}: scaled by {:.6g} to {:.0f} x {:.0f} x {:.0f} mm{}\n", a.model, m.scale, box.sizes().x(), box.sizes().y(),
              box.sizes().z(), m.flipped ? " (faces flipped to point outward)" : "");
+  if (m.repair.changed) {
+    fmt::print("{}: repaired (--repair {}): ", a.model, repair_mode_name(m.repair.mode));
+    for (std::size_t i = 0; i < m.repair.steps.size(); ++i) fmt::print("{}{}", i ? "; " : "", m.repair.steps[i]);
+    fmt::print("; the result lies within {:.2f} mm of the input (mean {:.2f} mm)\n", m.repair.max_deviation_mm, m.repair.mean_deviation_mm);
+  }
   if (m.repaired_self_intersections)
     fmt::print("{}: {} self-intersecting triangle pair(s) repaired (CGAL)\n", a.model, m.repaired_self_intersections);
   std::string parts;
@@ -223,6 +232,13 @@ void add_frame_options(CLI::App* cmd, FrameArgs& fa) {
   cmd->add_option("MODEL", fa.model, "Mesh file (OBJ, STL, PLY, OFF)")->required();
   fa.scale.add(cmd);
   cmd->add_option("-o,--output", fa.out, "Output folder (written completely or not at all)")->required();
+  cmd->add_option("--repair", fa.repair,
+                  "A mesh that is not a closed solid: auto (clean up, split non-manifold edges, fill holes, join overlapping "
+                  "parts; alpha wrap if that fails), wrap (always alpha wrap), none (refuse it)")
+      ->check(CLI::IsMember({"auto", "wrap", "none"}))->capture_default_str();
+  cmd->add_option("--wrap-alpha", fa.job.repair.alpha_mm,
+                  "Alpha wrap's alpha in mm (gaps narrower than this are bridged); 0 = diagonal/250 within 1-4 mm")
+      ->capture_default_str();
   cmd->add_option("--cube", fa.job.lattice.cube_part, "Cube edge strut of the initial lattice: B0, B1 or B2")->capture_default_str();
   cmd->add_option("--shell", fa.job.lattice.free_region.shell_thickness_mm, "Printed shell thickness in mm")->capture_default_str();
   cmd->add_option("--clearance", fa.job.lattice.free_region.clearance_mm, "Gap between the shell's inside and any Zome part, mm")

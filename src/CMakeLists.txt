@@ -12,6 +12,7 @@ add_library(zomefab_core STATIC
   frame/work_frame.cpp
   frame/anneal.cpp
   frame/coverage.cpp
+  frame/free_region.cpp
   frame/segment_init.cpp
   mesh/triangle_mesh.cpp
   mesh/mesh_check.cpp
@@ -22,6 +23,8 @@ add_library(zomefab_core STATIC
   mesh/cgal_segmentation.cpp
   mesh/cgal_intersect.cpp
   mesh/cgal_cleanup.cpp
+  mesh/cgal_repair.cpp
+  mesh/mesh_repair.cpp
   mesh/cgal_self_intersect.cpp
   mesh/cgal_boolean.cpp
   shell/offset_shell.cpp

@@ -6,6 +6,7 @@ add_executable(zomefab_tests
   test_catalogue.cpp
   test_collision.cpp
   test_mesh.cpp
+  test_repair.cpp
   test_cube_lattice.cpp
   test_io_roundtrip.cpp
   test_validate.cpp

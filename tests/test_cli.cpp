@@ -148,6 +148,23 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
     EXPECT_EQ(bad.code, 1) << bad.out;
     EXPECT_NE(bad.out.find("on its way in"), std::string::npos) << bad.out;
   }
+  // Same input, options and seed: the same files, byte for byte (report.json holds timings).
+  {
+    const CliRun again = run("build " + kSpot + " --height 250 --printer ultimaker3 -q -o " + (d / "again").string());
+    ASSERT_EQ(again.code, 0) << again.out;
+    int compared = 0;
+    for (const auto& e : fs::recursive_directory_iterator(d / "out")) {
+      if (!e.is_regular_file() || e.path().filename() == "report.json") continue;
+      const fs::path rel = fs::relative(e.path(), d / "out");
+      ASSERT_TRUE(fs::is_regular_file(d / "again" / rel)) << rel;
+      EXPECT_TRUE(slurp(e.path()) == slurp(d / "again" / rel)) << rel << " differs between two identical builds";
+      ++compared;
+    }
+    int files = 0;
+    for (const auto& e : fs::recursive_directory_iterator(d / "again")) files += e.is_regular_file() && e.path().filename() != "report.json";
+    EXPECT_EQ(files, compared);
+    EXPECT_GT(compared, 10);
+  }
   // A printer nothing fits: a clear message, no folder.
   const CliRun small = run("build " + kSpot + " --height 250 --printer custom:8x8x8 -q -o " + (d / "small").string());
   EXPECT_NE(small.code, 0);
@@ -171,14 +188,14 @@ TEST(Cli, ValidateRejectsATamperedFolder) {
   fs::remove_all(d);
 }
 
-TEST(Cli, BrokenSharedModelsAreRefusedClearly) {
+TEST(Cli, BrokenSharedModelsAreRefusedClearlyWithRepairNone) {
   const fs::path d = temp_dir("broken");
   struct Case {
     std::string file, expect;
   };
   for (const Case& c : {Case{"cow.obj", "non-manifold"}, Case{"stanford-bunny_original.obj", "open"},
                         Case{"teapot_newell.obj", "open"}}) {
-    const CliRun r = run("frame " + kMeshes + c.file + " --height 400 -o " + (d / c.file).string());
+    const CliRun r = run("frame " + kMeshes + c.file + " --height 400 --repair none -o " + (d / c.file).string());
     EXPECT_EQ(r.code, 2) << c.file << ": " << r.out;
     EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.file << ": " << r.out;
     EXPECT_FALSE(fs::exists(d / c.file)) << "a refused run left an output folder";

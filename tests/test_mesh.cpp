@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "shapes.hpp"
-#include "zomefab/free_region.hpp"
+#include "zomefab/surface_query.hpp"
 #include "zomefab/mesh.hpp"
 
 namespace zomefab {
@@ -784,7 +784,9 @@ TEST_F(MeshFiles, PrepareModelOrientsAndScales) {
   // Faults: the reason names the fault.
   TriangleMesh open = unit_cube();
   open.triangles.pop_back();
-  pm = prepare_model(write("open.obj", obj_text(open)), req);
+  RepairOptions refuse;
+  refuse.mode = RepairMode::kNone;  // test_repair.cpp: the default repairs it
+  pm = prepare_model(write("open.obj", obj_text(open)), req, refuse);
   ASSERT_FALSE(pm.ok());
   EXPECT_EQ(pm.error().code, ErrorCode::kInvalidMesh);
   EXPECT_TRUE(contains(pm.error().message, "open mesh")) << pm.error().message;
@@ -844,11 +846,15 @@ TEST_F(MeshFiles, PrepareModelRepairsASelfIntersectingSpike) {
   EXPECT_EQ(pm->mesh.triangles.size(), 1280u);
 }
 
-TEST_F(MeshFiles, PrepareModelRefusesWhatTheRepairLeaves) {
-  // CGAL 5.5's repair works on small patches of a fine mesh: it leaves a cube's corner through
-  // its bottom and two crossing boxes as they were. The reason names the fault and a place.
+TEST_F(MeshFiles, PrepareModelRefusesWhatTheRepairLeavesWithRepairNone) {
+  // CGAL 5.5's self-intersection repair works on small patches of a fine mesh: it leaves a cube's
+  // corner through its bottom and two crossing boxes as they were. With --repair none that is
+  // the end (the reason names the fault and a place); auto goes on (test_repair.cpp: the boxes'
+  // union; below: the pierced cube's alpha wrap).
   ScaleRequest req;
   req.height_mm = 100;
+  RepairOptions none;
+  none.mode = RepairMode::kNone;
   for (const auto& [name, mesh] : std::vector<std::pair<std::string, TriangleMesh>>{
            {"pierced.obj", test::make_pierced_cube()}, {"boxes.obj", test::make_overlapping_boxes()}}) {
     SCOPED_TRACE(name);
@@ -856,7 +862,7 @@ TEST_F(MeshFiles, PrepareModelRefusesWhatTheRepairLeaves) {
     const std::string before = slurp(p);
     const MeshReport input = self_intersection_report(*read_mesh(p));
     ASSERT_GT(input.self_intersecting_pairs, 0u);
-    Result<PreparedModel> pm = prepare_model(p, req);
+    Result<PreparedModel> pm = prepare_model(p, req, none);
     ASSERT_FALSE(pm.ok());
     EXPECT_EQ(pm.error().code, ErrorCode::kInvalidMesh);
     const std::string& msg = pm.error().message;
@@ -869,6 +875,14 @@ TEST_F(MeshFiles, PrepareModelRefusesWhatTheRepairLeaves) {
     EXPECT_FALSE(contains(msg, "\n")) << msg;
     EXPECT_TRUE(slurp(p) == before) << "the input was modified";
   }
+  // auto: the pierced cube, which no patch repair fixes, is wrapped (it cannot cross itself then).
+  Result<PreparedModel> pm = prepare_model(write("pierced.obj", obj_text(test::make_pierced_cube())), req);
+  ASSERT_TRUE(pm.ok()) << pm.error().message;
+  EXPECT_TRUE(pm->repair.wrapped);
+  const MeshReport wrapped = self_intersection_report(pm->mesh);
+  EXPECT_TRUE(wrapped.self_intersections_checked);
+  EXPECT_EQ(wrapped.self_intersecting_pairs, 0u);
+  EXPECT_TRUE(check_usable(wrapped).ok());
 }
 
 // ---- The shared meshes (facts from meshes/INDEX.md) --------------------------------------

@@ -7,7 +7,7 @@
 #include <map>
 
 #include "shapes.hpp"
-#include "zomefab/free_region.hpp"
+#include "zomefab/surface_query.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/pieces.hpp"
 #include "zomefab/connect.hpp"

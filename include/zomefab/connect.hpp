@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "zomefab/frame.hpp"
-#include "zomefab/free_region.hpp"
+#include "zomefab/surface_query.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/peg.hpp"
 #include "zomefab/status.hpp"

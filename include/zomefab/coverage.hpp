@@ -8,29 +8,10 @@
 
 #include "zomefab/frame.hpp"
 #include "zomefab/mesh.hpp"
+#include "zomefab/surface_query.hpp"
 #include "zomefab/surface_samples.hpp"
 
 namespace zomefab {
-
-// First hits of rays with a closed triangle mesh (CGAL AABB tree).
-class SurfaceRaycaster {
- public:
-  explicit SurfaceRaycaster(const TriangleMesh& mesh);
-  ~SurfaceRaycaster();
-  SurfaceRaycaster(SurfaceRaycaster&&) noexcept;
-  SurfaceRaycaster& operator=(SurfaceRaycaster&&) noexcept;
-  struct Hit {
-    double t;                  // distance along the (unit) direction
-    Eigen::Vector3d point;
-    Eigen::Vector3d normal;    // outward unit normal of the triangle hit
-    int triangle = -1;         // index of the triangle hit in the mesh given to the constructor
-  };
-  std::optional<Hit> first_hit(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir) const;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
 
 struct CoverageOptions {
   // A peg reaches from the shell's inner surface into a ball's free hole. Reach: at most one B1

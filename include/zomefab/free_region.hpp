@@ -1,32 +1,15 @@
 // The free region: the part of the model's interior deep enough below the surface to hold Zome
 // parts, leaving room for the printed shell and a clearance. Distances come from CGAL's AABB tree
-// over the model's triangles (exact closest points), with an inside test by ray casting.
+// over the model's triangles (SurfaceDistance, surface_query.hpp).
 #pragma once
 #include <Eigen/Core>
 #include <memory>
 
 #include "zomefab/frame.hpp"
 #include "zomefab/mesh.hpp"
+#include "zomefab/surface_query.hpp"
 
 namespace zomefab {
-
-// Signed distance to a closed, outward triangle mesh: positive inside.
-class SurfaceDistance {
- public:
-  explicit SurfaceDistance(const TriangleMesh& mesh);
-  ~SurfaceDistance();
-  SurfaceDistance(SurfaceDistance&&) noexcept;
-  SurfaceDistance& operator=(SurfaceDistance&&) noexcept;
-
-  double unsigned_distance(const Eigen::Vector3d& p) const;
-  bool inside(const Eigen::Vector3d& p) const;
-  double signed_distance(const Eigen::Vector3d& p) const;
-  Eigen::Vector3d closest_point(const Eigen::Vector3d& p) const;
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-};
 
 class DistanceField;  // distance_field.hpp
 

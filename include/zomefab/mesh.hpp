@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "zomefab/status.hpp"
@@ -90,9 +91,62 @@ Result<double> scale_factor(const MeshReport& report, const ScaleRequest& reques
 // Every vertex multiplied by `factor` (about the origin: the input's coordinates, scaled).
 TriangleMesh scaled(TriangleMesh mesh, double factor);
 
-// A mesh ready for the pipeline: read, checked, oriented outward, scaled to millimetres, free of
-// self-intersections (repaired with CGAL if needed; an error if the repair does not leave a
-// closed, manifold, consistently oriented mesh without them).
+// What to do with a mesh that cannot be used as it is (check_usable fails, or it intersects
+// itself and CGAL's self-intersection repair fails).
+enum class RepairMode {
+  kAuto,  // the least change that works: soup clean-up, non-manifold splits, hole filling, union
+          // of overlapping parts, self-intersection removal; the alpha wrap when those fail
+  kWrap,  // always rebuild the surface with CGAL's 3D alpha wrapping
+  kNone,  // refuse a mesh that is not usable as it is (self-intersections are still repaired)
+};
+std::optional<RepairMode> parse_repair_mode(std::string_view name);  // "auto", "wrap", "none"
+const char* repair_mode_name(RepairMode mode);
+
+struct RepairOptions {
+  RepairMode mode = RepairMode::kAuto;
+  // A boundary cycle (hole) is filled when its perimeter is at most this many times the model's
+  // bounding-box diagonal (4: any hole short of the model's whole outline; a box without its lid
+  // has 2.3). A longer one makes auto wrap. Filling beats wrapping an opening wider than alpha:
+  // the wrap would go round both sides of the sheet and make a hollow, two-sided model.
+  double max_hole_fraction = 4.0;
+  // The alpha wrap's alpha (openings and gaps narrower than about this are bridged) and offset
+  // (the wrap's distance outside the input), in millimetres; 0 = chosen from the model's size
+  // (alpha_mm: diagonal / 250, within 1-4 mm; offset_mm: alpha / 10). Both well under the
+  // 2.5 mm shell.
+  double alpha_mm = 0;
+  double offset_mm = 0;
+};
+
+// What the repair did, for the report and `zomefab info`.
+struct RepairReport {
+  RepairMode mode = RepairMode::kAuto;
+  bool changed = false;                 // the pipeline's mesh is not the input's (scaled) triangles
+  std::vector<std::string> steps;       // one line per step taken, in order
+  std::size_t merged_vertices = 0, removed_triangles = 0, split_vertices = 0;
+  std::size_t holes_filled = 0;
+  double largest_hole_filled_mm = 0;
+  std::size_t parts = 1;                // closed parts after clean-up and hole filling
+  std::size_t parts_dropped = 0;        // parts without volume (flaps, single triangles)
+  std::size_t parts_joined = 0;         // parts merged by the union
+  bool wrapped = false;
+  double alpha_mm = 0, offset_mm = 0;   // of the wrap, when wrapped
+  // Measured on the result: how far its surface lies from the input's triangles (max, mean; at
+  // its vertices and triangle centroids), in millimetres. 0 when nothing changed.
+  double max_deviation_mm = 0, mean_deviation_mm = 0;
+};
+
+// Makes a closed, 2-manifold, consistently oriented mesh (millimetres) out of `mesh`, a soup
+// whose faults analyze_mesh found, as RepairOptions says. Self-intersections are not looked
+// for here (prepare_model does that on the result). An error naming what was tried when no
+// step gives a usable mesh.
+Result<TriangleMesh> repair_mesh(const TriangleMesh& mesh, const RepairOptions& options, RepairReport& report);
+
+// The alpha wrap alone (RepairMode::kWrap, and auto's last resort): fills `report`'s wrap fields.
+Result<TriangleMesh> wrap_mesh(const TriangleMesh& mesh, const RepairOptions& options, RepairReport& report);
+
+// A mesh ready for the pipeline: read, checked, repaired if needed (RepairOptions), oriented
+// outward, scaled to millimetres, free of self-intersections (repaired with CGAL if needed; an
+// error if no repair leaves a closed, manifold, consistently oriented mesh without them).
 struct PreparedModel {
   TriangleMesh mesh;  // millimetres, outward
   MeshReport input_report;  // of the file; self-intersections of `mesh` before repair, points in file units
@@ -101,8 +155,10 @@ struct PreparedModel {
   std::size_t repaired_self_intersections = 0;  // triangle pairs of the input the repair removed
   Axis up = Axis::kY;
   std::vector<std::string> read_warnings;  // what the reader skipped (read_mesh)
+  RepairReport repair;                     // what was done to make the mesh usable
 };
-Result<PreparedModel> prepare_model(const std::filesystem::path& path, const ScaleRequest& request);
+Result<PreparedModel> prepare_model(const std::filesystem::path& path, const ScaleRequest& request,
+                                    const RepairOptions& repair = {});
 
 // Human-readable multi-line text of a report (for `zomefab info`).
 std::string format_report(const MeshReport& report);

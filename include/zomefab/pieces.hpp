@@ -57,13 +57,20 @@ struct CutPiece {
   // Voxel-sized closed specks the mesher left apart from the piece (removed) and their volume.
   std::size_t dropped_specks = 0;
   double dropped_volume_mm3 = 0;
-  // Pairs of its triangles that cross (CGAL), left by adaptive meshing: sub-voxel, which
-  // slicers repair; reported, not yet removed.
+  // Pairs of its triangles that cross (CGAL), left by adaptive meshing and the snap (sub-voxel):
+  // removed by CGAL's self-intersection repair (repaired_self_intersections); what is left
+  // when that repair fails (0 on the shared models) stays here, and validate refuses it.
   std::size_t self_intersections = 0;
+  std::size_t repaired_self_intersections = 0;
   // Outer-face vertices moved onto the input's planes (snap_to_input).
   std::size_t snapped_vertices = 0;
   // Zero-area triangles adaptive meshing left (T-junction fillers), removed by CGAL.
   std::size_t removed_degenerate = 0;
+  // When the mesher's surface was not a closed manifold (two sheets of the surface through one
+  // voxel: a slit or a touching limb narrower than a voxel), what repair_mesh did to make it one
+  // (its steps, "; "-joined); empty when nothing was needed. A piece it could not repair keeps
+  // closed_manifold false and the build stops (exit 3) with what was tried.
+  std::string repair;
 };
 
 struct CutResult {

@@ -30,6 +30,7 @@ namespace zomefab {
 struct FrameJobOptions {
   std::filesystem::path model;
   ScaleRequest scale;
+  RepairOptions repair;             // what to do with a mesh that is not a closed solid
   CubeLatticeOptions lattice;       // cube part, free region (shell, clearance), translations
   int fallback_rotations = 48;      // orientations tried when no cube fits along the model's axes
   int placement_rotations = 24;     // orientations scored by the energy (optimized runs)

@@ -14,6 +14,7 @@ enum class ErrorCode {
   kTooSmall,      // the model cannot hold one Zome cell at the requested size
   kInvalidArgument,
   kInvalidFrame,  // a frame or output folder fails validation
+  kInternal,      // a step failed on input that was accepted (ours or a library's fault): exit 3
 };
 
 struct Error {

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "zomefab/frame.hpp"
-#include "zomefab/free_region.hpp"
+#include "zomefab/surface_query.hpp"
 #include "zomefab/status.hpp"
 
 namespace zomefab {

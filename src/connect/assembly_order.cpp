@@ -10,7 +10,7 @@
 
 #include "connect/sweep_grid.hpp"
 #include "zomefab/connect.hpp"
-#include "zomefab/coverage.hpp"
+#include "zomefab/surface_query.hpp"
 
 namespace zomefab {
 

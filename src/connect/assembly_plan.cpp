@@ -16,7 +16,8 @@
 #include "connect/sweep_grid.hpp"
 #include "zomefab/boolean.hpp"
 #include "zomefab/connect.hpp"
-#include "zomefab/coverage.hpp"
+#include "zomefab/frame.hpp"
+#include "zomefab/surface_query.hpp"
 
 namespace zomefab {
 
@@ -260,7 +261,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
   });
   for (int i = 0; i < n; ++i)
     if (errors[static_cast<std::size_t>(i)])
-      return make_error(ErrorCode::kInvalidMesh, fmt::format("piece {}: its pegs could not be fused with it: {}", i + 1,
+      return make_error(ErrorCode::kInternal, fmt::format("piece {}: its pegs could not be fused with it: {}", i + 1,
                                                              errors[static_cast<std::size_t>(i)]->message));
   plan.seconds_fuse = since(t);
   for (double s : seconds) plan.fuse_max_piece_seconds = std::max(plan.fuse_max_piece_seconds, s);

@@ -18,7 +18,8 @@
 #include "connect/sweep_grid.hpp"
 #include "zomefab/collision.hpp"
 #include "zomefab/connect.hpp"
-#include "zomefab/coverage.hpp"
+#include "zomefab/frame.hpp"
+#include "zomefab/surface_query.hpp"
 
 namespace zomefab {
 

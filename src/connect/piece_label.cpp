@@ -7,7 +7,8 @@
 
 #include "zomefab/boolean.hpp"
 #include "zomefab/connect.hpp"
-#include "zomefab/free_region.hpp"
+#include "zomefab/frame.hpp"
+#include "zomefab/surface_query.hpp"
 #include "zomefab/label_text.hpp"
 
 namespace zomefab {

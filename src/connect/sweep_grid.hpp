@@ -12,7 +12,7 @@
 
 #include "zomefab/collision.hpp"
 #include "zomefab/connect.hpp"
-#include "zomefab/coverage.hpp"
+#include "zomefab/surface_query.hpp"
 #include "zomefab/frame.hpp"
 #include "zomefab/mesh.hpp"
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "mesh/cgal_intersect.hpp"
-#include "zomefab/free_region.hpp"
+#include "zomefab/surface_query.hpp"
 
 namespace zomefab {
 

@@ -8,7 +8,7 @@
 #include <limits>
 #include <vector>
 
-#include "zomefab/coverage.hpp"
+#include "zomefab/surface_query.hpp"
 
 namespace zomefab {
 

@@ -262,7 +262,7 @@ Status check_usable(const MeshReport& r) {
   if (!faults.empty()) {
     std::string msg;
     for (const auto& f : faults) msg += f + "; ";
-    msg += "repair it first (a later version of zomefab repairs)";
+    msg += "zomefab frame and build repair it (--repair auto, the default)";
     return make_error(ErrorCode::kInvalidMesh, msg);
   }
   // Volume relative to the size of the model, so that units do not matter.

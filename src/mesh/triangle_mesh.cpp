@@ -56,6 +56,12 @@ std::string self_intersection_text(const MeshReport& r, bool name_triangles = tr
   return s;
 }
 
+std::string repair_summary(const RepairReport& r) {
+  std::string s;
+  for (const auto& step : r.steps) s += (s.empty() ? "" : "; ") + step;
+  return s.empty() ? "no repair" : s;
+}
+
 }  // namespace
 
 TriangleMesh scaled(TriangleMesh mesh, double factor) {
@@ -104,46 +110,104 @@ Result<double> scale_factor(const MeshReport& report, const ScaleRequest& reques
   return *request.size_mm / from;
 }
 
-Result<PreparedModel> prepare_model(const std::filesystem::path& path, const ScaleRequest& request) {
+Result<PreparedModel> prepare_model(const std::filesystem::path& path, const ScaleRequest& request,
+                                    const RepairOptions& repair) {
   if (Status s = check_request(request); !s) return s.error();
   PreparedModel model;
   Result<TriangleMesh> mesh = read_mesh(path, &model.read_warnings);
   if (!mesh) return mesh.error();
+  const std::string name = path.filename().string();
   model.input_report = analyze_mesh(*mesh);
-  if (Status s = check_usable(model.input_report); !s)
-    return make_error(s.error().code, path.filename().string() + ": " + s.error().message);
+  const Status usable = check_usable(model.input_report);
+  // No triangles or non-finite coordinates: nothing to repair from (and no size to scale by).
+  if (!usable && (model.input_report.triangles == 0 || model.input_report.has_nan))
+    return make_error(usable.error().code, name + ": " + usable.error().message);
+  if (!usable && repair.mode == RepairMode::kNone)
+    return make_error(usable.error().code, name + ": " + usable.error().message + " (or leave out --repair none)");
   Result<double> factor = scale_factor(model.input_report, request);
   if (!factor) return factor.error();
   model.scale = *factor;
-  model.flipped = model.input_report.signed_volume < 0;
   model.up = request.up;
-  model.mesh = scaled(without_unreferenced(oriented_outward(std::move(*mesh), model.input_report)), model.scale);
+  TriangleMesh mm = scaled(without_unreferenced(std::move(*mesh)), model.scale);
+  model.repair.mode = repair.mode;
+  if (!usable || repair.mode == RepairMode::kWrap) {
+    Result<TriangleMesh> repaired = repair_mesh(mm, repair, model.repair);
+    if (!repaired) return make_error(ErrorCode::kInvalidMesh, name + ": cannot be repaired: " + repaired.error().message);
+    model.mesh = std::move(*repaired);
+  } else {
+    model.flipped = model.input_report.signed_volume < 0;
+    model.mesh = oriented_outward(std::move(mm), model.input_report);
+  }
 
   // Self-intersections are looked for in the mesh the pipeline uses (millimetres: rounding the
   // scaled coordinates could make or break a pair that barely touches; triangle indices are the
-  // file's) and reported in file units. Where the surface passes through itself the shell and the
-  // pieces follow neither sheet (horse.ply: the pieces missed the input by 1.7 mm there).
-  check_self_intersections(model.mesh, model.input_report);
-  for (auto& p : model.input_report.self_intersection_points) p /= model.scale;
-  if (model.input_report.self_intersecting_pairs == 0) return model;
-  const std::string found = path.filename().string() + ": self-intersections: " + self_intersection_text(model.input_report);
+  // file's unless the mesh was repaired) and reported in file units. Where the surface passes
+  // through itself the shell and the pieces follow neither sheet (horse.ply: the pieces missed
+  // the input by 1.7 mm there).
+  // A repaired mesh is not the file's: its own report decides (the file's could not be checked
+  // when it was open or non-manifold), and input_report keeps the file's figures.
+  MeshReport current = model.repair.changed ? analyze_mesh(model.mesh) : model.input_report;
+  check_self_intersections(model.mesh, current);
+  for (auto& p : current.self_intersection_points) p /= model.scale;
+  if (!model.repair.changed) model.input_report = current;
+  if (!current.self_intersections_checked)
+    return make_error(ErrorCode::kInternal, name + ": the repaired mesh is not closed and manifold (" + repair_summary(model.repair) + ")");
+  if (current.self_intersecting_pairs == 0) return model;
+  const std::string found = name + ": self-intersections: " + self_intersection_text(current, !model.repair.changed);
+  // Several closed parts crossing each other (a model exported as overlapping pieces): their
+  // union is the solid the user sees, where CGAL's self-intersection repair would cut them up.
+  if (repair.mode == RepairMode::kAuto && !model.repair.changed && model.input_report.components > 1) {
+    RepairReport joined;
+    Result<TriangleMesh> u = repair_mesh(model.mesh, repair, joined);
+    if (u) {
+      MeshReport c = analyze_mesh(*u);
+      check_self_intersections(*u, c);
+      if (c.self_intersections_checked && c.self_intersecting_pairs == 0) {
+        model.mesh = std::move(*u);
+        model.repair = std::move(joined);
+        model.repaired_self_intersections = current.self_intersecting_pairs;
+        return model;
+      }
+    }
+  }
+  std::string failed;
   TriangleMesh repaired = model.mesh;
-  if (!remove_self_intersections(repaired))
-    return make_error(ErrorCode::kInvalidMesh, found + "; CGAL could not take the mesh for repair");
-  repaired = without_unreferenced(std::move(repaired));
-  MeshReport after = analyze_mesh(repaired);
-  check_self_intersections(repaired, after);
-  if (Status s = check_usable(after); !s)
-    return make_error(ErrorCode::kInvalidMesh, found + "; CGAL's repair left a mesh that cannot be used: " + s.error().message);
-  if (!after.outward())
-    return make_error(ErrorCode::kInvalidMesh, found + "; CGAL's repair turned the mesh inside out");
-  if (!after.self_intersections_checked)
-    return make_error(ErrorCode::kInvalidMesh, found + "; the repaired mesh could not be re-checked");
-  if (after.self_intersecting_pairs > 0)
-    return make_error(ErrorCode::kInvalidMesh, found + "; CGAL's repair left " + self_intersection_text(after, false, 1 / model.scale) +
-                                                   "; repair it first");
-  model.mesh = std::move(repaired);
-  model.repaired_self_intersections = model.input_report.self_intersecting_pairs;
+  MeshReport after;
+  if (!remove_self_intersections(repaired)) {
+    failed = "CGAL could not take the mesh for repair";
+  } else {
+    repaired = without_unreferenced(std::move(repaired));
+    after = analyze_mesh(repaired);
+    check_self_intersections(repaired, after);
+    if (Status s = check_usable(after); !s)
+      failed = "CGAL's repair left a mesh that cannot be used: " + s.error().message;
+    else if (!after.outward())
+      failed = "CGAL's repair turned the mesh inside out";
+    else if (!after.self_intersections_checked)
+      failed = "the repaired mesh could not be re-checked";
+    else if (after.self_intersecting_pairs > 0)
+      failed = "CGAL's repair left " + self_intersection_text(after, false, 1 / model.scale);
+  }
+  if (failed.empty()) {
+    model.mesh = std::move(repaired);
+    model.repaired_self_intersections = current.self_intersecting_pairs;
+    return model;
+  }
+  // auto's last resort, as for any other fault: the alpha wrap (which cannot intersect itself).
+  if (repair.mode != RepairMode::kAuto || model.repair.wrapped) return make_error(ErrorCode::kInvalidMesh, found + "; " + failed + "; repair it first");
+  TriangleMesh input_mm = model.mesh;
+  std::vector<std::string> steps = std::move(model.repair.steps);
+  steps.push_back(fmt::format("CGAL's self-intersection repair failed ({})", failed));
+  model.repair = {};
+  model.repair.steps = std::move(steps);
+  Result<TriangleMesh> wrapped = wrap_mesh(input_mm, repair, model.repair);
+  if (!wrapped) return make_error(ErrorCode::kInvalidMesh, found + "; " + failed + "; then " + wrapped.error().message);
+  MeshReport w = analyze_mesh(*wrapped);
+  check_self_intersections(*wrapped, w);
+  if (!w.self_intersections_checked || w.self_intersecting_pairs > 0)
+    return make_error(ErrorCode::kInvalidMesh, found + "; " + failed + "; the alpha wrap intersects itself");
+  model.mesh = std::move(*wrapped);
+  model.flipped = false;
   return model;
 }
 

@@ -340,7 +340,7 @@ Result<DistanceField> DistanceField::build(const TriangleMesh& mesh, const Dista
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::kInvalidArgument, "distance field: out of memory; use larger voxels than " + fmt_double(h) + " mm");
   } catch (const std::exception& e) {
-    return make_error(ErrorCode::kInvalidMesh, std::string("distance field: OpenVDB failed: ") + e.what());
+    return make_error(ErrorCode::kInternal, std::string("distance field: OpenVDB failed: ") + e.what());
   }
   if (!impl->grid || impl->grid->tree().activeVoxelCount() == 0)
     return make_error(ErrorCode::kInvalidMesh, "distance field: the mesh gave an empty volume (no closed surface at " + fmt_double(h) + " mm voxels?)");

@@ -209,7 +209,7 @@ Result<RefinedMesh> refine_long_edges(const TriangleMesh& mesh, double max_edge_
     for (std::size_t e = 0; e < 3; ++e) {
       const auto it = at_edge.find(edge_key(tris[t][e], tris[t][(e + 1) % 3]));
       if (it != at_edge.end() && it->second[0] >= 0 && it->second[1] >= 0)
-        return make_error(ErrorCode::kInvalidMesh, "refine: an edge is shared by more than two triangles");
+        return make_error(ErrorCode::kInternal, "refine: an edge is shared by more than two triangles");
     }
     attach(static_cast<int>(t));
   }

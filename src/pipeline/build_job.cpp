@@ -123,12 +123,14 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   for (int i = 0; i < n; ++i) {
     const CutPiece& c = out.cut.pieces[static_cast<std::size_t>(i)];
     if (!c.closed_manifold || c.components != 1)
-      bad.push_back(fmt::format("{}: the cut solid is not one closed manifold ({} components)", piece_name(i, n), c.components));
+      bad.push_back(fmt::format("{}: the cut solid is not one closed manifold ({} components){}", piece_name(i, n), c.components,
+                                c.repair.empty() ? std::string() : "; repair: " + c.repair));
   }
   if (!bad.empty()) {
+    // The model was accepted: a piece the cut cannot make is ours to fix (exit 3), not the user's.
     std::string list;
     for (const auto& b : bad) list += "\n  " + b;
-    return make_error(ErrorCode::kInvalidMesh, fmt::format("{} piece(s) failed:{}", bad.size(), list));
+    return make_error(ErrorCode::kInternal, fmt::format("{} piece(s) failed:{}", bad.size(), list));
   }
   say(fmt::format("pegs for {} pieces: directions among the 62 holes, exact booleans, the assembly order", n));
   std::vector<TriangleMesh> solids;
@@ -357,7 +359,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   if (!bad.empty()) {
     std::string list;
     for (const auto& b : bad) list += "\n  " + b;
-    return make_error(ErrorCode::kInvalidMesh, fmt::format("{} piece(s) failed:{}", bad.size(), list));
+    return make_error(ErrorCode::kInternal, fmt::format("{} piece(s) failed:{}", bad.size(), list));
   }
   // What the connectors could not do is reported, not fatal: the folder says it (assembly.md,
   // report.json) and `zomefab validate` refuses it.
@@ -467,6 +469,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"min_feature_mm", co.min_feature_mm},
       {"snapped_vertices", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.snapped_vertices; })},
       {"self_intersecting_pairs", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.self_intersections; })},
+      {"repaired_self_intersecting_pairs", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.repaired_self_intersections; })},
       {"thin_walls_thickened", {{"triangles", out.cut.thin_wall_triangles}, {"area_mm2", out.cut.thin_wall_area_mm2}}},
       {"narrow_gaps_widened", {{"triangles", out.cut.thin_gap_triangles}, {"area_mm2", out.cut.thin_gap_area_mm2}}},
       {"kerf_mm", co.kerf_mm},

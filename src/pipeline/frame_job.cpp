@@ -61,6 +61,24 @@ nlohmann::json parts_json(const Frame& f) {
   return {{"balls", f.balls.size()}, {"struts", f.struts.size()}, {"parts", parts}, {"valence_histogram", h}};
 }
 
+nlohmann::json repair_json(const RepairReport& r) {
+  nlohmann::json j = {{"mode", repair_mode_name(r.mode)}, {"changed", r.changed}, {"steps", r.steps}};
+  if (!r.changed) return j;
+  j.update({{"merged_vertices", r.merged_vertices},
+            {"removed_triangles", r.removed_triangles},
+            {"split_vertices", r.split_vertices},
+            {"holes_filled", r.holes_filled},
+            {"largest_hole_filled_mm", r.largest_hole_filled_mm},
+            {"parts", r.parts},
+            {"parts_dropped", r.parts_dropped},
+            {"parts_joined", r.parts_joined},
+            {"wrapped", r.wrapped},
+            {"max_deviation_mm", r.max_deviation_mm},
+            {"mean_deviation_mm", r.mean_deviation_mm}});
+  if (r.wrapped) j.update({{"alpha_mm", r.alpha_mm}, {"offset_mm", r.offset_mm}});
+  return j;
+}
+
 }  // namespace
 
 Result<FrameJobResult> run_frame_job(const FrameJobOptions& o, const ProgressFn& progress,
@@ -71,7 +89,7 @@ Result<FrameJobResult> run_frame_job(const FrameJobOptions& o, const ProgressFn&
   const auto t0 = Clock::now();
   FrameJobResult out;
   say("reading " + o.model.string());
-  auto model = prepare_model(o.model, o.scale);
+  auto model = prepare_model(o.model, o.scale, o.repair);
   if (!model) return model.error();
   out.model = std::move(*model);
   const TriangleMesh& mesh = out.model.mesh;
@@ -86,18 +104,42 @@ Result<FrameJobResult> run_frame_job(const FrameJobOptions& o, const ProgressFn&
   Eigen::AlignedBox3d box0;
   for (const auto& v : mesh.vertices) box0.extend(v);
   const double voxel = std::max(o.field_voxel_mm, std::cbrt(box0.volume() / 6e7));
-  auto field = DistanceField::build(mesh, voxel);
-  if (!field) return field.error();
-  const double t_field = since(t1);
-  const FreeRegion region(surface, o.lattice.free_region, &*field);
+  auto built = DistanceField::build(mesh, voxel);
+  if (!built) return built.error();
   const SurfaceSamples samples = sample_surface(mesh, o.energy_samples, 1);
+  // The field's bounds hold where OpenVDB's sign is right. A pocket or slit narrower than a voxel
+  // (ogre.obj's mouth and eyelids after the repair's union) is filled in by its flood fill, and
+  // the field then calls a point deep that is 4 mm from the pocket's wall: the optimizer put
+  // balls there and the frame failed its own exact check. Tested where it matters, just inside
+  // the surface samples (one and two free-region depths in): a field wrong at any of them is
+  // not used (every test is then exact: slower, never wrong).
+  const DistanceField* field = &*built;
+  std::size_t field_misses = 0;
+  {
+    const double depth = o.lattice.free_region.depth_mm();
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      for (double d : {depth, 2 * depth}) {
+        const Eigen::Vector3d p = samples.points[i] - d * samples.normals[i];
+        const DistanceField::Bounds b = built->bounds(p);
+        const double exact = surface.signed_distance(p);
+        if (exact < b.lower - 1e-6 || exact > b.upper + 1e-6) ++field_misses;
+      }
+    if (field_misses > 0) {
+      say(fmt::format("the distance field disagrees with the exact distance at {} of {} test points (a pocket narrower than "
+                      "its {:.1f} mm voxels): exact distances only",
+                      field_misses, 2 * samples.size(), voxel));
+      field = nullptr;
+    }
+  }
+  const double t_field = since(t1);
+  const FreeRegion region(surface, o.lattice.free_region, field);
   EnergyOptions energy = o.anneal.energy;
   if (energy.n_target <= 0) energy.n_target = default_n_target(samples.area, energy.d_norm_mm);
 
   // Initial frame: the paper's cube lattice. Optimized runs also choose the frame's orientation,
   // scoring each candidate's best lattice by the energy; plain runs keep the model's axes.
   CubeLatticeOptions lattice = o.lattice;
-  lattice.field = &*field;
+  lattice.field = field;
   if (o.optimize && o.placement_rotations > 1) lattice.rotations = spread_rotations(o.placement_rotations);
   say(fmt::format("scaled by {:.6g} (file units to mm); filling with {} cubes in {} orientation(s)", out.model.scale,
                   lattice.cube_part, lattice.rotations.size()));
@@ -285,7 +327,8 @@ Result<FrameJobResult> run_frame_job(const FrameJobOptions& o, const ProgressFn&
   out.report = {
       {"zomefab_version", kVersion},
       {"command", "frame"},
-      {"input", {{"path", std::filesystem::absolute(o.model).string()}, {"mesh", mesh_json(out.model.input_report)}, {"read_warnings", out.model.read_warnings}}},
+      {"input", {{"path", std::filesystem::absolute(o.model).string()}, {"mesh", mesh_json(out.model.input_report)}, {"read_warnings", out.model.read_warnings},
+                 {"repair", repair_json(out.model.repair)}}},
       {"scale", {{"mm_per_file_unit", out.model.scale},
                  {"up", axis_name(out.model.up)},
                  {"requested_height_mm", o.scale.height_mm ? nlohmann::json(*o.scale.height_mm) : nlohmann::json(nullptr)},
@@ -297,7 +340,8 @@ Result<FrameJobResult> run_frame_job(const FrameJobOptions& o, const ProgressFn&
                     {"shell_thickness_mm", lattice.free_region.shell_thickness_mm},
                     {"clearance_mm", lattice.free_region.clearance_mm},
                     {"offset_steps", lattice.offset_steps},
-                    {"translations_tried", tried}}},
+                    {"translations_tried", tried},
+                    {"distance_field", {{"voxel_mm", voxel}, {"test_points", 2 * samples.size()}, {"misses", field_misses}, {"used", field != nullptr}}}}},
       {"frame", parts_json(frame)},
       {"timing_s", timing},
   };

@@ -41,13 +41,13 @@
 #include <vector>
 
 #include <Eigen/Eigenvalues>
+#include <fmt/format.h>
 #include <openvdb/tools/Morphology.h>
 
 #include "mesh/cgal_cleanup.hpp"
 #include "mesh/cgal_self_intersect.hpp"
 #include "shell/shell_band.hpp"
-#include "zomefab/coverage.hpp"
-#include "zomefab/free_region.hpp"
+#include "zomefab/surface_query.hpp"
 
 namespace zomefab {
 
@@ -506,6 +506,59 @@ SnapResult snap_to_input(TriangleMesh& m, const detail::DistanceBand& band, cons
   return out;
 }
 
+// CGAL's self-intersection repair on a piece's crossing triangles (a few sub-voxel pairs, at
+// creases and where the snap met the mesher's merging). Kept only if it leaves the piece
+// closed, manifold, without degenerate triangles, in as many components and crossing nowhere.
+void remove_crossings(CutPiece& piece) {
+  TriangleMesh fixed = piece.mesh;
+  if (!remove_self_intersections(fixed)) return;
+  MeshReport r = analyze_mesh(fixed);
+  if (r.degenerate_triangles > 0 && remove_degenerate_triangles(fixed)) r = analyze_mesh(fixed);
+  const std::size_t components = analyze_mesh(piece.mesh).components;
+  if (!r.closed() || !r.manifold() || !r.consistently_oriented() || r.degenerate_triangles > 0 || r.components != components)
+    return;
+  const std::optional<std::size_t> left = count_self_intersections(fixed, nullptr);
+  if (!left || *left > 0) return;
+  piece.mesh = std::move(fixed);
+  piece.repaired_self_intersections = piece.self_intersections;
+  piece.self_intersections = 0;
+}
+
+// A piece the mesher left open or non-manifold (where two sheets of the surface pass through
+// one voxel, marching cubes' ambiguous cells join them): the mesh repair's small steps (split the
+// shared edges and vertices, close the slivers of holes that leaves, drop flaps), else an alpha
+// wrap at one voxel, which bridges nothing wider than the mesher could resolve. Kept only if
+// the result is one closed manifold with the volume of the piece within 1 %.
+void repair_piece(CutPiece& piece, double voxel_mm) {
+  const MeshReport before = analyze_mesh(piece.mesh);
+  RepairOptions ro;
+  Eigen::AlignedBox3d box;
+  for (const auto& v : piece.mesh.vertices) box.extend(v);
+  ro.max_hole_fraction = std::min(0.5, 10 * voxel_mm / std::max(box.diagonal().norm(), 1e-9));
+  ro.alpha_mm = voxel_mm;
+  ro.offset_mm = voxel_mm / 20;
+  RepairReport rr;
+  Result<TriangleMesh> fixed = repair_mesh(piece.mesh, ro, rr);
+  if (!fixed) {
+    piece.repair = "failed: " + fixed.error().message;
+    return;
+  }
+  MeshReport r = analyze_mesh(*fixed);
+  if (r.degenerate_triangles > 0 && remove_degenerate_triangles(*fixed)) r = analyze_mesh(*fixed);
+  std::string steps;
+  for (const auto& s : rr.steps) steps += (steps.empty() ? "" : "; ") + s;
+  if (!(r.closed() && r.manifold() && r.consistently_oriented() && r.degenerate_triangles == 0) || r.components != 1 ||
+      !(std::abs(r.signed_volume - before.signed_volume) <= 0.01 * std::abs(before.signed_volume))) {
+    piece.repair = fmt::format("failed: {} gave {} components, {:.1f} mm³ for {:.1f} mm³", steps, r.components, r.signed_volume,
+                               before.signed_volume);
+    return;
+  }
+  piece.mesh = std::move(*fixed);
+  piece.repair = steps;
+  piece.components = 1;
+  piece.closed_manifold = true;
+}
+
 }  // namespace
 
 double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& options) {
@@ -748,9 +801,14 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
         crossing = count_self_intersections(piece.mesh, nullptr);
       }
       piece.self_intersections = crossing.value_or(0);
+      if (piece.self_intersections > 0) remove_crossings(piece);
       report = analyze_mesh(piece.mesh);
       piece.components = report.components;
       piece.closed_manifold = report.closed() && report.manifold() && report.consistently_oriented() && report.degenerate_triangles == 0;
+      if (!piece.closed_manifold && piece.components == 1) {
+        repair_piece(piece, h);
+        report = analyze_mesh(piece.mesh);
+      }
       piece.volume_mm3 = report.signed_volume;
       out.pieces.push_back(std::move(piece));
     }
@@ -822,7 +880,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::kInvalidArgument, "pieces: out of memory; use larger voxels than " + fmt_mm(h) + " mm");
   } catch (const std::exception& e) {
-    return make_error(ErrorCode::kInvalidMesh, std::string("pieces: OpenVDB failed: ") + e.what());
+    return make_error(ErrorCode::kInternal, std::string("pieces: OpenVDB failed: ") + e.what());
   }
 
   // Input -> pieces: every input triangle's corners and centroid to the nearest piece. One

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "shell/shell_band.hpp"
-#include "zomefab/free_region.hpp"
+#include "zomefab/surface_query.hpp"
 #include "zomefab/shell.hpp"
 
 namespace zomefab {
@@ -72,13 +72,13 @@ Result<Shell> make_shell(const TriangleMesh& outer_mm, const ShellOptions& optio
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::kInvalidArgument, "shell: out of memory; use larger voxels than " + fmt_mm(h) + " mm");
   } catch (const std::exception& e) {
-    return make_error(ErrorCode::kInvalidMesh, std::string("shell: OpenVDB failed: ") + e.what());
+    return make_error(ErrorCode::kInternal, std::string("shell: OpenVDB failed: ") + e.what());
   }
 
   if (!inner.triangles.empty()) {
     const MeshReport report = analyze_mesh(inner);
     if (!report.closed() || !report.manifold() || !report.consistently_oriented())
-      return make_error(ErrorCode::kInvalidMesh, "shell: the inner surface at " + fmt_mm(h) + " mm voxels is not a closed consistent manifold (" +
+      return make_error(ErrorCode::kInternal, "shell: the inner surface at " + fmt_mm(h) + " mm voxels is not a closed consistent manifold (" +
                                                      std::to_string(report.open_edges) + " open edges, " +
                                                      std::to_string(report.nonmanifold_edges) + " non-manifold edges, " +
                                                      std::to_string(report.nonmanifold_vertices) + " non-manifold vertices, " +

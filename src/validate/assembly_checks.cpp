@@ -17,7 +17,8 @@
 #include "connect/sweep_grid.hpp"
 #include "validate/assembly_checks.hpp"
 #include "zomefab/connect.hpp"
-#include "zomefab/free_region.hpp"
+#include "zomefab/frame.hpp"
+#include "zomefab/surface_query.hpp"
 #include "zomefab/peg.hpp"
 
 namespace zomefab {

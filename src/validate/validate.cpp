@@ -1,3 +1,4 @@
+#include "zomefab/free_region.hpp"
 #include "zomefab/validate.hpp"
 
 #include <fmt/format.h>
@@ -255,6 +256,18 @@ void check_piece_file(const std::filesystem::path& dir, const Eigen::Vector3d& b
     solid = false;
   }
   if (r.components != 1) add("piece meshes", fmt::format("{} has {} components, not one", p.file, r.components));
+  if (solid) {
+    // Crossing triangles make a slicer guess which side is inside (CGAL, exact predicates, on
+    // the file's float coordinates).
+    MeshReport crossing = r;
+    check_self_intersections(*mesh, crossing);
+    if (crossing.self_intersecting_pairs > 0) {
+      const Eigen::Vector3d at = crossing.self_intersection_points.front();
+      add("piece meshes", fmt::format("{} has {} self-intersecting triangle pair(s) (e.g. triangles {} and {} at {})", p.file,
+                                      crossing.self_intersecting_pairs, crossing.self_intersection_examples.front()[0],
+                                      crossing.self_intersection_examples.front()[1], fmt_vec(at)));
+    }
+  }
   p.volume = r.signed_volume;
   if (!(p.listed_volume > 0))
     add("piece volumes", fmt::format("pieces.json lists volume_mm3 {} (not a positive volume)", p.listed_volume));

@@ -1,0 +1,118 @@
+#!/usr/bin/env python3
+"""The robustness corpus (issue 10): `zomefab build` then `zomefab validate` on every shared model
+(watertight and broken) at several heights on several printers; prints the Markdown table that
+docs/results.md keeps ("Robustness corpus") and writes it, with one JSON line per run, to OUT.
+
+Usage: scripts/corpus.py OUT [--heights 300,400,600] [--printers ultimaker3,prusa-mk4]
+                             [--models a.obj,b.ply] [--jobs 1] [--bin build/zomefab] [build options...]
+
+A run is "ok" when build and validate both exit 0; otherwise the exit code and the first line of
+the message are recorded (exit 2 = refused as bad input, with its reason; 3 = internal: a bug).
+Runs already in OUT/runs.jsonl with the same model, height, printer and options are not redone
+(delete the file to start again)."""
+import argparse
+import concurrent.futures
+import json
+import os
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+MESHES = os.path.join(HERE, "..", "shared", "meshes")
+WATERTIGHT = ["armadillo.obj", "bunny.obj", "cheburashka.obj", "fandisk.obj", "homer.obj", "horse.ply", "kitten.obj",
+              "max-planck.obj", "nefertiti.obj", "rocker-arm.obj", "spot.obj", "teapot_closed.stl"]
+BROKEN = ["beast.obj", "cow.obj", "ogre.obj", "stanford-bunny_original.obj", "suzanne.obj", "teapot_newell.obj"]
+
+
+def run_one(binary, model, height, printer, extra, out):
+    name = f"{os.path.splitext(model)[0]}-{height}-{printer}"
+    folder = os.path.join(out, name)
+    cmd = [binary, "build", os.path.join(MESHES, model), "--height", str(height), "--printer", printer, "-o", folder,
+           "--force", "-q"] + extra
+    t0 = time.time()
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    stdout, stderr = p.communicate()
+    seconds = time.time() - t0
+    rec = {"model": model, "height": height, "printer": printer, "options": extra, "build_exit": p.returncode,
+           "seconds": round(seconds, 1)}
+    if p.returncode != 0:
+        lines = [l for l in stderr.splitlines() if l.strip()]
+        rec["message"] = lines[-1] if lines else ""
+        return rec
+    v = subprocess.run([binary, "validate", folder, "-q"], capture_output=True, text=True)
+    rec["validate_exit"] = v.returncode
+    if v.returncode != 0:
+        rec["message"] = (v.stderr.strip().splitlines() or [""])[0]
+    try:
+        rep = json.load(open(os.path.join(folder, "report.json")))
+        b = rep["build"]
+        c = b["connectors"]
+        rec.update({"pieces": b["pieces"], "in_order": c["pieces_in_order"], "peak_mb": round(b["peak_memory_mb"]["total"]),
+                    "total_s": round(b["timing_s"]["total"], 1), "outer_hausdorff_mm": round(b["outer_hausdorff_mm"], 2),
+                    "self_intersecting_pairs": b.get("self_intersecting_pairs", 0)})
+        r = rep["input"].get("repair", {})
+        if r.get("changed"):
+            rec["repair"] = "; ".join(r.get("steps", []))
+            rec["repair_max_mm"] = round(r.get("max_deviation_mm", 0), 2)
+    except (OSError, KeyError, ValueError) as e:
+        rec["message"] = f"no report: {e}"
+    return rec
+
+
+def status(r):
+    if r["build_exit"] != 0:
+        return f"exit {r['build_exit']}: {r.get('message', '')[:160]}"
+    if r.get("validate_exit", 0) != 0:
+        return f"validate exit {r['validate_exit']}: {r.get('message', '')[:160]}"
+    return "ok"
+
+
+def table(records):
+    lines = ["| model | height (mm) | printer | result | pieces | in order | outer Hausdorff (mm) | repair (max deviation) | total (s) | peak (MB) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted(records, key=lambda r: (r["model"], r["printer"], r["height"])):
+        ok = status(r) == "ok"
+        rep = f"{r['repair']} ({r['repair_max_mm']} mm)" if r.get("repair") else "-"
+        lines.append(f"| {r['model']} | {r['height']} | {r['printer']} | {status(r)} | {r.get('pieces', '-') if ok else '-'} | "
+                     f"{str(r.get('in_order', '-')) + ' / ' + str(r.get('pieces')) if ok else '-'} | {r.get('outer_hausdorff_mm', '-') if ok else '-'} | "
+                     f"{rep} | {r.get('total_s', r['seconds'])} | {r.get('peak_mb', '-')} |")
+    return "\n".join(lines)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("out")
+    ap.add_argument("--heights", default="300,400,600")
+    ap.add_argument("--printers", default="ultimaker3,prusa-mk4")
+    ap.add_argument("--models", default=",".join(WATERTIGHT + BROKEN))
+    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--bin", default=os.path.join(HERE, "build", "zomefab"))
+    args, extra = ap.parse_known_args()
+    os.makedirs(args.out, exist_ok=True)
+    log = os.path.join(args.out, "runs.jsonl")
+    done = []
+    if os.path.exists(log):
+        done = [json.loads(l) for l in open(log) if l.strip()]
+    key = lambda m, h, p: (m, int(h), p, tuple(extra))
+    have = {key(r["model"], r["height"], r["printer"]) for r in done if tuple(r.get("options", [])) == tuple(extra)}
+    todo = [(m, int(h), p) for p in args.printers.split(",") for h in args.heights.split(",") for m in args.models.split(",")
+            if key(m, h, p) not in have]
+    records = [r for r in done if tuple(r.get("options", [])) == tuple(extra)]
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+        futures = {pool.submit(run_one, args.bin, m, h, p, extra, args.out): (m, h, p) for m, h, p in todo}
+        for f in concurrent.futures.as_completed(futures):
+            r = f.result()
+            records.append(r)
+            with open(log, "a") as out:
+                out.write(json.dumps(r) + "\n")
+            print(f"{r['model']} {r['height']} {r['printer']}: {status(r)} ({r['seconds']} s)", file=sys.stderr, flush=True)
+    text = table(records)
+    open(os.path.join(args.out, "table.md"), "w").write(text + "\n")
+    print(text)
+    bad = [r for r in records if r["build_exit"] == 3 or r.get("validate_exit", 0) != 0 or r["build_exit"] not in (0, 2)]
+    sys.exit(1 if bad else 0)
+
+
+if __name__ == "__main__":
+    main()
