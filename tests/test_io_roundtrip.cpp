@@ -4,14 +4,18 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <string>
+#include <vector>
 #include <unistd.h>
 
 #include "zomefab/io.hpp"
+#include "zomefab/mesh.hpp"
 
 namespace zomefab {
 namespace {
@@ -729,6 +733,73 @@ TEST_F(IoStagedOutput, ReadTextFileErrors) {
   EXPECT_EQ(r.error().code, ErrorCode::kIo);
   auto d = read_text_file(root_);
   ASSERT_FALSE(d.ok());
+}
+
+// Readers of untrusted input: inputs fuzz/ found (docs/robustness.md), each a clear error or a
+// mesh, never a crash.
+class IoFuzzFindings : public ::testing::Test {
+ protected:
+  fs::path write(const std::string& name, const std::string& bytes) {
+    const fs::path p = fs::temp_directory_path() / ("zomefab-fuzzfound-" + std::to_string(::getpid()) + "-" + name);
+    std::ofstream(p, std::ios::binary) << bytes;
+    written_.push_back(p);
+    return p;
+  }
+  ~IoFuzzFindings() override {
+    for (const fs::path& p : written_) fs::remove(p);
+  }
+  std::vector<fs::path> written_;
+};
+
+// CGAL's ASCII OFF scanner read a COFF's colours out of bounds when the vertex lines held
+// different numbers of entries (ASan: heap-buffer-overflow in File_scanner_OFF::scan_color), and
+// a negative colour index before its table. Colours and texture coordinates are dropped.
+TEST_F(IoFuzzFindings, OffColoursAndTexturesAreIgnored) {
+  const std::string body = "0 0 0 255 0 0\n1 0 0 7\n0 1 0\n0 0 1 -5\n3 0 2 1 -3\n3 0 1 3 1 2\n3 0 3 2\n3 1 2 3 0.5 0.5 0.5 1\n";
+  for (const std::string& kw : {"COFF", "STCOFF", "CNOFF", "STOFF"}) {
+    const std::string lines = kw == "CNOFF" ? "0 0 0 0 0 1 9\n1 0 0 0 0 1\n0 1 0 0 0 1 1 2 3\n0 0 1 0 0 1 -4\n"
+                                              "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"
+                                            : body;
+    auto m = read_mesh(write("tet.off", "# a comment\n" + kw + "\n4 4 0\n" + lines));
+    ASSERT_TRUE(m.ok()) << kw << ": " << m.error().message;
+    ASSERT_EQ(m->vertices.size(), 4u) << kw;
+    EXPECT_EQ(m->vertices[3], Eigen::Vector3d(0, 0, 1)) << kw;
+    EXPECT_EQ(m->triangles.size(), 4u) << kw;
+  }
+  // The input the fuzzer found: a COFF whose second vertex line has two numbers.
+  auto bad = read_mesh(write("short.off", "COFF\n3 1 0\n0 0 0 1 1 1\n0 0 !\n1 0 0\n3 0 1 2\n"));
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().code, ErrorCode::kFormat);
+  EXPECT_NE(bad.error().message.find("not a valid OFF file"), std::string::npos) << bad.error().message;
+}
+
+// read_stl looked for "solid" after the header's leading blanks: after 80 of them memcmp read
+// past the 84 bytes it had (ASan: stack-buffer-overflow). A blank header is a binary STL's.
+TEST_F(IoFuzzFindings, StlHeaderOfBlanks) {
+  std::string bytes(80, ' ');
+  const std::uint32_t count = 1;
+  bytes.append(reinterpret_cast<const char*>(&count), 4);
+  const float tri[12] = {0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};  // normal, then three corners
+  bytes.append(reinterpret_cast<const char*>(tri), sizeof tri);
+  bytes.append(2, '\0');
+  auto m = read_mesh(write("blanks.stl", bytes));
+  ASSERT_TRUE(m.ok()) << m.error().message;
+  EXPECT_EQ(m->vertices.size(), 3u);
+  EXPECT_EQ(m->triangles.size(), 1u);
+  // The header alone (no room for "solid" after the blanks), with a count of 0.
+  auto empty = read_mesh(write("blanks0.stl", std::string(80, ' ') + std::string(4, '\0')));
+  ASSERT_FALSE(empty.ok());
+  EXPECT_NE(empty.error().message.find("no triangles"), std::string::npos) << empty.error().message;
+}
+
+// CGAL's PLY reader gives a property to the last element: a property line before any element
+// took back() of an empty vector (UBSan).
+TEST_F(IoFuzzFindings, PlyPropertyBeforeAnyElement) {
+  auto m = read_mesh(write("prop.ply", "ply\nformat ascii 1.0\nproperty float y\nelement vertex 3\nproperty float x\n"
+                                       "element face 0\nend_header\n0\n1\n2\n"));
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.error().code, ErrorCode::kFormat);
+  EXPECT_NE(m.error().message.find("PLY header has a property before any element"), std::string::npos) << m.error().message;
 }
 
 }  // namespace

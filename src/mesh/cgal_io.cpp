@@ -84,7 +84,9 @@ Result<Soup> read_stl(const std::filesystem::path& path, std::uintmax_t size) {
   in.read(header, std::min<std::uintmax_t>(size, 84));
   std::size_t first = 0;
   while (first < 84 && first < size && std::isspace(static_cast<unsigned char>(header[first]))) ++first;
-  const bool says_solid = size >= first + 5 && std::memcmp(header + first, "solid", 5) == 0;
+  // "solid" must fit in the 84 bytes read: after 80 or more blanks memcmp read past the header
+  // (ASan: stack-buffer-overflow, fuzz/fuzz_mesh_stl_ascii and fuzz_mesh_stl_binary).
+  const bool says_solid = size >= first + 5 && first + 5 <= sizeof header && std::memcmp(header + first, "solid", 5) == 0;
 
   bool binary_size_matches = false;
   std::uint32_t count = 0;
@@ -160,7 +162,7 @@ Status check_ply_header(const std::filesystem::path& path, std::uintmax_t size) 
   if (!std::getline(in, line) || (line != "ply" && line != "ply\r")) return format_error(path, "not a PLY file");
   header_bytes += line.size() + 1;
   std::uintmax_t items = 0;
-  bool ended = false;
+  bool ended = false, any_element = false;
   while (std::getline(in, line)) {
     header_bytes += line.size() + 1;
     if (header_bytes > (1u << 20)) break;
@@ -171,7 +173,11 @@ Status check_ply_header(const std::filesystem::path& path, std::uintmax_t size) 
       ended = true;
       break;
     }
+    // CGAL's reader adds a property to the last element read: before any, it took back() of an
+    // empty vector (UBSan, fuzz/fuzz_mesh_ply).
+    if (word == "property" && !any_element) return format_error(path, "PLY header has a property before any element");
     if (word == "element") {
+      any_element = true;
       std::string name;
       long long n = -1;
       if (!(iss >> name >> n) || n < 0) return format_error(path, "bad PLY element line: " + line.substr(0, 80));
@@ -222,6 +228,29 @@ Status check_off_header(const std::filesystem::path& path, std::uintmax_t size) 
   if (static_cast<std::uintmax_t>(nv) > size / 6 || static_cast<std::uintmax_t>(nf) > size / 8)
     return format_error(path, "OFF counts exceed the file size (truncated?)");
   return {};
+}
+
+// CGAL's ASCII OFF scanner reads colours and texture coordinates out of bounds: a COFF whose
+// vertex lines do not all hold the same number of entries makes it read past the line's
+// numbers (heap-buffer-overflow under ASan, found by fuzz/fuzz_mesh_off), a negative colour
+// index reads before its colour table, and STOFF's texture index is uninitialised without
+// colours. We use neither: the text is read as the plain OFF it holds, the keyword without its
+// "ST" and "C" (the scanner then takes the first numbers of each line and ignores the rest).
+// Binary OFF (read field by field) is left as it is.
+void drop_off_colours_and_textures(std::string& text) {
+  // Where CGAL's header reader finds the keyword: after blanks and '#' comment lines.
+  std::size_t at = 0;
+  while ((at = text.find_first_not_of(" \t\r\n\v\f", at)) != std::string::npos && text[at] == '#')
+    at = text.find('\n', at);
+  if (at == std::string::npos) return;
+  std::size_t end = at;
+  while (end < text.size() && end - at < 41 && std::isalnum(static_cast<unsigned char>(text[end]))) ++end;
+  std::size_t next = text.find_first_not_of(" \t\r\n\v\f", end);
+  if (next != std::string::npos && text.compare(next, 6, "BINARY") == 0) return;
+  std::size_t cut = at;
+  if (text.compare(cut, 2, "ST") == 0) cut += 2;
+  if (cut < end && text[cut] == 'C') ++cut;
+  if (cut < end) text.erase(at, cut - at);
 }
 
 // ---- OBJ ---------------------------------------------------------------------------------
@@ -389,7 +418,15 @@ Result<TriangleMesh> read_mesh(const std::filesystem::path& path, std::vector<st
       if (!ok) return format_error(path, "not a valid PLY mesh (truncated, or no vertex_indices faces)");
     } else {
       if (Status s = check_off_header(path, size); !s) return s.error();
-      std::ifstream in(path, std::ios::binary);
+      std::string text;
+      {
+        std::ifstream file(path, std::ios::binary);
+        std::ostringstream all;
+        all << file.rdbuf();
+        text = std::move(all).str();
+      }
+      drop_off_colours_and_textures(text);
+      std::istringstream in(text);
       bool ok;
       {
         Silence quiet;
