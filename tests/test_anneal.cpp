@@ -178,5 +178,18 @@ TEST(Anneal, ParseInventory) {
   auto crlf = parse_inventory((dir / "crlf.csv").string());
   ASSERT_TRUE(crlf) << crlf.error().message;
   EXPECT_EQ(*crlf->balls, 12);
+  // Counts past an int overflowed it (UBSan: 30 * 99999999 in "basic:99999999"; a file's
+  // 5000000000 wrapped to 705032704): more than a million of a part is refused.
+  const auto many_kits = parse_inventory("basic:99999999");
+  ASSERT_FALSE(many_kits);
+  EXPECT_NE(many_kits.error().message.find("from 1 to 33333"), std::string::npos) << many_kits.error().message;
+  EXPECT_EQ(*parse_inventory("basic:33333")->balls, 999990);
+  { std::ofstream(dir / "huge.csv") << "ball,5000000000\n"; }
+  { std::ofstream(dir / "huge.json") << R"({"B0": 5000000000})"; }
+  for (const char* f : {"huge.csv", "huge.json"}) {
+    const auto huge = parse_inventory((dir / f).string());
+    ASSERT_FALSE(huge) << f;
+    EXPECT_NE(huge.error().message.find("more than 1000000 of a part"), std::string::npos) << huge.error().message;
+  }
   std::filesystem::remove_all(dir);
 }

@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -17,19 +18,26 @@ const char* move_name(MoveKind k) {
 }
 
 Result<Inventory> parse_inventory(const std::string& spec) {
+  // Counts are ints: a larger one (a kit times 10^8, "ball,5000000000") overflowed the int
+  // (undefined for the kit's product; the file's count wrapped to another number). No one owns
+  // more than a million of a part: more is refused.
+  constexpr long long kMaxCount = 1'000'000;
   Inventory inv;
   // A named kit, optionally times a count: "basic", "creator1:2".
   const auto colon = spec.find(':');
   const std::string name = spec.substr(0, colon);
   if (const auto kit = find_kit(name)) {
+    int most = kit->balls;  // the kit's largest count, times `times` at most kMaxCount
+    for (const auto& [part, count] : kit->struts) most = std::max(most, count);
     int times = 1;
     if (colon != std::string::npos) {
       try {
         std::size_t used = 0;
         times = std::stoi(spec.substr(colon + 1), &used);
-        if (used != spec.size() - colon - 1 || times < 1) throw std::invalid_argument("count");
+        if (used != spec.size() - colon - 1 || times < 1 || times > kMaxCount / most) throw std::invalid_argument("count");
       } catch (...) {
-        return make_error(ErrorCode::kInvalidArgument, fmt::format("inventory '{}': the kit count must be a whole number >= 1", spec));
+        return make_error(ErrorCode::kInvalidArgument, fmt::format("inventory '{}': the kit count must be a whole number from 1 to {}", spec,
+                                                                   kMaxCount / most));
       }
     }
     inv.balls = kit->balls * times;
@@ -45,6 +53,7 @@ Result<Inventory> parse_inventory(const std::string& spec) {
   inv.limits_struts = true;
   const auto add = [&](const std::string& part, long long n, const std::string& where) -> Status {
     if (n < 0) return make_error(ErrorCode::kInvalidArgument, fmt::format("inventory {}: negative count", where));
+    if (n > kMaxCount) return make_error(ErrorCode::kInvalidArgument, fmt::format("inventory {}: more than {} of a part", where, kMaxCount));
     if (part == "ball" || part == "balls") {
       inv.balls = static_cast<int>(n);
     } else if (find_part(part)) {
