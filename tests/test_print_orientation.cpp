@@ -1,4 +1,9 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "shapes.hpp"
 #include "zomefab/printer.hpp"
@@ -18,6 +23,22 @@ TEST(PrintOrientation, PrinterProfiles) {
   EXPECT_FALSE(parse_printer("custom:300x200"));
   EXPECT_FALSE(parse_printer("custom:-3x200x100"));
   EXPECT_FALSE(parse_printer("nosuchprinter"));
+}
+
+// A profile file has the bounds of custom:WxDxH (fuzz_printer: a 1e300 mm bed was accepted).
+TEST(PrintOrientation, PrinterProfileFiles) {
+  const auto dir = std::filesystem::temp_directory_path() / ("zomefab-printer-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  { std::ofstream(dir / "ok.json") << R"({"name": "mine", "build_mm": [180, 170, 160]})"; }
+  { std::ofstream(dir / "huge.json") << R"({"name": "huge", "build_mm": [1e300, 170, 160]})"; }
+  const auto ok = parse_printer((dir / "ok.json").string());
+  ASSERT_TRUE(ok) << ok.error().message;
+  EXPECT_EQ(ok->name, "mine");
+  EXPECT_EQ(ok->build_mm, Eigen::Vector3d(180, 170, 160));
+  const auto huge = parse_printer((dir / "huge.json").string());
+  ASSERT_FALSE(huge);
+  EXPECT_NE(huge.error().message.find("below 10 m"), std::string::npos) << huge.error().message;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(PrintOrientation, SupportAreaOfABox) {

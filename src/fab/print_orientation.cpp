@@ -47,7 +47,9 @@ Result<Printer> parse_printer(const std::string& spec) {
     const auto j = nlohmann::json::parse(in);
     const auto& b = j.at("build_mm");
     Printer p{j.value("name", std::string("custom")), {b.at(0).get<double>(), b.at(1).get<double>(), b.at(2).get<double>()}};
-    if (!(p.build_mm.minCoeff() > 0)) return make_error(ErrorCode::kInvalidArgument, fmt::format("printer file {}: sizes must be positive", spec));
+    // The bounds custom:WxDxH has: a profile's 1e300 mm bed passed as a printer that fits anything.
+    if (!(p.build_mm.minCoeff() > 0 && p.build_mm.maxCoeff() < 1e4))
+      return make_error(ErrorCode::kInvalidArgument, fmt::format("printer file {}: sizes must be positive mm below 10 m", spec));
     return p;
   } catch (const std::exception& e) {
     return make_error(ErrorCode::kFormat, fmt::format("printer file {}: expected {{\"name\": ..., \"build_mm\": [x, y, z]}} ({})", spec, e.what()));
