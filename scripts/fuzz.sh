@@ -61,7 +61,7 @@ for t in "${targets[@]}"; do
   end=$(date +%s.%N)
   done_runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log" | tail -1)
   seconds=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.0f", b - a }')
-  rate=$(awk -v n="${done_runs:-0}" -v s="$seconds" 'BEGIN { printf "%.0f", s > 0 ? n / s : 0 }')
+  rate=$(awk -v n="${done_runs:-0}" -v s="$seconds" 'BEGIN { printf "%.0f", (s > 0 ? n / s : 0) }')
   artifacts=$(find "$work" -maxdepth 1 -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \
     -o -name 'slow-unit-*' \) -printf '%f ' | sed 's/ $//')
   if [ "$rc" -ne 0 ] || [ -n "$artifacts" ]; then
