@@ -752,8 +752,9 @@ class IoFuzzFindings : public ::testing::Test {
 };
 
 // CGAL's ASCII OFF scanner read a COFF's colours out of bounds when the vertex lines held
-// different numbers of entries (ASan: heap-buffer-overflow in File_scanner_OFF::scan_color), and
-// a negative colour index before its table. Colours and texture coordinates are dropped.
+// different numbers of entries (ASan: heap-buffer-overflow in File_scanner_OFF::scan_color), a
+// negative colour index before its table, and cast a face index of 2.9e30 to size_t (UBSan).
+// ASCII OFF is read by read_mesh itself: colours, normals and texture coordinates are ignored.
 TEST_F(IoFuzzFindings, OffColoursAndTexturesAreIgnored) {
   const std::string body = "0 0 0 255 0 0\n1 0 0 7\n0 1 0\n0 0 1 -5\n3 0 2 1 -3\n3 0 1 3 1 2\n3 0 3 2\n3 1 2 3 0.5 0.5 0.5 1\n";
   for (const std::string& kw : {"COFF", "STCOFF", "CNOFF", "STOFF"}) {
@@ -770,7 +771,21 @@ TEST_F(IoFuzzFindings, OffColoursAndTexturesAreIgnored) {
   auto bad = read_mesh(write("short.off", "COFF\n3 1 0\n0 0 0 1 1 1\n0 0 !\n1 0 0\n3 0 1 2\n"));
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error().code, ErrorCode::kFormat);
-  EXPECT_NE(bad.error().message.find("not a valid OFF file"), std::string::npos) << bad.error().message;
+  EXPECT_NE(bad.error().message.find("line 3: vertex 2 needs 3 numbers"), std::string::npos) << bad.error().message;
+  auto huge = read_mesh(write("huge.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 28888888888888888888888888888888\n"));
+  ASSERT_FALSE(huge.ok());
+  EXPECT_NE(huge.error().message.find("line 6: face 1 refers to a vertex that does not exist"), std::string::npos)
+      << huge.error().message;
+  // Binary OFF is refused (CGAL trusted its counts: 3.7e8 vertices in a 300-byte file).
+  std::string binary = "OFF BINARY\n";
+  binary.append("\x16\x00\x00\x00\x00\x00\x00\x01\x00\x00\x00\x00", 12);
+  auto bin = read_mesh(write("binary.off", binary));
+  ASSERT_FALSE(bin.ok());
+  EXPECT_NE(bin.error().message.find("binary OFF is not supported"), std::string::npos) << bin.error().message;
+  // Counts on the keyword's line, homogeneous coordinates, a comment after the numbers.
+  auto h = read_mesh(write("4off.off", "4OFF 3 1 0\n0 0 0 2\n2 0 0 2 # x = 1\n\n0 4 0 2\n3 0 1 2\n"));
+  ASSERT_TRUE(h.ok()) << h.error().message;
+  EXPECT_EQ(h->vertices[2], Eigen::Vector3d(0, 2, 0));
 }
 
 // read_stl looked for "solid" after the header's leading blanks: after 80 of them memcmp read
@@ -800,6 +815,33 @@ TEST_F(IoFuzzFindings, PlyPropertyBeforeAnyElement) {
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(m.error().code, ErrorCode::kFormat);
   EXPECT_NE(m.error().message.find("PLY header has a property before any element"), std::string::npos) << m.error().message;
+}
+
+// CGAL's PLY reader resizes a list to its count before reading it: a 497-byte file whose face
+// said 1,172,321,806 indices made it allocate 4.7 GB (libFuzzer out-of-memory). A list count
+// larger than the file (or negative) is refused, ASCII and binary.
+TEST_F(IoFuzzFindings, PlyListCountLargerThanTheFile) {
+  const std::string header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                             "element face 1\nproperty list uint int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+  for (const std::string& face : {"1172321806 0 1 2\n", "-3 0 1 2\n"}) {
+    auto m = read_mesh(write("list.ply", header + face));
+    ASSERT_FALSE(m.ok()) << face;
+    EXPECT_NE(m.error().message.find("a PLY list count of"), std::string::npos) << m.error().message;
+  }
+  auto ok = read_mesh(write("list3.ply", header + "3 0 1 2\n"));
+  ASSERT_TRUE(ok.ok()) << ok.error().message;
+  EXPECT_EQ(ok->triangles.size(), 1u);
+  // Binary little-endian: a uint32 count of 0xFFFFFFF0.
+  std::string bin = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 1\nproperty list uint int vertex_indices\nend_header\n";
+  const float v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  bin.append(reinterpret_cast<const char*>(v), sizeof v);
+  const std::uint32_t n = 0xFFFFFFF0u;
+  bin.append(reinterpret_cast<const char*>(&n), 4);
+  bin.append(12, '\0');
+  auto b = read_mesh(write("list.ply", bin));
+  ASSERT_FALSE(b.ok());
+  EXPECT_NE(b.error().message.find("a PLY list count of 4294967280"), std::string::npos) << b.error().message;
 }
 
 }  // namespace

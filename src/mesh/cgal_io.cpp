@@ -1,9 +1,11 @@
-// Reading meshes with CGAL's polygon-soup readers. The only CGAL translation unit of mesh intake.
+// Reading meshes with CGAL's polygon-soup readers (OFF is read here: read_off). The only CGAL
+// translation unit of mesh intake.
 // Files are checked with plain C++ first (readable, header counts consistent with the file size)
 // so that CGAL never sees a file that could make it allocate wildly or loop for long.
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -14,12 +16,12 @@
 #include <mutex>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/OBJ.h>
-#include <CGAL/IO/OFF.h>
 #include <CGAL/IO/PLY.h>
 #include <CGAL/IO/STL.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
@@ -154,7 +156,9 @@ Result<Soup> read_stl(const std::filesystem::path& path, std::uintmax_t size) {
 // ---- PLY ---------------------------------------------------------------------------------
 
 // The header must be sane and its element counts must fit in the file (each item takes at
-// least one byte), so that a corrupt count cannot make the reader run for long.
+// least one byte), so that a corrupt count cannot make the reader run for long. So must every
+// list's count (CGAL's reader resizes a list to its count before reading it: a 497-byte ASCII
+// PLY whose face said 1,172,321,806 indices made it allocate 4.7 GB, fuzz/fuzz_mesh_ply).
 Status check_ply_header(const std::filesystem::path& path, std::uintmax_t size) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
@@ -163,7 +167,24 @@ Status check_ply_header(const std::filesystem::path& path, std::uintmax_t size) 
   header_bytes += line.size() + 1;
   std::uintmax_t items = 0;
   bool ended = false, any_element = false;
+  // What the lists' check needs: the format (line 2, where CGAL reads it), and each element's
+  // count and properties (bytes of the list's count, or 0 for a scalar; bytes of a value; -1 for
+  // a type CGAL does not know).
+  std::string format;
+  struct Property {
+    int count_bytes, value_bytes;
+  };
+  std::vector<std::pair<std::uintmax_t, std::vector<Property>>> elements;
+  const auto bytes_of = [](const std::string& t) {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    return -1;
+  };
+  int line_number = 1;
   while (std::getline(in, line)) {
+    ++line_number;
     header_bytes += line.size() + 1;
     if (header_bytes > (1u << 20)) break;
     std::istringstream iss(line);
@@ -173,19 +194,76 @@ Status check_ply_header(const std::filesystem::path& path, std::uintmax_t size) 
       ended = true;
       break;
     }
+    if (line_number == 2 && word == "format") iss >> format;
     // CGAL's reader adds a property to the last element read: before any, it took back() of an
     // empty vector (UBSan, fuzz/fuzz_mesh_ply).
     if (word == "property" && !any_element) return format_error(path, "PLY header has a property before any element");
+    if (word == "property") {
+      std::string type, count_type, value_type;
+      iss >> type;
+      if (type == "list") {
+        iss >> count_type >> value_type;
+        elements.back().second.push_back({bytes_of(count_type), bytes_of(value_type)});
+      } else {
+        elements.back().second.push_back({0, bytes_of(type)});
+      }
+    }
     if (word == "element") {
       any_element = true;
       std::string name;
       long long n = -1;
       if (!(iss >> name >> n) || n < 0) return format_error(path, "bad PLY element line: " + line.substr(0, 80));
       items += static_cast<std::uintmax_t>(n);
+      elements.push_back({static_cast<std::uintmax_t>(n), {}});
     }
   }
   if (!ended) return format_error(path, "PLY header has no end_header");
   if (items > size) return format_error(path, "PLY header counts exceed the file size (truncated?)");
+  // The lists' counts, read as CGAL reads them. The data must be what the header says (numbers,
+  // as many as it says): CGAL reads on past a bad number or a type it does not know, so a list's
+  // count found beyond it could be anything.
+  const bool ascii = format == "ascii", big_endian = format == "binary_big_endian";
+  const auto ends_early = [&] { return format_error(path, "PLY data ends before the header's counts (truncated?)"); };
+  const auto too_long = [&](long double n) {
+    return format_error(path, fmt::format("a PLY list count of {:.0f} in a file of {} bytes (corrupt?)", n, size));
+  };
+  for (const auto& [count, properties] : elements)
+    for (std::uintmax_t i = 0; i < count; ++i)
+      for (const Property& p : properties) {
+        if (p.value_bytes < 0 || p.count_bytes < 0) return format_error(path, "PLY header has a property of an unknown type");
+        if (ascii) {
+          std::string token;
+          long double n = 0;
+          const auto number = [&] {
+            char* end = nullptr;
+            if (!(in >> token)) return false;
+            n = std::strtold(token.c_str(), &end);
+            return end == token.c_str() + token.size();
+          };
+          const auto bad_value = [&] {
+            return in ? format_error(path, "PLY data has a value that is not a number") : ends_early();
+          };
+          if (!number()) return bad_value();
+          if (p.count_bytes == 0) continue;
+          // (A negative count is read into CGAL's unsigned count type as a huge one.)
+          if (n < 0 || n > static_cast<long double>(size)) return too_long(n);
+          for (long long k = 0, values = static_cast<long long>(n); k < values; ++k)
+            if (!number()) return bad_value();
+        } else {
+          unsigned char b[8] = {};
+          if (p.count_bytes == 0) {
+            if (!in.ignore(p.value_bytes) || in.gcount() != p.value_bytes) return ends_early();
+            continue;
+          }
+          if (!in.read(reinterpret_cast<char*>(b), p.count_bytes)) return ends_early();
+          // The count as an unsigned number (a negative signed one is larger still).
+          std::uintmax_t n = 0;
+          for (int k = 0; k < p.count_bytes; ++k) n |= std::uintmax_t{b[big_endian ? p.count_bytes - 1 - k : k]} << (8 * k);
+          if (n > size) return too_long(static_cast<long double>(n));
+          const auto skip = static_cast<std::streamsize>(n * static_cast<std::uintmax_t>(p.value_bytes));
+          if (!in.ignore(skip) || in.gcount() != skip) return ends_early();
+        }
+      }
   return {};
 }
 
@@ -230,27 +308,98 @@ Status check_off_header(const std::filesystem::path& path, std::uintmax_t size) 
   return {};
 }
 
-// CGAL's ASCII OFF scanner reads colours and texture coordinates out of bounds: a COFF whose
-// vertex lines do not all hold the same number of entries makes it read past the line's
-// numbers (heap-buffer-overflow under ASan, found by fuzz/fuzz_mesh_off), a negative colour
-// index reads before its colour table, and STOFF's texture index is uninitialised without
-// colours. We use neither: the text is read as the plain OFF it holds, the keyword without its
-// "ST" and "C" (the scanner then takes the first numbers of each line and ignores the rest).
-// Binary OFF (read field by field) is left as it is.
-void drop_off_colours_and_textures(std::string& text) {
-  // Where CGAL's header reader finds the keyword: after blanks and '#' comment lines.
-  std::size_t at = 0;
-  while ((at = text.find_first_not_of(" \t\r\n\v\f", at)) != std::string::npos && text[at] == '#')
-    at = text.find('\n', at);
-  if (at == std::string::npos) return;
-  std::size_t end = at;
-  while (end < text.size() && end - at < 41 && std::isalnum(static_cast<unsigned char>(text[end]))) ++end;
-  std::size_t next = text.find_first_not_of(" \t\r\n\v\f", end);
-  if (next != std::string::npos && text.compare(next, 6, "BINARY") == 0) return;
-  std::size_t cut = at;
-  if (text.compare(cut, 2, "ST") == 0) cut += 2;
-  if (cut < end && text[cut] == 'C') ++cut;
-  if (cut < end) text.erase(at, cut - at);
+// ASCII OFF is read here, not by CGAL's scanner, which is unsafe on bad input: a COFF whose
+// vertex lines do not all hold the same number of entries made it read colours past the line's
+// numbers (ASan heap-buffer-overflow in File_scanner_OFF::scan_color, fuzz/fuzz_mesh_off), a
+// negative colour index reads before its table, STOFF's texture index is uninitialised without
+// colours, and face sizes and indices are doubles cast to size_t (UBSan float-cast-overflow on
+// 2.9e30). The format: an optional keyword ([ST][C][N][4]OFF), the vertex and face counts (and
+// an edge count), one vertex per line (x y z, or x y z w with 4), one face per line (k and k
+// vertex indices); '#' starts a comment, blank lines are skipped, and what follows the numbers
+// a line needs (normals, colours, texture coordinates) is ignored, as CGAL does.
+// Binary OFF is refused: CGAL's reader takes its counts and face sizes from the file unchecked (a
+// count of 3.7e8 vertices in a 300-byte file: 4.4 GB allocated, libFuzzer out-of-memory), and it
+// is rare; ASCII OFF, PLY and STL are not.
+Result<Soup> read_off(const std::filesystem::path& path, const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  std::size_t number = 0;
+  std::vector<std::string> tokens;
+  const auto next_line = [&] {  // the tokens of the next line that has any
+    tokens.clear();
+    while (tokens.empty() && std::getline(in, line)) {
+      ++number;
+      if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+      std::istringstream words(line);
+      for (std::string w; words >> w;) tokens.push_back(w);
+    }
+    return !tokens.empty();
+  };
+  const auto integer = [](const std::string& t, long long& v) {
+    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    return ec == std::errc() && end == t.data() + t.size();
+  };
+  const auto bad = [&](const std::string& what) -> Result<Soup> {
+    return format_error(path, fmt::format("line {}: {}", number, what));
+  };
+  const auto binary = [&] { return bad("binary OFF is not supported; save the mesh as ASCII OFF, PLY or STL"); };
+  if (!next_line()) return format_error(path, "empty OFF file");
+  bool homogeneous = false;
+  std::size_t used = 0;  // tokens of this line taken
+  if (const std::string& kw = tokens[0]; kw.size() >= 3 && kw.compare(kw.size() - 3, 3, "OFF") == 0) {
+    if (tokens.size() > 1 && tokens[1] == "BINARY") return binary();
+    std::string_view flags(kw.data(), kw.size() - 3);
+    if (flags.substr(0, 2) == "ST") flags.remove_prefix(2);
+    for (const char f : {'C', 'N', '4'})
+      if (!flags.empty() && flags.front() == f) {
+        homogeneous = f == '4';
+        flags.remove_prefix(1);
+      }
+    if (!flags.empty()) return bad(fmt::format("OFF variant '{}' is not supported", kw.substr(0, 20)));
+    used = 1;
+  }
+  long long counts[2];
+  for (long long& c : counts) {
+    if (used == tokens.size()) {
+      if (!next_line()) return bad("no vertex and face counts");
+      if (tokens[0] == "BINARY") return binary();
+      used = 0;
+    }
+    if (!integer(tokens[used++], c) || c < 0) return bad("bad vertex or face count");
+  }
+  const long long nv = counts[0], nf = counts[1];
+  Soup soup;
+  // Counts are not checked against the file's size for every variant (check_off_header): the
+  // file's lines bound what is reserved.
+  soup.points.reserve(static_cast<std::size_t>(std::min<long long>(nv, static_cast<long long>(text.size() / 6))));
+  for (long long i = 0; i < nv; ++i) {
+    if (!next_line()) return bad(fmt::format("the file ends at vertex {} of {}", i + 1, nv));
+    double c[4] = {0, 0, 0, 1};
+    const std::size_t n = homogeneous ? 4 : 3;
+    for (std::size_t k = 0; k < n; ++k) {
+      char* end = nullptr;
+      if (k >= tokens.size() || (c[k] = std::strtod(tokens[k].c_str(), &end), end != tokens[k].c_str() + tokens[k].size()))
+        return bad(fmt::format("vertex {} needs {} numbers", i + 1, n));
+    }
+    if (c[3] == 0) return bad(fmt::format("vertex {} has w = 0", i + 1));
+    soup.points.emplace_back(c[0] / c[3], c[1] / c[3], c[2] / c[3]);
+  }
+  soup.polygons.reserve(static_cast<std::size_t>(std::min<long long>(nf, static_cast<long long>(text.size() / 8))));
+  for (long long f = 0; f < nf; ++f) {
+    if (!next_line()) return bad(fmt::format("the file ends at face {} of {}", f + 1, nf));
+    long long k = -1;
+    if (!integer(tokens[0], k) || k < 0 || static_cast<std::size_t>(k) >= tokens.size())
+      return bad(fmt::format("face {}: '{}' is not its number of vertices", f + 1, tokens[0].substr(0, 20)));
+    Polygon poly;
+    for (long long j = 1; j <= k; ++j) {
+      long long v = -1;
+      if (!integer(tokens[static_cast<std::size_t>(j)], v) || v < 0 || v >= nv)
+        return bad(fmt::format("face {} refers to a vertex that does not exist", f + 1));
+      poly.push_back(static_cast<std::size_t>(v));
+    }
+    soup.polygons.push_back(std::move(poly));
+  }
+  return soup;
 }
 
 // ---- OBJ ---------------------------------------------------------------------------------
@@ -425,14 +574,9 @@ Result<TriangleMesh> read_mesh(const std::filesystem::path& path, std::vector<st
         all << file.rdbuf();
         text = std::move(all).str();
       }
-      drop_off_colours_and_textures(text);
-      std::istringstream in(text);
-      bool ok;
-      {
-        Silence quiet;
-        ok = CGAL::IO::read_OFF(in, soup.points, soup.polygons, CGAL::parameters::verbose(false));
-      }
-      if (!ok) return format_error(path, "not a valid OFF file");
+      Result<Soup> off = read_off(path, text);
+      if (!off) return off.error();
+      soup = std::move(*off);
     }
     return to_mesh(path, soup);
   } catch (const std::bad_alloc&) {
