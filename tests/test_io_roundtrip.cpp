@@ -771,7 +771,7 @@ TEST_F(IoFuzzFindings, OffColoursAndTexturesAreIgnored) {
   auto bad = read_mesh(write("short.off", "COFF\n3 1 0\n0 0 0 1 1 1\n0 0 !\n1 0 0\n3 0 1 2\n"));
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error().code, ErrorCode::kFormat);
-  EXPECT_NE(bad.error().message.find("line 3: vertex 2 needs 3 numbers"), std::string::npos) << bad.error().message;
+  EXPECT_NE(bad.error().message.find("line 4: vertex 2 needs 3 numbers"), std::string::npos) << bad.error().message;
   auto huge = read_mesh(write("huge.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 28888888888888888888888888888888\n"));
   ASSERT_FALSE(huge.ok());
   EXPECT_NE(huge.error().message.find("line 6: face 1 refers to a vertex that does not exist"), std::string::npos)
@@ -779,6 +779,7 @@ TEST_F(IoFuzzFindings, OffColoursAndTexturesAreIgnored) {
   // Binary OFF is refused (CGAL trusted its counts: 3.7e8 vertices in a 300-byte file).
   std::string binary = "OFF BINARY\n";
   binary.append("\x16\x00\x00\x00\x00\x00\x00\x01\x00\x00\x00\x00", 12);
+  binary += "\n0 0 0\n";
   auto bin = read_mesh(write("binary.off", binary));
   ASSERT_FALSE(bin.ok());
   EXPECT_NE(bin.error().message.find("binary OFF is not supported"), std::string::npos) << bin.error().message;
