@@ -1,4 +1,4 @@
 add_executable(zomefab main.cpp)
-target_link_libraries(zomefab PRIVATE zomefab_core CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(zomefab PRIVATE zomefab_core CLI11::CLI11)
 # The binary sits at the top of the build tree: build/zomefab.
 set_target_properties(zomefab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

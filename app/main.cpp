@@ -134,15 +134,6 @@ Status parse_weights(const std::string& text, EnergyWeights& w) {
   return {};
 }
 
-// The files of a job in a staging folder beside `dir` (committed by the caller).
-Result<StagedOutput> stage_files(const std::string& dir, bool force, const std::vector<std::pair<std::string, std::string>>& files) {
-  auto out = StagedOutput::begin(dir, force);
-  if (!out) return out.error();
-  for (const auto& [name, text] : files)
-    if (Status st = out->write(name, text); !st) return st.error();
-  return out;
-}
-
 // Checks and completes the frame options shared by `frame` and `build`.
 Status prepare_frame_job(FrameArgs& a) {
   if (!a.scale.height && !a.scale.size)
@@ -214,10 +205,8 @@ int run_frame(FrameArgs& a) {
   progress.done();
   if (!result) return fail(result.error());
 
-  progress.stage("writing " + a.out);
-  auto out = stage_files(a.out, a.force, result->files);
-  if (!out) return fail(out.error());
-  if (Status st = out->commit(); !st) return fail(st.error());
+  auto written = write_folder(a.out, a.force, result->files, false, [&](std::string_view s) { progress.stage(s); });
+  if (!written) return fail(written.error());
   for (const auto& w : result->model.read_warnings) fmt::print(stderr, "zomefab: warning: {}\n", w);
 
   if (!a.quiet) {
@@ -289,42 +278,18 @@ int run_build(BuildArgs& b) {
   progress.done();
   if (!result) return fail(result.error());
 
-  progress.stage("writing " + a.out);
-  auto out = stage_files(a.out, a.force, result->files);
-  if (!out) return fail(out.error());
-  // The folder is checked as a whole before it appears: frame and pieces.
-  progress.stage("validating");
-  auto check = validate_folder(out->staging());
-  if (!check) return fail(check.error());
-  if (!check->ok()) {
-    fmt::print(stderr, "zomefab: the result failed its own validation ({} problems); nothing written\n", check->problems.size());
-    for (const auto& p : check->problems) fmt::print(stderr, "  {}\n", p);
-    return kExitInternal;
-  }
-  if (Status st = out->commit(); !st) return fail(st.error());
+  auto written = write_folder(a.out, a.force, result->files, true, [&](std::string_view s) { progress.stage(s); });
   progress.done();
+  if (!written) return fail(written.error());
+  const ValidationReport& check = **written;
   for (const auto& w : result->frame.model.read_warnings) fmt::print(stderr, "zomefab: warning: {}\n", w);
-  for (const auto& w : check->warnings) fmt::print(stderr, "zomefab: warning: {}\n", w);
+  for (const auto& w : check.warnings) fmt::print(stderr, "zomefab: warning: {}\n", w);
 
   if (!a.quiet) {
     print_frame_summary(a, result->frame);
-    const auto& bj = result->report["build"];
-    const auto& ext = bj["largest_piece_extent_mm"];
-    fmt::print("pieces: {} for {} ({:.0f} x {:.0f} x {:.0f} mm build volume); largest {:.0f} x {:.0f} x {:.0f} mm; support {:.0f} mm²; seams {:.1f} m\n",
-               result->pieces.size(), b.job.printer.name, b.job.printer.build_mm.x(), b.job.printer.build_mm.y(), b.job.printer.build_mm.z(),
-               ext[0].get<double>(), ext[1].get<double>(), ext[2].get<double>(), bj["support_area_mm2"].get<double>(),
-               bj["seam_length_mm"].get<double>() / 1000);
-    fmt::print("shell: {:.0f} cm³ ({:.1f}% of the solid model's {:.0f} cm³); pieces {:.2f}% of the shell; outer surface within {:.2f} mm of the model\n",
-               bj["volume_mm3"]["shell"].get<double>() / 1000, 100 * bj["shell_fraction_of_model"].get<double>(),
-               bj["volume_mm3"]["model"].get<double>() / 1000, 100 * bj["pieces_fraction_of_shell"].get<double>(),
-               bj["outer_hausdorff_mm"].get<double>());
-    const auto& cj = bj["connectors"];
-    fmt::print("pegs: {} ({} to {} per piece, median {}; longest {:.0f} mm); assembly order of {} pieces checked by sweeping each in\n",
-               cj["pegs"].get<int>(), cj["pegs_per_piece_min"].get<int>(),
-               cj["pegs_per_piece_max"].get<int>(),
-               cj["pegs_per_piece_median"].get<int>(), cj["longest_peg_mm"].get<double>(), cj["pieces_in_order"].get<std::size_t>());
-    fmt::print("valid: {} balls, {} struts, {} pieces, {} pegs\n", check->balls, check->struts, check->pieces, check->pegs);
-    fmt::print("wrote {} in {:.1f} s (peak memory {:.0f} MB)\n", a.out, bj["timing_s"]["total"].get<double>(), peak_memory_mb());
+    fmt::print("{}", build_summary(*result, b.job));
+    fmt::print("valid: {} balls, {} struts, {} pieces, {} pegs\n", check.balls, check.struts, check.pieces, check.pegs);
+    fmt::print("wrote {} in {:.1f} s (peak memory {:.0f} MB)\n", a.out, result->report["build"]["timing_s"]["total"].get<double>(), peak_memory_mb());
   }
   return 0;
 }
@@ -347,9 +312,8 @@ int run_coupon(const CouponArgs& a) {
     return fail(make_error(ErrorCode::kIo, fmt::format("output folder {} exists; use --force to replace it", a.out)));
   auto result = run_coupon_job(options);
   if (!result) return fail(result.error());
-  auto out = stage_files(a.out, a.force, result->files);
-  if (!out) return fail(out.error());
-  if (Status st = out->commit(); !st) return fail(st.error());
+  auto written = write_folder(a.out, a.force, result->files, false);
+  if (!written) return fail(written.error());
   if (!a.quiet) {
     const auto& c = options.clearances_mm;
     fmt::print("coupon: {} pegs (blue, yellow, red x {} clearance{} {:.2f}{}) on a {:.0f} x {:.0f} mm plate, {:.1f} mm tall{}\n",
@@ -399,6 +363,10 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     build->add_option("--kerf", ba.job.cut.kerf_mm, "Gap between neighbouring pieces, mm")->capture_default_str();
     build->add_option("--voxel", ba.job.cut.voxel_mm, "Voxel of the shell's volume, mm (0: 0.5 mm, coarser for large models)")
+        ->capture_default_str();
+    build->add_option("--max-memory", ba.job.max_memory_mb,
+                      "Memory the build may use, MB (0: 85 % of this machine's); a model whose shell does not fit at --voxel is refused before any work")
+        ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     build->add_option("--min-feature", ba.job.cut.min_feature_mm,
                       "Thinnest wall and narrowest gap the pieces keep, mm: thinner fins are thickened, narrower cracks widened to it; 0 = off")

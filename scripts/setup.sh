@@ -11,7 +11,7 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libopenvdb-dev libtbb-dev libblosc-dev zlib1g-dev libboost-iostreams-dev
   libmaxflow-dev libeigen3-dev libzip-dev
-  libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libpugixml-dev
+  libcli11-dev nlohmann-json3-dev libfmt-dev libpugixml-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   prusa-slicer
 )

@@ -46,6 +46,7 @@ add_library(zomefab_core STATIC
   pipeline/frame_job.cpp
   pipeline/build_job.cpp
   pipeline/coupon_job.cpp
+  pipeline/write_folder.cpp
   fab/print_orientation.cpp
   partition/alpha_expansion.cpp
   partition/surface_partition.cpp
@@ -62,5 +63,5 @@ target_include_directories(zomefab_core
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb spdlog::spdlog OpenVDB::openvdb PkgConfig::MAXFLOW PkgConfig::LIBZIP)
+  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb OpenVDB::openvdb PkgConfig::MAXFLOW PkgConfig::LIBZIP)
 target_compile_options(zomefab_core PRIVATE -Wall -Wextra)

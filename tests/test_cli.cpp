@@ -227,14 +227,15 @@ TEST(Cli, BadInputGetsAOneLineReason) {
     pierced << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 0.6 0.7 -0.5\n"
                "f 1 3 2\nf 2 3 4\nf 5 6 7\nf 6 8 7\nf 1 2 5\nf 2 6 5\nf 3 7 4\nf 4 7 8\nf 1 5 3\nf 3 5 7\nf 2 4 6\nf 4 8 6\n";
   }
+  // --repair none: auto would wrap flat.obj and pierced.obj (test_repair.cpp, test_mesh.cpp).
   for (const std::string f : {"missing.obj", "empty.obj", "garbage.stl", "nan.obj", "flat.obj", "pierced.obj"}) {
-    const CliRun r = run("frame " + (d / f).string() + " --height 400 -o " + (d / ("out-" + f)).string());
+    const CliRun r = run("frame " + (d / f).string() + " --height 400 --repair none -o " + (d / ("out-" + f)).string());
     EXPECT_EQ(r.code, 2) << f << ": " << r.out;
     EXPECT_EQ(r.out.rfind("zomefab: ", 0), 0u) << f << ": " << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << f << ": " << r.out;
     EXPECT_FALSE(fs::exists(d / ("out-" + f)));
   }
-  const CliRun pierced = run("frame " + (d / "pierced.obj").string() + " --height 400 -o " + (d / "x").string());
+  const CliRun pierced = run("frame " + (d / "pierced.obj").string() + " --height 400 --repair none -o " + (d / "x").string());
   EXPECT_NE(pierced.out.find("pierced.obj: self-intersections: 3 triangle pairs"), std::string::npos) << pierced.out;
   EXPECT_EQ(run("frame " + kSpot + " -o " + (d / "x").string()).code, 2);                // no size
   EXPECT_EQ(run("frame " + kSpot + " --height -5 -o " + (d / "x").string()).code, 2);    // negative
@@ -284,6 +285,19 @@ TEST(Cli, AnInterruptedBuildLeavesTheOldFolderAndNoPartialOne) {
   EXPECT_FALSE(fs::exists(staging));
   for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().filename().string().find(".out."), std::string::npos) << e.path();
   EXPECT_EQ(slurp(d / "out" / "mine.txt"), "keep me");
+  fs::remove_all(d);
+}
+
+TEST(Cli, AModelTooBigForTheMemoryIsRefusedBeforeAnyWork) {
+  // Spot at 400 mm: about 2.2e7 band voxels of 0.5 mm (2.2 GB at 100 bytes each); with 500 MB
+  // the cut cannot hold it, so build refuses at once with the voxel that fits, and no folder.
+  const fs::path d = temp_dir("memory");
+  const CliRun r = run("build " + kSpot + " --height 400 --max-memory 500 -o " + (d / "out").string());
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("use --voxel"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--max-memory"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "out"));
+  // With --voxel 0 the cut coarsens to fit instead (not run here: a whole build).
   fs::remove_all(d);
 }
 

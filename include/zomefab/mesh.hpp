@@ -71,6 +71,12 @@ void check_self_intersections(const TriangleMesh& mesh, MeshReport& report);
 // oriented, non-zero volume.
 Status check_usable(const MeshReport& report);
 
+// Triangles of a closed, manifold mesh that cross others (CGAL, exact predicates) removed by
+// CGAL's self-intersection repair (then zero-area triangles collapsed), kept only when the result
+// is closed, manifold, as many components and crosses nowhere; else the mesh is left as it was.
+// Returns the crossing pairs found; `left` (if given) the pairs the mesh still has.
+std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left = nullptr);
+
 // Reverses every triangle if the mesh is wound inward (negative volume).
 TriangleMesh oriented_outward(TriangleMesh mesh, const MeshReport& report);
 

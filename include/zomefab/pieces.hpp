@@ -108,4 +108,10 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
 // The voxel cut_pieces would use for voxel_mm = 0 (0.5 mm, coarser for large models).
 double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& options);
 
+// The band voxels the cut stores for a surface of `area_mm2` (the estimate cut_pieces checks
+// against max_voxels), and the peak memory per stored voxel: measured 6.7 GB for 7.0e7 voxels
+// (max-planck at 1 m, issue 12) and 0.9-3.4 GB at 400 mm; about 96 bytes, taken as 100.
+double piece_band_voxels(double area_mm2, double thickness_mm, double voxel_mm);
+constexpr double kCutBytesPerVoxel = 100;
+
 }  // namespace zomefab

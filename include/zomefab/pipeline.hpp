@@ -24,6 +24,7 @@
 #include "zomefab/segment_init.hpp"
 #include "zomefab/segmentation.hpp"
 #include "zomefab/status.hpp"
+#include "zomefab/validate.hpp"
 
 namespace zomefab {
 
@@ -76,7 +77,14 @@ struct BuildJobOptions {
   // pieces in two components and the pieces 1.17 % short of the shell (docs/design.md).
   bool lean_cuts = false;
   SeamOptions seams;              // refinement and seam smoothing (max_edge_mm 0, rounds 0: off)
+  // Memory the build may use, MB; 0 = 85 % of the machine's physical memory. The cut (the
+  // largest user, kCutBytesPerVoxel per band voxel) is sized to it before any work is done: a
+  // model that cannot fit at the requested voxel is refused up front with the voxel that fits.
+  double max_memory_mb = 0;
 };
+
+// The memory a build may use (MB): options.max_memory_mb, or 85 % of physical memory.
+double build_memory_limit_mb(const BuildJobOptions& options);
 
 struct BuildJobResult {
   FrameJobResult frame;
@@ -107,6 +115,18 @@ struct BuildJobResult {
 
 Result<BuildJobResult> run_build_job(const BuildJobOptions& options, const ProgressFn& progress = {},
                                      const std::function<void(std::string_view)>& stage = {});
+
+// The build's figures as the lines `zomefab build` prints after the frame's (pieces, shell,
+// pegs), from its report.
+std::string build_summary(const BuildJobResult& result, const BuildJobOptions& options);
+
+// Writes `files` into a staging folder beside `dir` and moves it into place (replacing an
+// existing folder only with `replace`); with `validate`, the staged folder is first checked as
+// `zomefab validate` checks it, and a folder that fails is not written (kInternal: the
+// problems, one per line). The validator's report when it ran.
+Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path& dir, bool replace,
+                                                     const std::vector<std::pair<std::string, std::string>>& files, bool validate,
+                                                     const std::function<void(std::string_view)>& stage = {});
 
 // Peak resident memory of this process so far, MB.
 double peak_memory_mb();

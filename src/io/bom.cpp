@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <string>
 
-#include "zomefab/io.hpp"
+#include "zomefab/bom.hpp"
 
 namespace zomefab {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "zomefab/io.hpp"
+#include "zomefab/frame_json.hpp"
 
 namespace zomefab {
 

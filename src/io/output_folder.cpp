@@ -14,7 +14,7 @@
 #include <system_error>
 #include <unistd.h>
 
-#include "zomefab/io.hpp"
+#include "zomefab/output_folder.hpp"
 
 namespace zomefab {
 

@@ -9,7 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "zomefab/io.hpp"
+#include "zomefab/mesh.hpp"
+#include "zomefab/preview.hpp"
 
 namespace zomefab {
 

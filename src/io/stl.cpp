@@ -6,7 +6,7 @@
 #include <cstring>
 #include <string>
 
-#include "zomefab/io.hpp"
+#include "zomefab/stl.hpp"
 
 namespace zomefab {
 

@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "zomefab/io.hpp"
+#include "zomefab/zome_files.hpp"
 
 namespace zomefab {
 

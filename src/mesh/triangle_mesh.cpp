@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "mesh/cgal_cleanup.hpp"
 #include "mesh/cgal_self_intersect.hpp"
 #include "zomefab/mesh.hpp"
 
@@ -63,6 +64,24 @@ std::string repair_summary(const RepairReport& r) {
 }
 
 }  // namespace
+
+std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left) {
+  const std::optional<std::size_t> found = count_self_intersections(mesh, nullptr);
+  if (left) *left = found.value_or(0);
+  if (!found || *found == 0) return found.value_or(0);
+  TriangleMesh fixed = mesh;
+  if (!remove_self_intersections(fixed)) return *found;
+  MeshReport r = analyze_mesh(fixed);
+  if (r.degenerate_triangles > 0 && remove_degenerate_triangles(fixed)) r = analyze_mesh(fixed);
+  if (!r.closed() || !r.manifold() || !r.consistently_oriented() || r.degenerate_triangles > 0 ||
+      r.components != analyze_mesh(mesh).components)
+    return *found;
+  const std::optional<std::size_t> after = count_self_intersections(fixed, nullptr);
+  if (!after || *after > 0) return *found;
+  mesh = std::move(fixed);
+  if (left) *left = 0;
+  return *found;
+}
 
 TriangleMesh scaled(TriangleMesh mesh, double factor) {
   for (auto& v : mesh.vertices) v *= factor;

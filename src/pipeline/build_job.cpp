@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <tbb/parallel_for.h>
 
@@ -46,6 +47,66 @@ double peak_memory_mb() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
 }
 
+std::string build_summary(const BuildJobResult& result, const BuildJobOptions& o) {
+  const auto& bj = result.report["build"];
+  const auto& ext = bj["largest_piece_extent_mm"];
+  std::string s = fmt::format("pieces: {} for {} ({:.0f} x {:.0f} x {:.0f} mm build volume); largest {:.0f} x {:.0f} x {:.0f} mm; support {:.0f} mm²; seams {:.1f} m\n",
+                              result.pieces.size(), o.printer.name, o.printer.build_mm.x(), o.printer.build_mm.y(), o.printer.build_mm.z(),
+                              ext[0].get<double>(), ext[1].get<double>(), ext[2].get<double>(), bj["support_area_mm2"].get<double>(),
+                              bj["seam_length_mm"].get<double>() / 1000);
+  s += fmt::format("shell: {:.0f} cm³ ({:.1f}% of the solid model's {:.0f} cm³); pieces {:.2f}% of the shell; outer surface within {:.2f} mm of the model\n",
+                   bj["volume_mm3"]["shell"].get<double>() / 1000, 100 * bj["shell_fraction_of_model"].get<double>(),
+                   bj["volume_mm3"]["model"].get<double>() / 1000, 100 * bj["pieces_fraction_of_shell"].get<double>(),
+                   bj["outer_hausdorff_mm"].get<double>());
+  const auto& cj = bj["connectors"];
+  s += fmt::format("pegs: {} ({} to {} per piece, median {}; longest {:.0f} mm); assembly order of {} pieces checked by sweeping each in\n",
+                   cj["pegs"].get<int>(), cj["pegs_per_piece_min"].get<int>(), cj["pegs_per_piece_max"].get<int>(),
+                   cj["pegs_per_piece_median"].get<int>(), cj["longest_peg_mm"].get<double>(), cj["pieces_in_order"].get<std::size_t>());
+  return s;
+}
+
+double build_memory_limit_mb(const BuildJobOptions& o) {
+  if (o.max_memory_mb > 0) return o.max_memory_mb;
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? 0.85 * static_cast<double>(pages) * static_cast<double>(page) / 1e6 : 4096.0;
+}
+
+namespace {
+// Before minutes of frame and partition work: the cut's band at the requested voxel must fit
+// the memory limit (and the cut's own voxel limit). The surface area is the input's, scaled (a
+// repair changes it by little). Returns the voxel budget for the cut.
+Result<double> cut_voxel_budget(const BuildJobOptions& o, double thickness) {
+  const double limit_mb = build_memory_limit_mb(o);
+  const double budget = std::min(o.cut.max_voxels, limit_mb * 1e6 / kCutBytesPerVoxel);
+  Result<TriangleMesh> mesh = read_mesh(o.frame.model);
+  if (!mesh) return mesh.error();  // the frame job says it again, with its own context
+  const MeshReport r = analyze_mesh(*mesh);
+  Result<double> scale = scale_factor(r, o.frame.scale);
+  if (!scale || r.has_nan) return budget;  // the frame job refuses it with the reason
+  double area = 0;
+  for (const auto& t : mesh->triangles) {
+    const auto& v = mesh->vertices;
+    const auto n = static_cast<int>(v.size());
+    if (t[0] < 0 || t[1] < 0 || t[2] < 0 || t[0] >= n || t[1] >= n || t[2] >= n) continue;
+    area += 0.5 * (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]).norm();
+  }
+  area *= *scale * *scale;
+  const double h = o.cut.voxel_mm > 0 ? o.cut.voxel_mm : std::min(0.5, thickness / 2);
+  const double voxels = piece_band_voxels(area, thickness, h);
+  if (voxels <= budget) return budget;
+  double fits = h;
+  while (piece_band_voxels(area, thickness, fits) > budget && fits < thickness / 2) fits = std::min(thickness / 2, fits * 1.02);
+  const bool can = piece_band_voxels(area, thickness, fits) <= budget;
+  if (o.cut.voxel_mm == 0 && can) return budget;  // voxel 0: the cut coarsens to fit
+  const std::string need = fmt::format("the shell's {:.2f} m² at {:.2f} mm voxels is about {:.3g} voxels, {:.1f} GB; the limit is {:.3g} voxels ({:.1f} GB of memory{})",
+                                       area / 1e6, h, voxels, voxels * kCutBytesPerVoxel / 1e9, budget, limit_mb / 1e3,
+                                       o.max_memory_mb > 0 ? ", --max-memory" : ": 85 % of this machine's");
+  if (!can)
+    return make_error(ErrorCode::kInvalidArgument, need + fmt::format("; not even {:.2f} mm voxels (half the shell) fit: a smaller size, a thinner shell or more memory", thickness / 2));
+  return make_error(ErrorCode::kInvalidArgument, need + fmt::format("; use --voxel {:.2f} (or --voxel 0 to choose)", std::ceil(fits * 100) / 100));
+}
+}  // namespace
+
 Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn& progress,
                                      const std::function<void(std::string_view)>& stage) {
   const auto say = [&](const std::string& s) {
@@ -54,6 +115,8 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   const auto t0 = Clock::now();
   BuildJobResult out;
   const double thickness = o.frame.lattice.free_region.shell_thickness_mm;
+  Result<double> voxel_budget = cut_voxel_budget(o, thickness);
+  if (!voxel_budget) return voxel_budget.error();
   FrameJobOptions fo = o.frame;
   fo.coverage.shell_thickness_mm = thickness;
   auto frame = run_frame_job(fo, progress, stage);
@@ -110,6 +173,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   const auto t2 = Clock::now();
   PieceCutOptions co = o.cut;
   co.thickness_mm = thickness;
+  co.max_voxels = *voxel_budget;
   say(fmt::format("cutting {} pieces from the shell", out.partition.pieces));
   auto cut = cut_pieces(out.partition_mesh, out.partition.triangle_label, out.partition.pieces, co);
   if (!cut) return cut.error();
@@ -308,6 +372,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   // Each piece's number engraved in its inner face, away from its pegs.
   say("engraving the pieces' numbers");
   std::vector<LabelPlacement> labels(static_cast<std::size_t>(n));
+  std::vector<std::size_t> solid_crossings(static_cast<std::size_t>(n), 0), solid_crossings_left(static_cast<std::size_t>(n), 0);
   const SurfaceDistance model_distance(mesh);
   tbb::parallel_for(0, n, [&](int i) {
     const auto ui = static_cast<std::size_t>(i);
@@ -320,6 +385,9 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       solids[ui] = std::move(*engraved);
     else
       labels[ui].placed = false;
+    // The booleans (pegs, number) compute in doubles: their result can cross itself by a rounding
+    // (cow at 400 mm: 4 pairs in one piece, which validate refuses). Removed as the cut's are.
+    solid_crossings[ui] = repair_crossings(solids[ui], &solid_crossings_left[ui]);
   });
   int labelled = 0;
   for (const LabelPlacement& l : labels) labelled += l.placed;
@@ -468,7 +536,9 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"voxel_mm", out.cut.voxel_mm},
       {"min_feature_mm", co.min_feature_mm},
       {"snapped_vertices", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.snapped_vertices; })},
-      {"self_intersecting_pairs", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.self_intersections; })},
+      {"self_intersecting_pairs", std::accumulate(solid_crossings_left.begin(), solid_crossings_left.end(), std::size_t{0})},
+      {"fused_self_intersecting_pairs_repaired", std::accumulate(solid_crossings.begin(), solid_crossings.end(), std::size_t{0}) -
+                                                     std::accumulate(solid_crossings_left.begin(), solid_crossings_left.end(), std::size_t{0})},
       {"repaired_self_intersecting_pairs", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.repaired_self_intersections; })},
       {"thin_walls_thickened", {{"triangles", out.cut.thin_wall_triangles}, {"area_mm2", out.cut.thin_wall_area_mm2}}},
       {"narrow_gaps_widened", {{"triangles", out.cut.thin_gap_triangles}, {"area_mm2", out.cut.thin_gap_area_mm2}}},

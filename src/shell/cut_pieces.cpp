@@ -507,21 +507,12 @@ SnapResult snap_to_input(TriangleMesh& m, const detail::DistanceBand& band, cons
 }
 
 // CGAL's self-intersection repair on a piece's crossing triangles (a few sub-voxel pairs, at
-// creases and where the snap met the mesher's merging). Kept only if it leaves the piece
-// closed, manifold, without degenerate triangles, in as many components and crossing nowhere.
+// creases and where the snap met the mesher's merging): repair_crossings.
 void remove_crossings(CutPiece& piece) {
-  TriangleMesh fixed = piece.mesh;
-  if (!remove_self_intersections(fixed)) return;
-  MeshReport r = analyze_mesh(fixed);
-  if (r.degenerate_triangles > 0 && remove_degenerate_triangles(fixed)) r = analyze_mesh(fixed);
-  const std::size_t components = analyze_mesh(piece.mesh).components;
-  if (!r.closed() || !r.manifold() || !r.consistently_oriented() || r.degenerate_triangles > 0 || r.components != components)
-    return;
-  const std::optional<std::size_t> left = count_self_intersections(fixed, nullptr);
-  if (!left || *left > 0) return;
-  piece.mesh = std::move(fixed);
-  piece.repaired_self_intersections = piece.self_intersections;
-  piece.self_intersections = 0;
+  std::size_t left = 0;
+  repair_crossings(piece.mesh, &left);
+  piece.repaired_self_intersections = piece.self_intersections - std::min(left, piece.self_intersections);
+  piece.self_intersections = left;
 }
 
 // A piece the mesher left open or non-manifold (where two sheets of the surface pass through
@@ -560,6 +551,10 @@ void repair_piece(CutPiece& piece, double voxel_mm) {
 }
 
 }  // namespace
+
+double piece_band_voxels(double area_mm2, double thickness_mm, double voxel_mm) {
+  return piece_band_estimate(area_mm2, thickness_mm, voxel_mm);
+}
 
 double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& options) {
   const double t = options.thickness_mm;

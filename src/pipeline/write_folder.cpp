@@ -1,0 +1,41 @@
+// Writing a job's folder: staged beside the target, checked by the validator when asked, moved
+// into place only when complete (and valid).
+#include <string>
+
+#include <fmt/format.h>
+
+#include "zomefab/output_folder.hpp"
+#include "zomefab/pipeline.hpp"
+
+namespace zomefab {
+
+Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path& dir, bool replace,
+                                                     const std::vector<std::pair<std::string, std::string>>& files, bool validate,
+                                                     const std::function<void(std::string_view)>& stage) {
+  const auto say = [&](const std::string& s) {
+    if (stage) stage(s);
+  };
+  say("writing " + dir.string());
+  auto out = StagedOutput::begin(dir, replace);
+  if (!out) return out.error();
+  for (const auto& [name, text] : files)
+    if (Status st = out->write(name, text); !st) return st.error();
+  std::optional<ValidationReport> check;
+  if (validate) {
+    // The folder is checked as a whole before it appears: frame and pieces.
+    say("validating");
+    auto v = validate_folder(out->staging());
+    if (!v) return v.error();
+    if (!v->ok()) {
+      std::string list;
+      for (const auto& p : v->problems) list += "\n  " + p;
+      return make_error(ErrorCode::kInternal,
+                        fmt::format("the result failed its own validation ({} problems); nothing written:{}", v->problems.size(), list));
+    }
+    check = std::move(*v);
+  }
+  if (Status st = out->commit(); !st) return st.error();
+  return check;
+}
+
+}  // namespace zomefab
