@@ -207,7 +207,7 @@ TEST(MeshAnalysis, CubeMissingOneTriangleHasThreeOpenEdges) {
   EXPECT_EQ(s.error().code, ErrorCode::kInvalidMesh);
   EXPECT_TRUE(contains(s.error().message, "open mesh: 3 open edges (e.g. vertices 1-5, 1-7, 5-7)"))
       << s.error().message;
-  EXPECT_TRUE(contains(s.error().message, "repair it first")) << s.error().message;
+  EXPECT_TRUE(contains(s.error().message, "--repair auto")) << s.error().message;
   EXPECT_FALSE(contains(s.error().message, "\n"));
 }
 
