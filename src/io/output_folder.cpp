@@ -8,6 +8,7 @@
 
 #include <array>
 #include <atomic>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -44,7 +45,7 @@ struct Undo {
 };
 Undo g_undo;
 
-const char* keep(const fs::path& p) { return ::strdup(p.c_str()); }  // lives until the process ends
+const char* keep(const fs::path& p) { return ::strdup(p.c_str()); }  // freed when the next folder begins
 void record(const fs::path& p, bool dir) {
   const std::size_t k = g_undo.count.load();
   if (k >= kMaxEntries) return;  // then the signal leaves the rest; the next run clears its folder
@@ -159,8 +160,12 @@ Result<StagedOutput> StagedOutput::begin(const fs::path& target_in, bool replace
   if (ec) return io_error("cannot clear staging folder " + staging.string() + ": " + ec.message());
   install_handlers();
   g_undo.active.store(false);
+  // The previous folder's copies (the handler reads them only while active): freed, so that a
+  // process writing many folders (the tests) does not leak them (LeakSanitizer found 9).
+  for (std::size_t k = g_undo.count.load(); k-- > 0;) ::free(const_cast<char*>(g_undo.made[k]));
   g_undo.count.store(0);
-  g_undo.old_aside.store(nullptr);
+  ::free(const_cast<char*>(g_undo.old_aside.exchange(nullptr)));
+  ::free(const_cast<char*>(g_undo.target.exchange(nullptr)));
   record(staging, true);
   if (!fs::create_directory(staging, ec) || ec)
     return io_error("cannot create staging folder " + staging.string() + ": " +
@@ -214,7 +219,7 @@ Status StagedOutput::commit() {
     g_undo.old_aside.store(keep(old));
     fs::rename(target_, old, ec);
     if (ec) {
-      g_undo.old_aside.store(nullptr);
+      ::free(const_cast<char*>(g_undo.old_aside.exchange(nullptr)));
       return io_error("cannot move the old " + target_.string() + " aside: " + ec.message());
     }
   }
@@ -223,7 +228,7 @@ Status StagedOutput::commit() {
   // beside it as .old-PID): the new folder is complete either way.
   fs::rename(staging_, target_, ec);
   g_undo.active.store(false);
-  g_undo.old_aside.store(nullptr);
+  ::free(const_cast<char*>(g_undo.old_aside.exchange(nullptr)));
   if (ec) {
     const std::string why = ec.message();
     if (!old.empty()) {
