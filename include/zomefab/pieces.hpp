@@ -109,8 +109,9 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
 double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& options);
 
 // The band voxels the cut stores for a surface of `area_mm2` (the estimate cut_pieces checks
-// against max_voxels), and the peak memory per stored voxel: measured 6.7 GB for 7.0e7 voxels
-// (max-planck at 1 m, issue 12) and 0.9-3.4 GB at 400 mm; about 96 bytes, taken as 100.
+// against max_voxels), and the peak memory per stored voxel: about 96 bytes from issue 12's report
+// (max-planck at 1 m with --voxel 0 peaked at 6.7 GB, the cut then at its 7.0e7-voxel limit),
+// taken as 100. Not measured again here.
 double piece_band_voxels(double area_mm2, double thickness_mm, double voxel_mm);
 constexpr double kCutBytesPerVoxel = 100;
 

@@ -94,8 +94,9 @@ bool fill_holes(TriangleMesh& mesh, double max_perimeter_mm, HoleFillStats& stat
     std::vector<Mesh::Face_index> faces;
     std::vector<Mesh::Vertex_index> vertices;
     const std::size_t faces_before = sm.number_of_faces();
-    const bool faired = std::get<0>(PMP::triangulate_refine_and_fair_hole(sm, h, std::back_inserter(faces), std::back_inserter(vertices)));
-    (void)faired;  // an unfaired refined patch still closes the hole; its shape is measured later
+    // Whether fairing succeeded is not asked: an unfaired refined patch still closes the hole,
+    // and the result's distance from the input is measured afterwards.
+    PMP::triangulate_refine_and_fair_hole(sm, h, std::back_inserter(faces), std::back_inserter(vertices));
     if (sm.number_of_faces() == faces_before || sm.is_border(h)) {
       if (stats.left == 0) stats.shortest_left_mm = length;
       ++stats.left;

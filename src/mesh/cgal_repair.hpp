@@ -31,7 +31,7 @@ struct HoleFillStats {
 
 // Closes every boundary cycle of perimeter <= max_perimeter_mm with CGAL's
 // triangulate_refine_and_fair_hole (a patch refined to the boundary's edge lengths and faired,
-// so it continues the surface's curvature); if fairing fails, triangulate_and_refine_hole. The
+// so it continues the surface's curvature; where fairing fails the refined patch stays). The
 // mesh must be a valid halfedge mesh (repair_soup's output); false and unchanged if it is not.
 bool fill_holes(TriangleMesh& mesh, double max_perimeter_mm, HoleFillStats& stats);
 

@@ -82,7 +82,7 @@ void measure_deviation(const TriangleMesh& input, const TriangleMesh& result, Re
   report.mean_deviation_mm = d.empty() ? 0.0 : std::accumulate(d.begin(), d.end(), 0.0) / static_cast<double>(d.size());
 }
 
-// Why the small repairs did not give a usable mesh; empty when they did.
+// The small repairs' result, or why they did not give one.
 struct Attempt {
   std::optional<TriangleMesh> mesh;
   std::string failed;  // what went wrong, for the wrap's step line and the final error
