@@ -28,7 +28,8 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MAXFLOW REQUIRED IMPORTED_TARGET maxflow)
-pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)  # the tests read the 3MF back
+pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
 
 # libFuzzer targets for the readers of untrusted input (fuzz/, scripts/fuzz.sh): clang only, in a
 # build folder of their own. Off by default: the normal build and CI neither need nor see them.

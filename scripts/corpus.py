@@ -4,16 +4,21 @@
 docs/results.md keeps ("Robustness corpus") and writes it, with one JSON line per run, to OUT.
 
 Usage: scripts/corpus.py OUT [--heights 300,400,600] [--printers ultimaker3,prusa-mk4]
-                             [--models a.obj,b.ply] [--jobs 1] [--bin build/zomefab] [build options...]
+                             [--models a.obj,b.ply] [--jobs 1] [--bin build/zomefab] [--keep]
+                             [build options...]
 
 A run is "ok" when build and validate both exit 0; otherwise the exit code and the first line of
 the message are recorded (exit 2 = refused as bad input, with its reason; 3 = internal: a bug).
-Runs already in OUT/runs.jsonl with the same model, height, printer and options are not redone
+Each record names the checkout's commit (`git describe --always --dirty`): build the binary
+from it. Build folders are
+deleted after validation (a 600 mm build holds ~100 MB) but for report.json, kept as
+OUT/NAME.report.json; --keep keeps them whole. Runs already in OUT/runs.jsonl with the same model, height, printer and options are not redone
 (delete the file to start again)."""
 import argparse
 import concurrent.futures
 import json
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -25,7 +30,17 @@ WATERTIGHT = ["armadillo.obj", "bunny.obj", "cheburashka.obj", "fandisk.obj", "h
 BROKEN = ["beast.obj", "cow.obj", "ogre.obj", "stanford-bunny_original.obj", "suzanne.obj", "teapot_newell.obj"]
 
 
-def run_one(binary, model, height, printer, extra, out):
+def checkout_commit():
+    try:
+        return subprocess.run(["git", "-C", HERE, "describe", "--always", "--dirty"], capture_output=True, text=True).stdout.strip()
+    except OSError:
+        return ""
+
+
+COMMIT = checkout_commit()
+
+
+def run_one(binary, model, height, printer, extra, out, keep):
     name = f"{os.path.splitext(model)[0]}-{height}-{printer}"
     folder = os.path.join(out, name)
     cmd = [binary, "build", os.path.join(MESHES, model), "--height", str(height), "--printer", printer, "-o", folder,
@@ -35,7 +50,7 @@ def run_one(binary, model, height, printer, extra, out):
     stdout, stderr = p.communicate()
     seconds = time.time() - t0
     rec = {"model": model, "height": height, "printer": printer, "options": extra, "build_exit": p.returncode,
-           "seconds": round(seconds, 1)}
+           "seconds": round(seconds, 1), "commit": COMMIT}
     if p.returncode != 0:
         lines = [l for l in stderr.splitlines() if l.strip()]
         rec["message"] = lines[-1] if lines else ""
@@ -57,6 +72,10 @@ def run_one(binary, model, height, printer, extra, out):
             rec["repair_max_mm"] = round(r.get("max_deviation_mm", 0), 2)
     except (OSError, KeyError, ValueError) as e:
         rec["message"] = f"no report: {e}"
+    if not keep and os.path.isdir(folder):
+        if os.path.exists(os.path.join(folder, "report.json")):
+            shutil.copyfile(os.path.join(folder, "report.json"), folder + ".report.json")
+        shutil.rmtree(folder)
     return rec
 
 
@@ -88,6 +107,7 @@ def main():
     ap.add_argument("--models", default=",".join(WATERTIGHT + BROKEN))
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--bin", default=os.path.join(HERE, "build", "zomefab"))
+    ap.add_argument("--keep", action="store_true")
     args, extra = ap.parse_known_args()
     os.makedirs(args.out, exist_ok=True)
     log = os.path.join(args.out, "runs.jsonl")
@@ -100,7 +120,7 @@ def main():
             if key(m, h, p) not in have]
     records = [r for r in done if tuple(r.get("options", [])) == tuple(extra)]
     with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        futures = {pool.submit(run_one, args.bin, m, h, p, extra, args.out): (m, h, p) for m, h, p in todo}
+        futures = {pool.submit(run_one, args.bin, m, h, p, extra, args.out, args.keep): (m, h, p) for m, h, p in todo}
         for f in concurrent.futures.as_completed(futures):
             r = f.result()
             records.append(r)

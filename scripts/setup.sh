@@ -10,7 +10,7 @@ packages=(
   build-essential cmake ninja-build pkg-config ccache
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libopenvdb-dev libtbb-dev libblosc-dev zlib1g-dev libboost-iostreams-dev
-  libmaxflow-dev libeigen3-dev libzip-dev
+  libmaxflow-dev libeigen3-dev libzip-dev lib3mf-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libpugixml-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   prusa-slicer

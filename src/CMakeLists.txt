@@ -39,6 +39,7 @@ add_library(zomefab_core STATIC
   io/stl.cpp
   io/output_folder.cpp
   io/pieces_io.cpp
+  io/three_mf.cpp
   io/assembly_io.cpp
   io/assembly_view.cpp
   validate/validate.cpp
@@ -63,5 +64,5 @@ target_include_directories(zomefab_core
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb OpenVDB::openvdb PkgConfig::MAXFLOW PkgConfig::LIBZIP)
+  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb OpenVDB::openvdb PkgConfig::MAXFLOW PkgConfig::LIB3MF)
 target_compile_options(zomefab_core PRIVATE -Wall -Wextra)

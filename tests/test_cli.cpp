@@ -148,23 +148,16 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
     EXPECT_EQ(bad.code, 1) << bad.out;
     EXPECT_NE(bad.out.find("on its way in"), std::string::npos) << bad.out;
   }
-  // Same input, options and seed: the same files, byte for byte. report.json and
-  // frame-report.json hold timings. Not yet deterministic (found by this test, cause not found
-  // yet): assembled.3mf and some views/*.svg differ between two builds whose STLs, pieces.json
-  // and assembly.json are identical; they are compared by count only.
+  // Same input, options and seed: the same files, byte for byte (the 3MF and the views
+  // included: both differed before lib3mf's UUIDs were numbered and the pieces' vertices
+  // renumbered by their triangles). report.json and frame-report.json hold timings.
   {
     const CliRun again = run("build " + kSpot + " --height 250 --printer ultimaker3 -q -o " + (d / "again").string());
     ASSERT_EQ(again.code, 0) << again.out;
     int compared = 0;
     const auto timed = [](const fs::path& p) { return p.filename() == "report.json" || p.filename() == "frame-report.json"; };
-    const auto unsettled = [](const fs::path& p) { return p.filename() == "assembled.3mf" || p.extension() == ".svg"; };
     for (const auto& e : fs::recursive_directory_iterator(d / "out")) {
       if (!e.is_regular_file() || timed(e.path())) continue;
-      if (unsettled(e.path())) {
-        EXPECT_TRUE(fs::is_regular_file(d / "again" / fs::relative(e.path(), d / "out"))) << e.path();
-        ++compared;
-        continue;
-      }
       const fs::path rel = fs::relative(e.path(), d / "out");
       ASSERT_TRUE(fs::is_regular_file(d / "again" / rel)) << rel;
       EXPECT_TRUE(slurp(e.path()) == slurp(d / "again" / rel)) << rel << " differs between two identical builds";

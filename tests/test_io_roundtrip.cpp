@@ -640,6 +640,34 @@ TEST(IoStl, SizeAndUnitNormals) {
   EXPECT_FLOAT_EQ(n0[2], -1.0f);  // (0,2,1) faces -z
 }
 
+// What a reader gets back from the STL: float32 corners, corners that round to one point joined.
+TEST(IoStl, AsWrittenIsWhatReadingTheFileGivesBack) {
+  TriangleMesh m;
+  // 0 and 4 lie 1e-9 mm apart (one float step at 100 mm is 7.6e-6 mm): the file holds one point.
+  m.vertices = {{100, 0, 0}, {110, 0, 0}, {100, 10, 0}, {100, 0, 10}, {100 + 1e-9, 0, 0}, {100.1234567891, 3.3, 1.1}};
+  m.triangles = {{0, 2, 1}, {4, 1, 3}, {0, 3, 2}, {1, 2, 3}, {1, 2, 5}, {0, 1, 9}};  // the last has a bad index
+  const TriangleMesh w = as_written_to_stl(m);
+  ASSERT_EQ(w.triangles.size(), 5u);
+  EXPECT_EQ(w.vertices.size(), 5u);  // 0 and 4 joined
+  EXPECT_EQ(w.triangles[0][0], w.triangles[1][0]);
+  EXPECT_EQ(w.vertices[static_cast<std::size_t>(w.triangles[4][2])].x(), static_cast<double>(static_cast<float>(100.1234567891)));
+  EXPECT_NE(w.vertices[static_cast<std::size_t>(w.triangles[4][2])].x(), 100.1234567891);
+  // Written again, it is what it was: the rounding is done once.
+  EXPECT_EQ(stl_binary(as_written_to_stl(w)), stl_binary(w));
+  const auto dir = std::filesystem::temp_directory_path() / ("zomefab_as_written_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  { std::ofstream(dir / "m.stl", std::ios::binary) << stl_binary(m); }
+  const auto back = read_mesh(dir / "m.stl");
+  std::filesystem::remove_all(dir);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  ASSERT_EQ(back->triangles.size(), w.triangles.size());
+  EXPECT_EQ(back->vertices.size(), w.vertices.size());
+  for (std::size_t t = 0; t < w.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(back->vertices[static_cast<std::size_t>(back->triangles[t][static_cast<std::size_t>(k)])],
+                w.vertices[static_cast<std::size_t>(w.triangles[t][static_cast<std::size_t>(k)])]) << t << " " << k;
+}
+
 // ---------------------------------------------------------------- output folder
 
 class IoStagedOutput : public ::testing::Test {

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <unistd.h>
 
+#include "mesh/cgal_cleanup.hpp"
 #include "shapes.hpp"
 #include "zomefab/mesh.hpp"
 
@@ -140,6 +141,27 @@ TEST(Repair, WrapModeWrapsEvenAGoodMeshAndNoneChangesNothing) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, ErrorCode::kInvalidMesh);
   EXPECT_NE(r.error().message.find("--repair none"), std::string::npos) << r.error().message;
+}
+
+// A sliver CGAL's exact degenerate-face removal does not see (its corners are not collinear,
+// only within 1e-12 of it, which analyze_mesh counts as degenerate): the tetrahedron's edge 0-1
+// is met on one side by the sliver (0, 1, m), m 1.4e-12 mm off the edge. What CGAL's
+// self-intersection repair left in a spot piece at 250 mm.
+TEST(Repair, AnAlmostDegenerateSliverIsCollapsed) {
+  TriangleMesh m;
+  m.vertices = {{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {0, 0, 10}, {5, 1e-12, -1e-12}};
+  m.triangles = {{0, 2, 1}, {0, 4, 3}, {4, 1, 3}, {0, 1, 4}, {0, 3, 2}, {1, 2, 3}};
+  const MeshReport before = analyze_mesh(m);
+  ASSERT_TRUE(before.closed() && before.manifold() && before.consistently_oriented());
+  ASSERT_EQ(before.degenerate_triangles, 1u);
+  EXPECT_TRUE(remove_degenerate_triangles(m));  // nothing exactly degenerate: CGAL changes nothing
+  EXPECT_EQ(analyze_mesh(m).degenerate_triangles, 1u);
+  ASSERT_TRUE(remove_almost_degenerate_triangles(m));
+  const MeshReport after = analyze_mesh(m);
+  EXPECT_EQ(after.degenerate_triangles, 0u);
+  EXPECT_TRUE(after.closed() && after.manifold() && after.consistently_oriented());
+  EXPECT_LE(m.triangles.size(), 6u);  // the edge flipped (or the short one collapsed)
+  EXPECT_NEAR(after.signed_volume, 1000.0 / 6, 1e-6);
 }
 
 TEST(Repair, ModeNamesRoundTrip) {

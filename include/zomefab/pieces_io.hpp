@@ -23,6 +23,9 @@ struct PrintedPiece {
   PegLanding landing{-1, -1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0};
   TriangleMesh assembled;   // closed, outward, model millimetres, as assembled
   PrintOrientation print;   // assembled -> printer frame (printer.hpp)
+  // What its STL holds: `assembled` in the print orientation with float32 corners, crossings
+  // the rounding made removed. Empty: the STL is transformed(assembled, print).
+  TriangleMesh printed;
   double volume_mm3 = 0;    // 0: computed from `assembled`
   double outer_area_mm2 = 0;  // of the model surface the piece carries
   PieceConnectors connectors;  // its direction and pegs (fused into `assembled`)

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <map>
 #include <string>
+#include <tuple>
 
 #include "zomefab/stl.hpp"
 
@@ -32,6 +34,24 @@ bool valid_triangle(const TriangleMesh& mesh, const std::array<int, 3>& t) {
 }
 
 }  // namespace
+
+TriangleMesh as_written_to_stl(const TriangleMesh& mesh) {
+  TriangleMesh out;
+  std::map<std::tuple<float, float, float>, int> index;  // ordered: the same mesh gives the same numbering
+  std::vector<int> remap(mesh.vertices.size(), -1);
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Eigen::Vector3d& p = mesh.vertices[v];
+    const auto key = std::make_tuple(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    const auto [it, fresh] = index.emplace(key, static_cast<int>(out.vertices.size()));
+    if (fresh) out.vertices.emplace_back(std::get<0>(key), std::get<1>(key), std::get<2>(key));
+    remap[v] = it->second;
+  }
+  out.triangles.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles)
+    if (valid_triangle(mesh, t))
+      out.triangles.push_back({remap[static_cast<std::size_t>(t[0])], remap[static_cast<std::size_t>(t[1])], remap[static_cast<std::size_t>(t[2])]});
+  return out;
+}
 
 std::string stl_binary(const TriangleMesh& mesh, const std::string& header) {
   // A binary STL whose header starts with "solid" is taken for ASCII by some readers.

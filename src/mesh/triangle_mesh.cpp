@@ -73,6 +73,7 @@ std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left) {
   if (!remove_self_intersections(fixed)) return *found;
   MeshReport r = analyze_mesh(fixed);
   if (r.degenerate_triangles > 0 && remove_degenerate_triangles(fixed)) r = analyze_mesh(fixed);
+  if (r.degenerate_triangles > 0 && remove_almost_degenerate_triangles(fixed)) r = analyze_mesh(fixed);
   if (!r.closed() || !r.manifold() || !r.consistently_oriented() || r.degenerate_triangles > 0 ||
       r.components != analyze_mesh(mesh).components)
     return *found;

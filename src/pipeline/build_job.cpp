@@ -18,6 +18,7 @@
 #include "zomefab/connect.hpp"
 #include "zomefab/coverage.hpp"
 #include "zomefab/pipeline.hpp"
+#include "zomefab/stl.hpp"
 
 namespace zomefab {
 
@@ -25,6 +26,26 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+// The vertices renumbered in the order the triangles first use them. The booleans give the same
+// triangles in the same order from run to run but not always the same vertex numbering (spot
+// at 250 mm: two builds' assembled.3mf and one view differed, their STLs not); the 3MF and the
+// views list vertices, so they follow this numbering.
+TriangleMesh numbered_by_triangles(TriangleMesh mesh) {
+  std::vector<int> remap(mesh.vertices.size(), -1);
+  std::vector<Eigen::Vector3d> vertices;
+  vertices.reserve(mesh.vertices.size());
+  for (auto& t : mesh.triangles)
+    for (int& v : t) {
+      int& to = remap[static_cast<std::size_t>(v)];
+      if (to < 0) {
+        to = static_cast<int>(vertices.size());
+        vertices.push_back(mesh.vertices[static_cast<std::size_t>(v)]);
+      }
+      v = to;
+    }
+  mesh.vertices = std::move(vertices);
+  return mesh;
+}
 // The `count` most tortuous seams: the two pieces (labels), length, tortuosity and a point
 // half way along, to find them on the model.
 nlohmann::json worst_seams(const SeamTortuosity& t, std::size_t count) {
@@ -396,6 +417,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   say("placing the pieces on the printer");
   std::atomic<int> oriented{0};
   out.pieces.resize(static_cast<std::size_t>(n));
+  std::vector<std::size_t> written_crossings(static_cast<std::size_t>(n), 0), written_crossings_left(static_cast<std::size_t>(n), 0);
   tbb::parallel_for(0, n, [&](int i) {
     const auto ui = static_cast<std::size_t>(i);
     CutPiece& c = out.cut.pieces[ui];
@@ -404,7 +426,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     p.label = c.label;
     p.landing = out.partition.labels[static_cast<std::size_t>(c.label)];
     p.connectors = (*connectors)[ui];
-    p.assembled = std::move(solids[ui]);
+    p.assembled = numbered_by_triangles(std::move(solids[ui]));
     p.volume_mm3 = analyze_mesh(p.assembled).signed_volume;
     p.pegs_volume_mm3 = p.volume_mm3 - c.volume_mm3;  // the pegs added, the engraved number taken away
     p.outer_area_mm2 = c.outer_area_mm2;
@@ -416,6 +438,20 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     {
       const Eigen::Vector3d printer_up = p.print.rotation.transpose() * Eigen::Vector3d::UnitZ();
       p.pegs_support_area_mm2 = p.print.support_area_mm2 - support_area(c.mesh, printer_up, oo.overhang_angle_deg);
+    }
+    // The STL holds float32 corners: the rounding moves triangles that were apart by less than a
+    // float step into each other (spot at 250 mm: 2-4 pairs in 4 of 18 STLs, the double mesh
+    // clean). The crossings are removed on the mesh as written, which is rounded again, until
+    // it holds; the STL is written from this mesh.
+    p.printed = as_written_to_stl(transformed(p.assembled, p.print));
+    for (int pass = 0; pass < 4; ++pass) {
+      std::size_t left = 0;
+      const std::size_t found = repair_crossings(p.printed, &left);
+      written_crossings_left[ui] = left;
+      if (found == 0 || left > 0) break;
+      written_crossings[ui] += found;
+      p.printed = as_written_to_stl(p.printed);
+      written_crossings_left[ui] = found;  // until the next pass has counted the rounded mesh
     }
     c.mesh = TriangleMesh{};
     report(progress, "orientation", static_cast<double>(++oriented) / n);
@@ -536,7 +572,10 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"voxel_mm", out.cut.voxel_mm},
       {"min_feature_mm", co.min_feature_mm},
       {"snapped_vertices", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.snapped_vertices; })},
-      {"self_intersecting_pairs", std::accumulate(solid_crossings_left.begin(), solid_crossings_left.end(), std::size_t{0})},
+      // What the STLs hold (float32 corners); the assembled (double) pieces' own figure next.
+      {"self_intersecting_pairs", std::accumulate(written_crossings_left.begin(), written_crossings_left.end(), std::size_t{0})},
+      {"written_self_intersecting_pairs_repaired", std::accumulate(written_crossings.begin(), written_crossings.end(), std::size_t{0})},
+      {"assembled_self_intersecting_pairs", std::accumulate(solid_crossings_left.begin(), solid_crossings_left.end(), std::size_t{0})},
       {"fused_self_intersecting_pairs_repaired", std::accumulate(solid_crossings.begin(), solid_crossings.end(), std::size_t{0}) -
                                                      std::accumulate(solid_crossings_left.begin(), solid_crossings_left.end(), std::size_t{0})},
       {"repaired_self_intersecting_pairs", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.repaired_self_intersections; })},

@@ -263,12 +263,8 @@ void check_piece_file(const std::filesystem::path& dir, const Eigen::Vector3d& b
     MeshReport crossing = r;
     check_self_intersections(*mesh, crossing);
     if (crossing.self_intersecting_pairs > 0) {
-      // A warning, not yet a problem: the build repairs every finished piece's crossings (in
-      // double precision, model frame), yet the STLs still hold 2-4 pairs in some pieces (spot
-      // at 250 mm: 4 of 18). Where they come back is not found yet; the float coordinates of
-      // the STL in print orientation are the suspect.
       const Eigen::Vector3d at = crossing.self_intersection_points.front();
-      p.warnings.push_back(p.name + ": " + fmt::format("{} has {} self-intersecting triangle pair(s) (e.g. triangles {} and {} at {})", p.file,
+      add("piece meshes", fmt::format("{} has {} self-intersecting triangle pair(s) (e.g. triangles {} and {} at {})", p.file,
                                       crossing.self_intersecting_pairs, crossing.self_intersection_examples.front()[0],
                                       crossing.self_intersection_examples.front()[1], fmt_vec(at)));
     }
