@@ -536,12 +536,22 @@ void repair_piece(CutPiece& piece, double voxel_mm) {
   }
   MeshReport r = analyze_mesh(*fixed);
   if (r.degenerate_triangles > 0 && remove_degenerate_triangles(*fixed)) r = analyze_mesh(*fixed);
+  if (r.degenerate_triangles > 0 && remove_almost_degenerate_triangles(*fixed)) r = analyze_mesh(*fixed);
   std::string steps;
   for (const auto& s : rr.steps) steps += (steps.empty() ? "" : "; ") + s;
+  if (steps.empty()) steps = "no repair step applied";
   if (!(r.closed() && r.manifold() && r.consistently_oriented() && r.degenerate_triangles == 0) || r.components != 1 ||
       !(std::abs(r.signed_volume - before.signed_volume) <= 0.01 * std::abs(before.signed_volume))) {
-    piece.repair = fmt::format("failed: {} gave {} components, {:.1f} mm³ for {:.1f} mm³", steps, r.components, r.signed_volume,
-                               before.signed_volume);
+    std::string faults;
+    const auto fault = [&](bool bad, const std::string& what) {
+      if (bad) faults += (faults.empty() ? "" : ", ") + what;
+    };
+    fault(!r.closed(), fmt::format("{} open edges", r.open_edges));
+    fault(!r.manifold(), fmt::format("{} non-manifold edges, {} vertices", r.nonmanifold_edges, r.nonmanifold_vertices));
+    fault(!r.consistently_oriented(), "inconsistently oriented");
+    fault(r.degenerate_triangles > 0, fmt::format("{} degenerate triangles", r.degenerate_triangles));
+    piece.repair = fmt::format("failed: {} gave {} components, {:.1f} mm³ for {:.1f} mm³{}", steps, r.components, r.signed_volume,
+                               before.signed_volume, faults.empty() ? "" : " (" + faults + ")");
     return;
   }
   piece.mesh = std::move(*fixed);
@@ -783,6 +793,9 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       if (report.degenerate_triangles > 0) {
         piece.removed_degenerate = report.degenerate_triangles;
         remove_degenerate_triangles(piece.mesh);  // if CGAL cannot, the report below says so
+        // Slivers whose corners are only nearly collinear (a U with a 1 mm slot at 330 mm: 15
+        // pieces failed on them; CGAL's exact removal above does not see them).
+        if (analyze_mesh(piece.mesh).degenerate_triangles > 0) remove_almost_degenerate_triangles(piece.mesh);
       }
       // Adaptive merging leaves a few triangles crossing others of the same piece (fandisk's STLs
       // before the snap: 4 pairs in 2 of its 19 pieces; none at adaptivity 0): counted (by the
