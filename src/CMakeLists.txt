@@ -29,6 +29,8 @@ add_library(zomefab_core STATIC
   mesh/cgal_boolean.cpp
   shell/offset_shell.cpp
   shell/cut_pieces.cpp
+  shell/piece_cleanup.cpp
+  shell/thin_features.cpp
   connect/peg_shape.cpp
   connect/label_text.cpp
   io/vzome.cpp

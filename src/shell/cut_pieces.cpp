@@ -21,9 +21,10 @@
 // (The bisector alone is not a distance near a seam: at depth z its kerf level set lies
 // sqrt(kerf^2 + 2 kerf z) from the seam, a 1 mm gap for a 0.2 mm kerf; measured in the tests.
 // A fast-sweeping redistance of it was tried: neighbours then overlapped by up to 0.5 mm on bunny.)
-// Before the fields, d moves where the model is thinner than min_feature (thin_feature_shift);
-// each piece is then meshed (no adaptive merging near the cuts), cleaned of specks and
-// zero-area triangles, and its outer face snapped onto the input's planes (snap_to_input).
+// Before the fields, d moves where the model is thinner than min_feature (thin_features.hpp);
+// each piece is then meshed (no adaptive merging near the cuts), cleaned of specks, slivers,
+// crossings and mesher faults at mesh level (piece_cleanup.hpp), and its outer face snapped
+// onto the input's planes (snap_to_input).
 #include "zomefab/pieces.hpp"
 
 #include <algorithm>
@@ -46,14 +47,21 @@
 
 #include "mesh/cgal_cleanup.hpp"
 #include "mesh/cgal_self_intersect.hpp"
+#include "shell/piece_cleanup.hpp"
 #include "shell/shell_band.hpp"
+#include "shell/thin_features.hpp"
 #include "zomefab/surface_query.hpp"
 
 namespace zomefab {
 
 namespace {
 
+using detail::drop_specks;
 using detail::fmt_mm;
+using detail::remove_crossings;
+using detail::repair_piece;
+using detail::thin_feature_shift;
+using detail::ThinFeatures;
 using detail::Int32Tree;
 using FloatLeaf = openvdb::FloatTree::LeafNodeType;
 using Clock = std::chrono::steady_clock;
@@ -230,102 +238,6 @@ class SeamIndex {
   std::vector<Edge> edges_;
   std::unordered_map<std::uint64_t, std::vector<int>> grid_;
 };
-
-// Removes components of `m` whose volume is below `min_volume` (voxel-sized specks the mesher
-// leaves where a piece's field grazes zero); returns how many, adding their volume to *dropped.
-std::size_t drop_specks(TriangleMesh& m, double min_volume, double* dropped) {
-  std::vector<int> parent(m.vertices.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto find = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-    return x;
-  };
-  for (const auto& t : m.triangles) {
-    parent[static_cast<std::size_t>(find(t[0]))] = find(t[1]);
-    parent[static_cast<std::size_t>(find(t[1]))] = find(t[2]);
-  }
-  std::map<int, double> volume;
-  for (const auto& t : m.triangles)
-    volume[find(t[0])] += m.vertices[static_cast<std::size_t>(t[0])].dot(m.vertices[static_cast<std::size_t>(t[1])].cross(m.vertices[static_cast<std::size_t>(t[2])])) / 6;
-  if (volume.size() < 2) return 0;
-  std::size_t removed = 0;
-  std::vector<std::array<int, 3>> kept;
-  kept.reserve(m.triangles.size());
-  for (const auto& [root, v] : volume)
-    if (std::abs(v) < min_volume) ++removed, *dropped += v;
-  if (removed == 0) return 0;
-  for (const auto& t : m.triangles)
-    if (std::abs(volume[find(t[0])]) >= min_volume) kept.push_back(t);
-  m.triangles = std::move(kept);
-  std::vector<int> remap(m.vertices.size(), -1);
-  std::vector<Eigen::Vector3d> verts;
-  for (auto& t : m.triangles)
-    for (int& i : t) {
-      if (remap[static_cast<std::size_t>(i)] < 0) remap[static_cast<std::size_t>(i)] = static_cast<int>(verts.size()), verts.push_back(m.vertices[static_cast<std::size_t>(i)]);
-      i = remap[static_cast<std::size_t>(i)];
-    }
-  m.vertices = std::move(verts);
-  return removed;
-}
-
-// How far each model vertex moves so that no wall and no gap is thinner than `min_feature`: out
-// by (min_feature - thickness) / 2 where the ray from a triangle's centroid along the inward
-// normal meets the surface sooner (a fin, a knife edge), in by (min_feature - gap) / 2 where the
-// outward ray does (a crack, a slit between two parts). A vertex takes its incident triangles'
-// largest shift each way (sampled at the centroid and near the vertex).
-struct ThinFeatures {
-  std::vector<double> vertex_shift_mm;  // > 0 out, < 0 in
-  std::size_t wall_triangles = 0, gap_triangles = 0;
-  double wall_area_mm2 = 0, gap_area_mm2 = 0;
-};
-ThinFeatures thin_feature_shift(const TriangleMesh& m, double min_feature) {
-  ThinFeatures out;
-  const SurfaceRaycaster rays(m);
-  // Per triangle and corner: the largest shift out (wall) and in (gap) at the centroid and at a
-  // point near the corner (a quarter of the way to the centroid: knife edges thin toward them).
-  struct Shifts {
-    std::array<double, 3> wall{}, gap{};
-    double area = 0;
-  };
-  std::vector<Shifts> shifts(m.triangles.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m.triangles.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t f = r.begin(); f != r.end(); ++f) {
-      const auto& tr = m.triangles[f];
-      const std::array<Eigen::Vector3d, 3> v = {m.vertices[static_cast<std::size_t>(tr[0])], m.vertices[static_cast<std::size_t>(tr[1])],
-                                                m.vertices[static_cast<std::size_t>(tr[2])]};
-      const Eigen::Vector3d n = (v[1] - v[0]).cross(v[2] - v[0]);
-      if (!(n.norm() > 0)) continue;
-      Shifts& sh = shifts[f];
-      sh.area = n.norm() / 2;
-      const Eigen::Vector3d out_dir = n.normalized(), centroid = (v[0] + v[1] + v[2]) / 3;
-      constexpr double kStart = 1e-4;  // mm off the triangle's own plane
-      const auto shift_at = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& dir) {
-        const auto hit = rays.first_hit(p + kStart * dir, dir);
-        return hit && hit->t + kStart < min_feature ? (min_feature - hit->t - kStart) / 2 : 0.0;
-      };
-      const double wall_c = shift_at(centroid, -out_dir), gap_c = shift_at(centroid, out_dir);
-      for (std::size_t k = 0; k < 3; ++k) {
-        const Eigen::Vector3d p = 0.75 * v[k] + 0.25 * centroid;
-        sh.wall[k] = std::max(wall_c, shift_at(p, -out_dir));
-        sh.gap[k] = std::max(gap_c, shift_at(p, out_dir));
-      }
-    }
-  });
-  std::vector<double> out_shift(m.vertices.size(), 0.0), in_shift(m.vertices.size(), 0.0);
-  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
-    const Shifts& sh = shifts[f];
-    if (std::max({sh.wall[0], sh.wall[1], sh.wall[2]}) > 0) ++out.wall_triangles, out.wall_area_mm2 += sh.area;
-    if (std::max({sh.gap[0], sh.gap[1], sh.gap[2]}) > 0) ++out.gap_triangles, out.gap_area_mm2 += sh.area;
-    for (std::size_t k = 0; k < 3; ++k) {
-      const auto vk = static_cast<std::size_t>(m.triangles[f][k]);
-      out_shift[vk] = std::max(out_shift[vk], sh.wall[k]);
-      in_shift[vk] = std::max(in_shift[vk], sh.gap[k]);
-    }
-  }
-  out.vertex_shift_mm.resize(m.vertices.size());
-  for (std::size_t v = 0; v < m.vertices.size(); ++v) out.vertex_shift_mm[v] = out_shift[v] - in_shift[v];
-  return out;
-}
 
 // d -= the shift at each band voxel's closest point (barycentric in its closest triangle).
 void shift_thin_features(detail::DistanceBand& band, const std::vector<double>& vertex_shift_mm) {
@@ -504,60 +416,6 @@ SnapResult snap_to_input(TriangleMesh& m, const detail::DistanceBand& band, cons
   }
   for (std::size_t v = 0; v < nv; ++v) out.moved += moving[v] ? 1 : 0;
   return out;
-}
-
-// CGAL's self-intersection repair on a piece's crossing triangles (a few sub-voxel pairs, at
-// creases and where the snap met the mesher's merging): repair_crossings.
-void remove_crossings(CutPiece& piece) {
-  std::size_t left = 0;
-  repair_crossings(piece.mesh, &left);
-  piece.repaired_self_intersections = piece.self_intersections - std::min(left, piece.self_intersections);
-  piece.self_intersections = left;
-}
-
-// A piece the mesher left open or non-manifold (where two sheets of the surface pass through
-// one voxel, marching cubes' ambiguous cells join them): the mesh repair's small steps (split the
-// shared edges and vertices, close the slivers of holes that leaves, drop flaps), else an alpha
-// wrap at one voxel, which bridges nothing wider than the mesher could resolve. Kept only if
-// the result is one closed manifold with the volume of the piece within 1 %.
-void repair_piece(CutPiece& piece, double voxel_mm) {
-  const MeshReport before = analyze_mesh(piece.mesh);
-  RepairOptions ro;
-  Eigen::AlignedBox3d box;
-  for (const auto& v : piece.mesh.vertices) box.extend(v);
-  ro.max_hole_fraction = std::min(0.5, 10 * voxel_mm / std::max(box.diagonal().norm(), 1e-9));
-  ro.alpha_mm = voxel_mm;
-  ro.offset_mm = voxel_mm / 20;
-  RepairReport rr;
-  Result<TriangleMesh> fixed = repair_mesh(piece.mesh, ro, rr);
-  if (!fixed) {
-    piece.repair = "failed: " + fixed.error().message;
-    return;
-  }
-  MeshReport r = analyze_mesh(*fixed);
-  if (r.degenerate_triangles > 0 && remove_degenerate_triangles(*fixed)) r = analyze_mesh(*fixed);
-  if (r.degenerate_triangles > 0 && remove_almost_degenerate_triangles(*fixed)) r = analyze_mesh(*fixed);
-  std::string steps;
-  for (const auto& s : rr.steps) steps += (steps.empty() ? "" : "; ") + s;
-  if (steps.empty()) steps = "no repair step applied";
-  if (!(r.closed() && r.manifold() && r.consistently_oriented() && r.degenerate_triangles == 0) || r.components != 1 ||
-      !(std::abs(r.signed_volume - before.signed_volume) <= 0.01 * std::abs(before.signed_volume))) {
-    std::string faults;
-    const auto fault = [&](bool bad, const std::string& what) {
-      if (bad) faults += (faults.empty() ? "" : ", ") + what;
-    };
-    fault(!r.closed(), fmt::format("{} open edges", r.open_edges));
-    fault(!r.manifold(), fmt::format("{} non-manifold edges, {} vertices", r.nonmanifold_edges, r.nonmanifold_vertices));
-    fault(!r.consistently_oriented(), "inconsistently oriented");
-    fault(r.degenerate_triangles > 0, fmt::format("{} degenerate triangles", r.degenerate_triangles));
-    piece.repair = fmt::format("failed: {} gave {} components, {:.1f} mm³ for {:.1f} mm³{}", steps, r.components, r.signed_volume,
-                               before.signed_volume, faults.empty() ? "" : " (" + faults + ")");
-    return;
-  }
-  piece.mesh = std::move(*fixed);
-  piece.repair = steps;
-  piece.components = 1;
-  piece.closed_manifold = true;
 }
 
 }  // namespace

@@ -1,0 +1,103 @@
+// Mesh-level clean-up of a cut piece (piece_cleanup.hpp).
+#include "shell/piece_cleanup.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "mesh/cgal_cleanup.hpp"
+
+namespace zomefab::detail {
+
+std::size_t drop_specks(TriangleMesh& m, double min_volume, double* dropped) {
+  std::vector<int> parent(m.vertices.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto find = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    return x;
+  };
+  for (const auto& t : m.triangles) {
+    parent[static_cast<std::size_t>(find(t[0]))] = find(t[1]);
+    parent[static_cast<std::size_t>(find(t[1]))] = find(t[2]);
+  }
+  std::map<int, double> volume;
+  for (const auto& t : m.triangles)
+    volume[find(t[0])] += m.vertices[static_cast<std::size_t>(t[0])].dot(m.vertices[static_cast<std::size_t>(t[1])].cross(m.vertices[static_cast<std::size_t>(t[2])])) / 6;
+  if (volume.size() < 2) return 0;
+  std::size_t removed = 0;
+  std::vector<std::array<int, 3>> kept;
+  kept.reserve(m.triangles.size());
+  for (const auto& [root, v] : volume)
+    if (std::abs(v) < min_volume) ++removed, *dropped += v;
+  if (removed == 0) return 0;
+  for (const auto& t : m.triangles)
+    if (std::abs(volume[find(t[0])]) >= min_volume) kept.push_back(t);
+  m.triangles = std::move(kept);
+  std::vector<int> remap(m.vertices.size(), -1);
+  std::vector<Eigen::Vector3d> verts;
+  for (auto& t : m.triangles)
+    for (int& i : t) {
+      if (remap[static_cast<std::size_t>(i)] < 0) remap[static_cast<std::size_t>(i)] = static_cast<int>(verts.size()), verts.push_back(m.vertices[static_cast<std::size_t>(i)]);
+      i = remap[static_cast<std::size_t>(i)];
+    }
+  m.vertices = std::move(verts);
+  return removed;
+}
+
+void remove_crossings(CutPiece& piece) {
+  std::size_t left = 0;
+  repair_crossings(piece.mesh, &left);
+  piece.repaired_self_intersections = piece.self_intersections - std::min(left, piece.self_intersections);
+  piece.self_intersections = left;
+}
+
+// Where two sheets of the surface pass through one voxel, marching cubes' ambiguous cells join
+// them: the small steps split the shared edges and vertices, close the slivers of holes that
+// leaves and drop flaps; the wrap bridges nothing wider than the mesher could resolve.
+void repair_piece(CutPiece& piece, double voxel_mm) {
+  const MeshReport before = analyze_mesh(piece.mesh);
+  RepairOptions ro;
+  Eigen::AlignedBox3d box;
+  for (const auto& v : piece.mesh.vertices) box.extend(v);
+  ro.max_hole_fraction = std::min(0.5, 10 * voxel_mm / std::max(box.diagonal().norm(), 1e-9));
+  ro.alpha_mm = voxel_mm;
+  ro.offset_mm = voxel_mm / 20;
+  RepairReport rr;
+  Result<TriangleMesh> fixed = repair_mesh(piece.mesh, ro, rr);
+  if (!fixed) {
+    piece.repair = "failed: " + fixed.error().message;
+    return;
+  }
+  MeshReport r = analyze_mesh(*fixed);
+  if (r.degenerate_triangles > 0 && remove_degenerate_triangles(*fixed)) r = analyze_mesh(*fixed);
+  if (r.degenerate_triangles > 0 && remove_almost_degenerate_triangles(*fixed)) r = analyze_mesh(*fixed);
+  std::string steps;
+  for (const auto& s : rr.steps) steps += (steps.empty() ? "" : "; ") + s;
+  if (steps.empty()) steps = "no repair step applied";
+  if (!(r.closed() && r.manifold() && r.consistently_oriented() && r.degenerate_triangles == 0) || r.components != 1 ||
+      !(std::abs(r.signed_volume - before.signed_volume) <= 0.01 * std::abs(before.signed_volume))) {
+    std::string faults;
+    const auto fault = [&](bool bad, const std::string& what) {
+      if (bad) faults += (faults.empty() ? "" : ", ") + what;
+    };
+    fault(!r.closed(), fmt::format("{} open edges", r.open_edges));
+    fault(!r.manifold(), fmt::format("{} non-manifold edges, {} vertices", r.nonmanifold_edges, r.nonmanifold_vertices));
+    fault(!r.consistently_oriented(), "inconsistently oriented");
+    fault(r.degenerate_triangles > 0, fmt::format("{} degenerate triangles", r.degenerate_triangles));
+    piece.repair = fmt::format("failed: {} gave {} components, {:.1f} mm³ for {:.1f} mm³{}", steps, r.components, r.signed_volume,
+                               before.signed_volume, faults.empty() ? "" : " (" + faults + ")");
+    return;
+  }
+  piece.mesh = std::move(*fixed);
+  piece.repair = steps;
+  piece.components = 1;
+  piece.closed_manifold = true;
+}
+
+}  // namespace zomefab::detail
