@@ -1,4 +1,4 @@
-// Shared by the two OpenVDB translation units (the distance field and the shell): OpenVDB's
+// Shared by the two OpenVDB translation units (the distance field and the shell). OpenVDB's
 // meshToVolume hands each voxel its neighbours' closest triangles and sometimes misses the true
 // one, so the stored distances can be too large. This sweeps closest-triangle indices between
 // the 26 neighbours of every stored voxel until nothing improves (parallel over leaves, only
@@ -93,6 +93,28 @@ int propagate_closest_triangles(openvdb::FloatTree& dist, Int32Tree& index, open
     if (!apply_sweep(ileaves, updates, leaf_of, todo)) break;
   }
   return sweeps;
+}
+
+// Calls f(value_iterator, k, ijk) for every active voxel of `dist` whose closest triangle in
+// `index` is a triangle (0 <= k < ntri), its leaves in parallel; f may set the voxel's value.
+// The one loop over the band that the distance field, the shell band and the thin-feature
+// shift all make.
+template <class F>
+void for_each_closest_voxel(openvdb::FloatTree& dist, const Int32Tree& index, openvdb::Int32 ntri, F&& f) {
+  std::vector<openvdb::FloatTree::LeafNodeType*> dleaves;
+  dist.getNodes(dleaves);
+  std::vector<const Int32Tree::LeafNodeType*> ileaves(dleaves.size());
+  for (std::size_t i = 0; i < dleaves.size(); ++i) ileaves[i] = index.probeConstLeaf(dleaves[i]->origin());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dleaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      if (!ileaves[i]) continue;
+      for (auto it = dleaves[i]->beginValueOn(); it; ++it) {
+        const openvdb::Int32 k = ileaves[i]->getValue(it.pos());
+        if (k < 0 || k >= ntri) continue;
+        f(it, k, it.getCoord());
+      }
+    }
+  });
 }
 
 }  // namespace zomefab::detail

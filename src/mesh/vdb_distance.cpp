@@ -159,11 +159,8 @@ using detail::Int32Tree;
 // (OpenVDB's sign test flips some voxels the surface passes through). Returns the sweeps made.
 int correct_values(openvdb::FloatTree& dist, Int32Tree& index, const PseudoNormalMesh& mesh, double h) {
   using FloatLeaf = openvdb::FloatTree::LeafNodeType;
-  using IndexLeaf = Int32Tree::LeafNodeType;
   std::vector<FloatLeaf*> dleaves;
   dist.getNodes(dleaves);
-  std::vector<IndexLeaf*> ileaves(dleaves.size());
-  for (std::size_t i = 0; i < dleaves.size(); ++i) ileaves[i] = index.probeLeaf(dleaves[i]->origin());
   const auto ntri = static_cast<openvdb::Int32>(mesh.t.size());
   const int sweeps = detail::propagate_closest_triangles(
       dist, index, ntri, [&](const Eigen::Vector3d& p, std::size_t k) { return mesh.closest(p, k); });
@@ -212,30 +209,19 @@ int correct_values(openvdb::FloatTree& dist, Int32Tree& index, const PseudoNorma
             }
       frontier.swap(next);
     }
-    dleaves.clear();
-    dist.getNodes(dleaves);
-    ileaves.resize(dleaves.size());
-    for (std::size_t i = 0; i < dleaves.size(); ++i) ileaves[i] = index.probeLeaf(dleaves[i]->origin());
   }
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dleaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      if (!ileaves[i]) continue;
-      for (auto it = dleaves[i]->beginValueOn(); it; ++it) {
-        const openvdb::Int32 k = ileaves[i]->getValue(it.pos());
-        if (k < 0 || k >= ntri) continue;
-        const openvdb::Coord ijk = it.getCoord();
-        const Eigen::Vector3d p(ijk.x(), ijk.y(), ijk.z());
-        Eigen::Vector3d q, n;
-        const double d = std::sqrt(mesh.closest(p, static_cast<std::size_t>(k), &q, &n));
-        if (!std::isfinite(d)) continue;
-        bool outside = *it > 0;
-        if (d < 2) {
-          const double side = (p - q).dot(n);
-          if (std::isfinite(side) && side != 0) outside = side > 0;  // degenerate faces: no normal
-        }
-        it.setValue(static_cast<float>((outside ? d : -d) * h));
-      }
+  // The grown band's voxels too (for_each_closest_voxel lists the leaves afresh).
+  detail::for_each_closest_voxel(dist, index, ntri, [&](auto& it, openvdb::Int32 k, const openvdb::Coord& ijk) {
+    const Eigen::Vector3d p(ijk.x(), ijk.y(), ijk.z());
+    Eigen::Vector3d q, n;
+    const double d = std::sqrt(mesh.closest(p, static_cast<std::size_t>(k), &q, &n));
+    if (!std::isfinite(d)) return;
+    bool outside = *it > 0;
+    if (d < 2) {
+      const double side = (p - q).dot(n);
+      if (std::isfinite(side) && side != 0) outside = side > 0;  // degenerate faces: no normal
     }
+    it.setValue(static_cast<float>((outside ? d : -d) * h));
   });
   return sweeps;
 }

@@ -241,33 +241,24 @@ class SeamIndex {
 
 // d -= the shift at each band voxel's closest point (barycentric in its closest triangle).
 void shift_thin_features(detail::DistanceBand& band, const std::vector<double>& vertex_shift_mm) {
-  std::vector<FloatLeaf*> leaves;
-  band.dist->tree().getNodes(leaves);
   const auto ntri = static_cast<openvdb::Int32>(band.mesh.t->size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
-    openvdb::tree::ValueAccessor<const Int32Tree, false> cacc(band.closest->tree());
-    for (std::size_t li = range.begin(); li != range.end(); ++li)
-      for (auto it = leaves[li]->beginValueOn(); it; ++it) {
-        const openvdb::Int32 k = cacc.getValue(it.getCoord());
-        if (k < 0 || k >= ntri) continue;
-        const auto& tr = (*band.mesh.t)[static_cast<std::size_t>(k)];
-        const double s0 = vertex_shift_mm[static_cast<std::size_t>(tr[0])], s1 = vertex_shift_mm[static_cast<std::size_t>(tr[1])],
-                     s2 = vertex_shift_mm[static_cast<std::size_t>(tr[2])];
-        if (s0 == 0 && s1 == 0 && s2 == 0) continue;  // most voxels
-        const openvdb::Coord ijk = it.getCoord();
-        const Eigen::Vector3d q = band.mesh.closest(Eigen::Vector3d(ijk.x(), ijk.y(), ijk.z()), static_cast<std::size_t>(k));
-        const Eigen::Vector3d& a = band.mesh.v[static_cast<std::size_t>(tr[0])];
-        const Eigen::Vector3d& b = band.mesh.v[static_cast<std::size_t>(tr[1])];
-        const Eigen::Vector3d& c = band.mesh.v[static_cast<std::size_t>(tr[2])];
-        const Eigen::Vector3d n = (b - a).cross(c - a);
-        const double n2 = n.squaredNorm();
-        double shift = (s0 + s1 + s2) / 3;
-        if (n2 > 0) {
-          const double wa = std::clamp((c - b).cross(q - b).dot(n) / n2, 0.0, 1.0), wb = std::clamp((a - c).cross(q - c).dot(n) / n2, 0.0, 1.0);
-          shift = wa * s0 + wb * s1 + std::max(0.0, 1 - wa - wb) * s2;
-        }
-        it.setValue(static_cast<float>(*it - shift));
-      }
+  detail::for_each_closest_voxel(band.dist->tree(), band.closest->tree(), ntri, [&](auto& it, openvdb::Int32 k, const openvdb::Coord& ijk) {
+    const auto& tr = (*band.mesh.t)[static_cast<std::size_t>(k)];
+    const double s0 = vertex_shift_mm[static_cast<std::size_t>(tr[0])], s1 = vertex_shift_mm[static_cast<std::size_t>(tr[1])],
+                 s2 = vertex_shift_mm[static_cast<std::size_t>(tr[2])];
+    if (s0 == 0 && s1 == 0 && s2 == 0) return;  // most voxels
+    const Eigen::Vector3d q = band.mesh.closest(Eigen::Vector3d(ijk.x(), ijk.y(), ijk.z()), static_cast<std::size_t>(k));
+    const Eigen::Vector3d& a = band.mesh.v[static_cast<std::size_t>(tr[0])];
+    const Eigen::Vector3d& b = band.mesh.v[static_cast<std::size_t>(tr[1])];
+    const Eigen::Vector3d& c = band.mesh.v[static_cast<std::size_t>(tr[2])];
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    const double n2 = n.squaredNorm();
+    double shift = (s0 + s1 + s2) / 3;
+    if (n2 > 0) {
+      const double wa = std::clamp((c - b).cross(q - b).dot(n) / n2, 0.0, 1.0), wb = std::clamp((a - c).cross(q - c).dot(n) / n2, 0.0, 1.0);
+      shift = wa * s0 + wb * s1 + std::max(0.0, 1 - wa - wb) * s2;
+    }
+    it.setValue(static_cast<float>(*it - shift));
   });
 }
 

@@ -119,29 +119,14 @@ inline DistanceBand make_distance_band(const TriangleMesh& outer_mm, double h, d
     return band;
   }
   // Re-propagate closest triangles, then rewrite every value as the exact distance.
-  using FloatLeaf = openvdb::FloatTree::LeafNodeType;
-  using IndexLeaf = Int32Tree::LeafNodeType;
   openvdb::FloatTree& dist = band.dist->tree();
   Int32Tree& index = band.closest->tree();
   const IndexMesh& mesh = band.mesh;
-  std::vector<FloatLeaf*> dleaves;
-  dist.getNodes(dleaves);
-  std::vector<IndexLeaf*> ileaves(dleaves.size());
-  for (std::size_t i = 0; i < dleaves.size(); ++i) ileaves[i] = index.probeLeaf(dleaves[i]->origin());
   const auto ntri = static_cast<openvdb::Int32>(mesh.t->size());
   band.repair_sweeps = propagate_closest_triangles(dist, index, ntri, [&](const Eigen::Vector3d& p, std::size_t k) { return mesh.dist2(p, k); });
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dleaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      if (!ileaves[i]) continue;
-      for (auto it = dleaves[i]->beginValueOn(); it; ++it) {
-        const openvdb::Int32 k = ileaves[i]->getValue(it.pos());
-        if (k < 0 || k >= ntri) continue;
-        const openvdb::Coord ijk = it.getCoord();
-        const double d = std::sqrt(mesh.dist2(Eigen::Vector3d(ijk.x(), ijk.y(), ijk.z()), static_cast<std::size_t>(k)));
-        if (!std::isfinite(d)) continue;
-        it.setValue(static_cast<float>((*it > 0 ? d : -d) * h));
-      }
-    }
+  for_each_closest_voxel(dist, index, ntri, [&](auto& it, openvdb::Int32 k, const openvdb::Coord& ijk) {
+    const double d = std::sqrt(mesh.dist2(Eigen::Vector3d(ijk.x(), ijk.y(), ijk.z()), static_cast<std::size_t>(k)));
+    if (std::isfinite(d)) it.setValue(static_cast<float>((*it > 0 ? d : -d) * h));
   });
   band.ex_band_mm = static_cast<float>(ex_band * h);
   band.in_band_mm = static_cast<float>(-(in_band + 1) * h);
