@@ -668,6 +668,24 @@ TEST(IoStl, AsWrittenIsWhatReadingTheFileGivesBack) {
                 w.vertices[static_cast<std::size_t>(w.triangles[t][static_cast<std::size_t>(k)])]) << t << " " << k;
 }
 
+// An edge shorter than a float step: rounding joins its ends, and the two triangles on it (now
+// with a repeated corner) go, leaving the tetrahedron it split.
+TEST(IoStl, RoundingCollapsesAnEdgeShorterThanAFloatStep) {
+  TriangleMesh m;
+  m.vertices = {{100, 0, 0}, {110, 0, 0}, {100, 10, 0}, {100, 0, 10}, {100 + 1e-9, 0, 0}};
+  m.triangles = {{0, 2, 4}, {4, 2, 1}, {0, 4, 3}, {4, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  ASSERT_TRUE(analyze_mesh(m).closed() && analyze_mesh(m).manifold());
+  const MeshReport read_back = analyze_mesh(as_written_to_stl(m));
+  EXPECT_FALSE(read_back.manifold() && read_back.degenerate_triangles == 0);  // what writing it as it is gives
+  const TriangleMesh r = rounded_for_stl(m);
+  EXPECT_EQ(r.triangles.size(), 4u);
+  const MeshReport after = analyze_mesh(r);
+  EXPECT_TRUE(after.closed() && after.manifold() && after.consistently_oriented());
+  EXPECT_EQ(after.degenerate_triangles, 0u);
+  EXPECT_NEAR(after.signed_volume, 1000.0 / 6, 1e-3);
+  EXPECT_EQ(analyze_mesh(as_written_to_stl(r)).triangles, r.triangles.size());  // read back unchanged
+}
+
 // ---------------------------------------------------------------- output folder
 
 class IoStagedOutput : public ::testing::Test {

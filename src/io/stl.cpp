@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <array>
 #include <map>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "zomefab/stl.hpp"
 
@@ -50,6 +52,12 @@ TriangleMesh as_written_to_stl(const TriangleMesh& mesh) {
   for (const auto& t : mesh.triangles)
     if (valid_triangle(mesh, t))
       out.triangles.push_back({remap[static_cast<std::size_t>(t[0])], remap[static_cast<std::size_t>(t[1])], remap[static_cast<std::size_t>(t[2])]});
+  return out;
+}
+
+TriangleMesh rounded_for_stl(const TriangleMesh& mesh) {
+  TriangleMesh out = as_written_to_stl(mesh);
+  std::erase_if(out.triangles, [](const std::array<int, 3>& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; });
   return out;
 }
 

@@ -443,14 +443,17 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     // float step into each other (spot at 250 mm: 2-4 pairs in 4 of 18 STLs, the double mesh
     // clean). The crossings are removed on the mesh as written, which is rounded again, until
     // it holds; the STL is written from this mesh.
-    p.printed = as_written_to_stl(transformed(p.assembled, p.print));
+    // Two corners closer than a float step become one: the edge between them collapses
+    // (rounded_for_stl; suzanne at 300 mm: its two triangles written as they were, a reader found
+    // 2 non-manifold edges).
+    p.printed = rounded_for_stl(transformed(p.assembled, p.print));
     for (int pass = 0; pass < 4; ++pass) {
       std::size_t left = 0;
       const std::size_t found = repair_crossings(p.printed, &left);
       written_crossings_left[ui] = left;
       if (found == 0 || left > 0) break;
       written_crossings[ui] += found;
-      p.printed = as_written_to_stl(p.printed);
+      p.printed = rounded_for_stl(p.printed);
       written_crossings_left[ui] = found;  // until the next pass has counted the rounded mesh
     }
     c.mesh = TriangleMesh{};
