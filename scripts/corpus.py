@@ -81,21 +81,24 @@ def run_one(binary, model, height, printer, extra, out, keep):
 
 def status(r):
     if r["build_exit"] != 0:
-        return f"exit {r['build_exit']}: {r.get('message', '')[:160]}"
+        m = r.get("message", "").replace("zomefab: ", "").strip()
+        if m.startswith("model too small") and "; " in m:
+            m = "model too small: " + m.rsplit("; ", 1)[1]  # the height it needs
+        return f"exit {r['build_exit']}: {m[:200]}"
     if r.get("validate_exit", 0) != 0:
         return f"validate exit {r['validate_exit']}: {r.get('message', '')[:160]}"
     return "ok"
 
 
 def table(records):
-    lines = ["| model | height (mm) | printer | result | pieces | in order | outer Hausdorff (mm) | repair (max deviation) | total (s) | peak (MB) |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| model | height (mm) | printer | result | pieces | in order | outer Hausdorff (mm) | repair (max deviation) | total (s) | peak (MB) | commit |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in sorted(records, key=lambda r: (r["model"], r["printer"], r["height"])):
         ok = status(r) == "ok"
         rep = f"{r['repair']} ({r['repair_max_mm']} mm)" if r.get("repair") else "-"
         lines.append(f"| {r['model']} | {r['height']} | {r['printer']} | {status(r)} | {r.get('pieces', '-') if ok else '-'} | "
                      f"{str(r.get('in_order', '-')) + ' / ' + str(r.get('pieces')) if ok else '-'} | {r.get('outer_hausdorff_mm', '-') if ok else '-'} | "
-                     f"{rep} | {r.get('total_s', r['seconds'])} | {r.get('peak_mb', '-')} |")
+                     f"{rep} | {r.get('total_s', r['seconds'])} | {r.get('peak_mb', '-')} | {r.get('commit', '-')} |")
     return "\n".join(lines)
 
 

@@ -686,6 +686,23 @@ TEST(IoStl, RoundingCollapsesAnEdgeShorterThanAFloatStep) {
   EXPECT_EQ(analyze_mesh(as_written_to_stl(r)).triangles, r.triangles.size());  // read back unchanged
 }
 
+// A fold flattened by the rounding: the tetrahedron A B P Q with Q 1e-9 mm above P. P and Q
+// become one point: (A, P, Q) and (B, P, Q) get a repeated corner, (A, P, B) and (A, B, Q) the
+// same corners turned opposite ways; all four go (in a piece, such a fold is a sliver of it).
+TEST(IoStl, RoundingDropsAFoldItFlattened) {
+  TriangleMesh m;
+  m.vertices = {{100, 0, 0}, {110, 0, 0}, {105, 5, 1}, {105, 5, 1 + 1e-9}};
+  m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  ASSERT_TRUE(analyze_mesh(m).closed() && analyze_mesh(m).manifold());
+  EXPECT_EQ(as_written_to_stl(m).triangles.size(), 4u);
+  EXPECT_EQ(rounded_for_stl(m).triangles.size(), 0u);
+  // Two triangles on the same corners turned the same way are not a fold: kept.
+  TriangleMesh twice;
+  twice.vertices = m.vertices;
+  twice.triangles = {{0, 2, 1}, {2, 1, 0}};
+  EXPECT_EQ(rounded_for_stl(twice).triangles.size(), 2u);
+}
+
 // ---------------------------------------------------------------- output folder
 
 class IoStagedOutput : public ::testing::Test {

@@ -15,10 +15,11 @@ std::string stl_binary(const TriangleMesh& mesh, const std::string& header = "zo
 // checks this mesh, not the double one.
 TriangleMesh as_written_to_stl(const TriangleMesh& mesh);
 
-// as_written_to_stl without the triangles the rounding gave a repeated corner: an edge shorter
-// than a float step collapses, as an edge collapse would remove its two triangles (written, they
-// would make its neighbours' edges non-manifold for the reader). A mesh stl_binary writes and a
-// reader gets back as it is.
+// as_written_to_stl without the triangles the rounding gave a repeated corner (an edge shorter
+// than a float step collapses, as an edge collapse would remove its two triangles) and without
+// pairs of triangles the rounding put on the same three corners turned opposite ways (a fold
+// flattened): written, both would make their neighbours' edges non-manifold for the reader. A
+// mesh stl_binary writes and a reader gets back as it is.
 TriangleMesh rounded_for_stl(const TriangleMesh& mesh);
 
 }  // namespace zomefab

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <algorithm>
 #include <array>
 #include <map>
 #include <string>
@@ -58,6 +59,30 @@ TriangleMesh as_written_to_stl(const TriangleMesh& mesh) {
 TriangleMesh rounded_for_stl(const TriangleMesh& mesh) {
   TriangleMesh out = as_written_to_stl(mesh);
   std::erase_if(out.triangles, [](const std::array<int, 3>& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; });
+  // Two triangles on the same three corners, turned opposite ways, bound nothing: a fold the
+  // rounding flattened (suzanne at 300 mm: two tips 5e-7 mm apart over one edge became one
+  // point, and the edges to it non-manifold). Both go.
+  std::map<std::array<int, 3>, std::vector<std::size_t>> by_corners;
+  for (std::size_t i = 0; i < out.triangles.size(); ++i) {
+    std::array<int, 3> key = out.triangles[i];
+    std::sort(key.begin(), key.end());
+    by_corners[key].push_back(i);
+  }
+  const auto turned = [](std::array<int, 3> t) {  // the smallest corner first, order kept
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    return t;
+  };
+  std::vector<char> drop(out.triangles.size(), 0);
+  for (const auto& [key, list] : by_corners) {
+    if (list.size() < 2) continue;
+    std::vector<std::size_t> up, down;
+    for (std::size_t i : list) (turned(out.triangles[i])[1] == key[1] ? up : down).push_back(i);
+    for (std::size_t k = 0; k < std::min(up.size(), down.size()); ++k) drop[up[k]] = drop[down[k]] = 1;
+  }
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < out.triangles.size(); ++i)
+    if (!drop[i]) out.triangles[next++] = out.triangles[i];
+  out.triangles.resize(next);
   return out;
 }
 
