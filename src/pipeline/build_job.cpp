@@ -440,12 +440,11 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       p.pegs_support_area_mm2 = p.print.support_area_mm2 - support_area(c.mesh, printer_up, oo.overhang_angle_deg);
     }
     // The STL holds float32 corners: the rounding moves triangles that were apart by less than a
-    // float step into each other (spot at 250 mm: 2-4 pairs in 4 of 18 STLs, the double mesh
-    // clean). The crossings are removed on the mesh as written, which is rounded again, until
-    // it holds; the STL is written from this mesh.
-    // Two corners closer than a float step become one: the edge between them collapses
-    // (rounded_for_stl; suzanne at 300 mm: its two triangles written as they were, a reader found
-    // 2 non-manifold edges).
+    // float step into each other (spot at 250 mm: 2 pairs in each of 3 STLs, the double meshes
+    // clean), and joins corners closer than a step (rounded_for_stl collapses such an edge and
+    // drops a fold it flattens: suzanne at 300 mm had 2 non-manifold edges in one STL). The
+    // crossings are removed on the rounded mesh, which is rounded again, until it holds; the
+    // STL is written from this mesh.
     p.printed = rounded_for_stl(transformed(p.assembled, p.print));
     for (int pass = 0; pass < 4; ++pass) {
       std::size_t left = 0;
