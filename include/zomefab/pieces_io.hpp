@@ -60,10 +60,10 @@ std::string piece_stl(const PrintedPiece& piece);
 // assembled -> printer frame), support area, fits. Every field is in docs/outputs.md.
 nlohmann::json pieces_json(const std::vector<PrintedPiece>& pieces, const PiecesSummary& summary);
 
-// A 3MF (zip: [Content_Types].xml, _rels/.rels, 3D/3dmodel.model, unit millimeter) with every
-// piece as its own object with its own colour, placed as assembled (for viewing). The model file
-// is deflated; entry times are fixed so the same pieces give the same bytes. Empty only when
-// libzip fails (out of memory).
+// A 3MF written by lib3mf (three_mf.cpp: [Content_Types].xml, _rels/.rels, 3D/3dmodel.model,
+// unit millimeter) with every piece as its own object with its own colour, placed as assembled
+// (for viewing). The UUIDs are numbered, so the same pieces give the same bytes. Empty only when
+// lib3mf fails.
 std::string assembled_3mf(const std::vector<PrintedPiece>& pieces);
 
 }  // namespace zomefab

@@ -503,7 +503,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   const nlohmann::json pj = pieces_json(out.pieces, out.summary);
   out.files.emplace_back("pieces.json", pj.dump(1));
   const std::string three_mf = assembled_3mf(out.pieces);
-  if (three_mf.empty()) return make_error(ErrorCode::kIo, "could not write the 3MF (libzip failed)");
+  if (three_mf.empty()) return make_error(ErrorCode::kIo, "could not write the 3MF (lib3mf failed)");
   out.files.emplace_back("assembled.3mf", three_mf);
   AssemblyDoc doc;  // (assembly.json, assembly.md)
   doc.frame = &out.frame.frame;
