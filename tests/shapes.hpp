@@ -1,5 +1,6 @@
 // Small generated shapes with exactly known properties, shared by the tests.
 #pragma once
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -136,6 +137,64 @@ inline TriangleMesh make_fine_box(const Eigen::Vector3d& lo, const Eigen::Vector
           else m.triangles.push_back({a, c, b}), m.triangles.push_back({a, d, c});
         }
     }
+  return m;
+}
+
+// The boundary of a union of grid cells: cell (i, j, k) spans [xs[i], xs[i+1]] x ... and is
+// solid where solid(i, j, k); every axis is first refined to steps of at most `step`, so the
+// faces are squares that meet without T-junctions. Closed and outward when no two solid cells
+// meet only along an edge or at a corner. `solid` is asked for the refined cell's centre.
+template <class Solid>
+TriangleMesh make_cells(std::array<std::vector<double>, 3> axes, double step, Solid solid) {
+  for (auto& a : axes) {
+    std::vector<double> fine;
+    for (std::size_t i = 0; i + 1 < a.size(); ++i) {
+      const int n = std::max(1, static_cast<int>(std::ceil((a[i + 1] - a[i]) / step - 1e-9)));
+      for (int k = 0; k < n; ++k) fine.push_back(a[i] + (a[i + 1] - a[i]) * k / n);
+    }
+    fine.push_back(a.back());
+    a = std::move(fine);
+  }
+  const std::array<int, 3> n{static_cast<int>(axes[0].size()) - 1, static_cast<int>(axes[1].size()) - 1, static_cast<int>(axes[2].size()) - 1};
+  const auto inside = [&](std::array<int, 3> c) {
+    for (int d = 0; d < 3; ++d)
+      if (c[d] < 0 || c[d] >= n[d]) return false;
+    return solid(Eigen::Vector3d((axes[0][c[0]] + axes[0][c[0] + 1]) / 2, (axes[1][c[1]] + axes[1][c[1] + 1]) / 2,
+                                 (axes[2][c[2]] + axes[2][c[2] + 1]) / 2));
+  };
+  TriangleMesh m;
+  std::map<std::array<int, 3>, int> index;
+  const auto vertex = [&](std::array<int, 3> g) {
+    const auto [it, fresh] = index.emplace(g, static_cast<int>(m.vertices.size()));
+    if (fresh) m.vertices.emplace_back(axes[0][g[0]], axes[1][g[1]], axes[2][g[2]]);
+    return it->second;
+  };
+  for (int i = 0; i < n[0]; ++i)
+    for (int j = 0; j < n[1]; ++j)
+      for (int k = 0; k < n[2]; ++k) {
+        const std::array<int, 3> c{i, j, k};
+        if (!inside(c)) continue;
+        for (int d = 0; d < 3; ++d)
+          for (int side = 0; side < 2; ++side) {
+            std::array<int, 3> o = c;
+            o[d] += side ? 1 : -1;
+            if (inside(o)) continue;
+            const int u = (d + 1) % 3, v = (d + 2) % 3;
+            std::array<int, 3> g = c;
+            g[d] += side;
+            std::array<int, 3> g1 = g, g2 = g, g3 = g;
+            g1[u] += 1, g2[u] += 1, g2[v] += 1, g3[v] += 1;
+            const int a = vertex(g), b = vertex(g1), e = vertex(g2), f = vertex(g3);
+            // (u, v, d) is right-handed: counter-clockwise seen from +d is outward on the + side.
+            if (side) {
+              m.triangles.push_back({a, b, e});
+              m.triangles.push_back({a, e, f});
+            } else {
+              m.triangles.push_back({a, e, b});
+              m.triangles.push_back({a, f, e});
+            }
+          }
+      }
   return m;
 }
 

@@ -388,6 +388,71 @@ TEST(Pieces, UnusedLabelsGiveNoPiece) {
   EXPECT_NEAR(cut->pieces[0].volume_mm3, cut->shell_volume_mm3, 5e-3 * cut->shell_volume_mm3);
 }
 
+// A 12 mm cavity in a 40 mm cube, open to the top only through a 0.2 mm shaft (narrower than a
+// voxel): the volume fills it as solid, so the label of its walls gives no piece, and the
+// cavity's surface is measured apart from the outer face's.
+TEST(Pieces, ACavitySealedBelowAVoxelGivesNoPiece) {
+  const auto in_box = [](const Eigen::Vector3d& c, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    return (c.array() > lo.array()).all() && (c.array() < hi.array()).all();
+  };
+  const Eigen::Vector3d cav_lo(14, 14, 14), cav_hi(26, 26, 26), shaft_lo(19.9, 19.9, 26), shaft_hi(20.1, 20.1, 40);
+  const std::vector<double> xy{0, 14, 19.9, 20.1, 26, 40}, z{0, 14, 26, 40};
+  const TriangleMesh m = test::make_cells({xy, xy, z}, 2.0, [&](const Eigen::Vector3d& c) {
+    return !in_box(c, cav_lo, cav_hi) && !in_box(c, shaft_lo, shaft_hi);
+  });
+  const MeshReport r = analyze_mesh(m);
+  ASSERT_TRUE(r.closed() && r.manifold() && r.outward() && r.components == 1) << r.open_edges << " open, " << r.components << " components";
+  ASSERT_NEAR(r.signed_volume, 40.0 * 40 * 40 - 12.0 * 12 * 12 - 0.2 * 0.2 * 14, 1e-6);
+  std::vector<int> labels(m.triangles.size());
+  for (std::size_t f = 0; f < labels.size(); ++f) {
+    const Eigen::Vector3d c = centroid(m, f);
+    // The shaft's top 6 mm go with the outer face (the partition's labels follow the surface).
+    const bool outer = (c.array() < 1e-9).any() || (c.array() > 40 - 1e-9).any() || c.z() > 34;
+    labels[f] = !outer ? 2 : c.x() < 20 ? 0 : 1;
+  }
+  PieceCutOptions o;
+  o.min_feature_mm = 0;  // would widen the shaft
+  auto cut = cut_pieces(m, labels, 3, o);
+  ASSERT_TRUE(cut) << cut.error().message;
+  ASSERT_EQ(cut->pieces.size(), 2u);
+  EXPECT_EQ(cut->labels_without_volume, 1u);
+  EXPECT_NEAR(cut->area_without_volume_mm2, 6 * 12.0 * 12 - 0.04 + 4 * 0.2 * 8, 1e-6);
+  for (const CutPiece& p : cut->pieces) expect_solid(p);
+  EXPECT_LT(cut->outer_hausdorff_mm, 0.5);
+  EXPECT_GT(cut->sealed_cavity_hausdorff_mm, 10);  // the cavity's walls lie 14 mm deep
+}
+
+// A 20 mm block with an arm that ends in a 7 mm thick plate: the plate's inside, deeper than the
+// 2.5 mm shell, is a bubble apart from the block's (the arm is 4 mm thick), all under one label.
+// Its piece is printed solid there: one component holding the bubble's volume. The block's
+// inside (the frame's room in a real model) lies under both labels and stays open.
+TEST(Pieces, ABubbleUnderOnePieceIsFilled) {
+  const std::vector<double> x{0, 20, 30, 50}, y{0, 5, 15, 20}, z{0, 6.5, 8, 12, 13.5, 20};
+  const auto in = [](double v, double lo, double hi) { return v > lo && v < hi; };
+  const TriangleMesh m = test::make_cells({x, y, z}, 1.0, [&](const Eigen::Vector3d& c) {
+    if (c.x() < 20) return true;                                                         // the block
+    if (c.x() < 30) return in(c.y(), 5, 15) && in(c.z(), 8, 12);                        // the arm
+    return in(c.z(), 6.5, 13.5);                                                         // the plate
+  });
+  const MeshReport r = analyze_mesh(m);
+  ASSERT_TRUE(r.closed() && r.manifold() && r.outward() && r.components == 1);
+  std::vector<int> labels(m.triangles.size());
+  for (std::size_t f = 0; f < labels.size(); ++f) labels[f] = centroid(m, f).x() < 10 ? 0 : 1;
+  PieceCutOptions o;
+  o.kerf_mm = 0;  // so that the pieces tile the shell
+  auto cut = cut_pieces(m, labels, 2, o);
+  ASSERT_TRUE(cut) << cut.error().message;
+  ASSERT_EQ(cut->pieces.size(), 2u);
+  for (const CutPiece& p : cut->pieces) expect_solid(p);
+  EXPECT_EQ(cut->pieces[0].filled_voids, 0u);
+  EXPECT_EQ(cut->pieces[1].filled_voids, 1u);
+  // 15 x 15 x 2 mm, its edges rounded by the distance field.
+  EXPECT_NEAR(cut->pieces[1].filled_volume_mm3, 15.0 * 15 * 2, 0.15 * 15 * 15 * 2);
+  double sum = 0;
+  for (const CutPiece& p : cut->pieces) sum += p.volume_mm3;
+  EXPECT_NEAR(sum, cut->shell_volume_mm3, 0.01 * cut->shell_volume_mm3);
+}
+
 TEST(Pieces, BadInputIsAnError) {
   const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, {30, 30, 30}, 2);
   const std::vector<int> good(m.triangles.size(), 0);

@@ -57,6 +57,9 @@ struct CutPiece {
   // Voxel-sized closed specks the mesher left apart from the piece (removed) and their volume.
   std::size_t dropped_specks = 0;
   double dropped_volume_mm3 = 0;
+  // Closed voids inside the piece (bubbles of the inner offset under one label), filled.
+  std::size_t filled_voids = 0;
+  double filled_volume_mm3 = 0;
   // Pairs of its triangles that cross (CGAL), left by adaptive meshing and the snap (sub-voxel):
   // removed by CGAL's self-intersection repair (repaired_self_intersections); what is left
   // when that repair fails (0 on the shared models) stays here, and validate refuses it.
@@ -74,12 +77,16 @@ struct CutPiece {
 };
 
 struct CutResult {
-  std::vector<CutPiece> pieces;  // one per label that has triangles, in label order
+  std::vector<CutPiece> pieces;  // one per label that has triangles and a volume, in label order
+  // Labels with triangles whose field is empty (a cavity sealed off below a voxel, filled as
+  // solid by the volume): no piece, and the model area they hold.
+  std::size_t labels_without_volume = 0;
+  double area_without_volume_mm2 = 0;
   // Model triangles on a wall thinner than min_feature (the inward ray from the centroid meets
   // the surface sooner: thickened) or beside a narrower gap (the outward ray: widened).
   std::size_t thin_wall_triangles = 0, thin_gap_triangles = 0;
   double thin_wall_area_mm2 = 0, thin_gap_area_mm2 = 0;
-  double shell_volume_mm3 = 0;   // the uncut shell, meshed from the same field
+  double shell_volume_mm3 = 0;   // the uncut shell, meshed from the same field, and the voids filled
   double voxel_mm = 0;           // used
   std::size_t stored_voxels = 0;
   // Two-sided distance between the pieces' outer faces and the input surface, mm (sampled:
@@ -91,6 +98,7 @@ struct CutResult {
   double outer_hausdorff_mm = 0;
   double seam_hausdorff_mm = 0;
   double thin_feature_hausdorff_mm = 0;
+  double sealed_cavity_hausdorff_mm = 0;  // input points of the labels without volume
   // Where it is reached (model millimetres) and on which side: true when an input point is that
   // far from every piece (a feature the pieces lost), false when a piece vertex is that far
   // from the input.

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <numeric>
 
 #include "zomefab/assembly_io.hpp"
@@ -207,9 +208,13 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   std::vector<std::string> bad;
   for (int i = 0; i < n; ++i) {
     const CutPiece& c = out.cut.pieces[static_cast<std::size_t>(i)];
-    if (!c.closed_manifold || c.components != 1)
+    if (!c.closed_manifold || c.components != 1) {
+      // The failed solid as cut, for a look (ZOMEFAB_DEBUG_PIECES=DIR; docs/design.md).
+      if (const char* d = std::getenv("ZOMEFAB_DEBUG_PIECES"))
+        std::ofstream(fmt::format("{}/{}.stl", d, piece_name(i, n)), std::ios::binary) << stl_binary(c.mesh);
       bad.push_back(fmt::format("{}: the cut solid is not one closed manifold ({} components){}", piece_name(i, n), c.components,
                                 c.repair.empty() ? std::string() : "; repair: " + c.repair));
+    }
   }
   if (!bad.empty()) {
     // The model was accepted: a piece the cut cannot make is ours to fix (exit 3), not the user's.
@@ -569,6 +574,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"outer_hausdorff_mm", out.cut.outer_hausdorff_mm},
       {"seam_hausdorff_mm", out.cut.seam_hausdorff_mm},
       {"thin_feature_hausdorff_mm", out.cut.thin_feature_hausdorff_mm},
+      {"sealed_cavity_hausdorff_mm", out.cut.sealed_cavity_hausdorff_mm},
       {"outer_hausdorff_at_mm", {out.cut.outer_hausdorff_at.x(), out.cut.outer_hausdorff_at.y(), out.cut.outer_hausdorff_at.z()}},
       {"outer_hausdorff_side", out.cut.outer_hausdorff_on_input ? "input point far from the pieces" : "piece vertex far from the input"},
       {"voxel_mm", out.cut.voxel_mm},
@@ -581,6 +587,9 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"fused_self_intersecting_pairs_repaired", std::accumulate(solid_crossings.begin(), solid_crossings.end(), std::size_t{0}) -
                                                      std::accumulate(solid_crossings_left.begin(), solid_crossings_left.end(), std::size_t{0})},
       {"repaired_self_intersecting_pairs", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.repaired_self_intersections; })},
+      {"voids_filled", {{"count", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.filled_voids; })},
+                        {"volume_mm3", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), 0.0, [](double a, const CutPiece& c) { return a + c.filled_volume_mm3; })}}},
+      {"labels_without_volume", {{"count", out.cut.labels_without_volume}, {"model_area_mm2", out.cut.area_without_volume_mm2}}},
       {"thin_walls_thickened", {{"triangles", out.cut.thin_wall_triangles}, {"area_mm2", out.cut.thin_wall_area_mm2}}},
       {"narrow_gaps_widened", {{"triangles", out.cut.thin_gap_triangles}, {"area_mm2", out.cut.thin_gap_area_mm2}}},
       {"kerf_mm", co.kerf_mm},

@@ -57,6 +57,7 @@ namespace zomefab {
 namespace {
 
 using detail::drop_specks;
+using detail::fill_voids;
 using detail::fmt_mm;
 using detail::remove_crossings;
 using detail::repair_piece;
@@ -638,6 +639,18 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       grids[static_cast<std::size_t>(l)] = nullptr;
       // Specks: below a cube of one voxel edge... times 8 (a 2-voxel cube).
       piece.dropped_specks = drop_specks(piece.mesh, 8 * h * h * h, &piece.dropped_volume_mm3);
+      // With one label the piece's void would be the frame's room; with more, a void under one
+      // label is a bubble the frame cannot reach (fill_voids).
+      // A label whose surface the band never reaches gives no piece: the walls of a cavity
+      // closed off by a gap narrower than a voxel (ogre's mouth at 400 mm: 2,131 mm² of
+      // teeth and tongue behind lips that meet), which the volume fills as solid. The shell
+      // there belongs to the pieces round it.
+      if (piece.mesh.triangles.empty()) {
+        ++out.labels_without_volume;
+        out.area_without_volume_mm2 += piece.outer_area_mm2;
+        continue;
+      }
+      if (std::count(used.begin(), used.end(), 1) > 1) piece.filled_voids = fill_voids(piece.mesh, &piece.filled_volume_mm3);
       MeshReport report = analyze_mesh(piece.mesh);
       if (report.degenerate_triangles > 0) {
         piece.removed_degenerate = report.degenerate_triangles;
@@ -685,7 +698,9 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       // Without the crossing undo: fandisk's shell differs by 3.8 mm³ of 860,789 and the cut
       // takes 32.8 s instead of 37.2.
       if (options.snap_to_input) snap_to_input(shell_mesh, band, *no_merge, moved, false);
+      // The voids filled in pieces are printed: they count as shell.
       out.shell_volume_mm3 = detail::signed_volume(shell_mesh);
+      for (const CutPiece& piece : out.pieces) out.shell_volume_mm3 += piece.filled_volume_mm3;
     }
 
     out.seconds.shell = lap();
@@ -785,6 +800,10 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     for (std::size_t j = 0; j < best.size(); ++j) {
       if (!std::isfinite(best[j])) continue;
       const int label = triangle_label[j / 4];
+      if (own[j] < 0) {  // a label without volume: the sealed cavity's walls, filled on purpose
+        out.sealed_cavity_hausdorff_mm = std::max(out.sealed_cavity_hausdorff_mm, best[j]);
+        continue;
+      }
       if (moved[j / 4]) {
         out.thin_feature_hausdorff_mm = std::max(out.thin_feature_hausdorff_mm, best[j]);
         continue;

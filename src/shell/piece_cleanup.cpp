@@ -15,7 +15,16 @@
 
 namespace zomefab::detail {
 
-std::size_t drop_specks(TriangleMesh& m, double min_volume, double* dropped) {
+namespace {
+
+// Each triangle's edge-connected component (by its first corner's root) and each component's
+// signed volume.
+struct Components {
+  std::vector<int> of_triangle;
+  std::map<int, double> volume;
+};
+
+Components components_of(const TriangleMesh& m) {
   std::vector<int> parent(m.vertices.size());
   std::iota(parent.begin(), parent.end(), 0);
   const auto find = [&](int x) {
@@ -26,18 +35,23 @@ std::size_t drop_specks(TriangleMesh& m, double min_volume, double* dropped) {
     parent[static_cast<std::size_t>(find(t[0]))] = find(t[1]);
     parent[static_cast<std::size_t>(find(t[1]))] = find(t[2]);
   }
-  std::map<int, double> volume;
-  for (const auto& t : m.triangles)
-    volume[find(t[0])] += m.vertices[static_cast<std::size_t>(t[0])].dot(m.vertices[static_cast<std::size_t>(t[1])].cross(m.vertices[static_cast<std::size_t>(t[2])])) / 6;
-  if (volume.size() < 2) return 0;
-  std::size_t removed = 0;
+  Components c;
+  c.of_triangle.reserve(m.triangles.size());
+  for (const auto& t : m.triangles) {
+    const int root = find(t[0]);
+    c.of_triangle.push_back(root);
+    c.volume[root] += m.vertices[static_cast<std::size_t>(t[0])].dot(m.vertices[static_cast<std::size_t>(t[1])].cross(m.vertices[static_cast<std::size_t>(t[2])])) / 6;
+  }
+  return c;
+}
+
+// Keeps the triangles of the components `keep` says yes to, and only the vertices they use.
+template <class Keep>
+void keep_components(TriangleMesh& m, const Components& c, Keep keep) {
   std::vector<std::array<int, 3>> kept;
   kept.reserve(m.triangles.size());
-  for (const auto& [root, v] : volume)
-    if (std::abs(v) < min_volume) ++removed, *dropped += v;
-  if (removed == 0) return 0;
-  for (const auto& t : m.triangles)
-    if (std::abs(volume[find(t[0])]) >= min_volume) kept.push_back(t);
+  for (std::size_t f = 0; f < m.triangles.size(); ++f)
+    if (keep(c.of_triangle[f])) kept.push_back(m.triangles[f]);
   m.triangles = std::move(kept);
   std::vector<int> remap(m.vertices.size(), -1);
   std::vector<Eigen::Vector3d> verts;
@@ -47,7 +61,34 @@ std::size_t drop_specks(TriangleMesh& m, double min_volume, double* dropped) {
       i = remap[static_cast<std::size_t>(i)];
     }
   m.vertices = std::move(verts);
+}
+
+}  // namespace
+
+std::size_t drop_specks(TriangleMesh& m, double min_volume, double* dropped) {
+  const Components c = components_of(m);
+  if (c.volume.size() < 2) return 0;
+  std::size_t removed = 0;
+  for (const auto& [root, v] : c.volume)
+    if (std::abs(v) < min_volume) ++removed, *dropped += v;
+  if (removed == 0) return 0;
+  keep_components(m, c, [&](int root) { return std::abs(c.volume.at(root)) >= min_volume; });
   return removed;
+}
+
+std::size_t fill_voids(TriangleMesh& m, double* filled) {
+  const Components c = components_of(m);
+  std::size_t voids = 0;
+  double volume = 0;
+  bool solid = false;
+  for (const auto& [root, v] : c.volume) {
+    if (v < 0) ++voids, volume -= v;
+    if (v > 0) solid = true;
+  }
+  if (voids == 0 || !solid) return 0;
+  *filled += volume;
+  keep_components(m, c, [&](int root) { return c.volume.at(root) > 0; });
+  return voids;
 }
 
 void remove_crossings(CutPiece& piece) {

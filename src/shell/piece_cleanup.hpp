@@ -12,6 +12,16 @@ namespace zomefab::detail {
 // leaves where a piece's field grazes zero); returns how many, adding their volume to *dropped.
 std::size_t drop_specks(TriangleMesh& m, double min_volume, double* dropped);
 
+// Fills the closed voids inside `m` (its inward-facing components) when it has a solid one.
+// Where a part of the model is a little thicker than twice the shell but joined to the rest by
+// a thinner neck, the inner offset leaves a bubble; under one piece it is out of the frame's
+// reach (ogre at 400 mm: 15.8 and 2.0 mm³ inside a 3,079 mm³ piece of the face). Filled, the piece
+// is one component and the slicer prints the bubble as infill. A piece filled round the frame
+// itself would need one piece round the whole inside: the cut fills only with two or more, and
+// validate's frame-overlap check would refuse it. Returns how many, adding their volume to
+// *filled.
+std::size_t fill_voids(TriangleMesh& m, double* filled);
+
 // CGAL's self-intersection repair on a piece's crossing triangles (a few sub-voxel pairs, at
 // creases and where the snap met the mesher's merging): repair_crossings. Moves the repaired
 // count from self_intersections to repaired_self_intersections.
