@@ -15,6 +15,7 @@ add_library(zomefab_core STATIC
   frame/free_region.cpp
   frame/segment_init.cpp
   mesh/triangle_mesh.cpp
+  mesh/mesh_order.cpp
   mesh/mesh_check.cpp
   mesh/cgal_io.cpp
   mesh/cgal_distance.cpp

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <numeric>
 #include <map>
 #include <random>
 #include <string>
@@ -22,6 +23,7 @@
 #include "shapes.hpp"
 #include "zomefab/surface_query.hpp"
 #include "zomefab/mesh.hpp"
+#include "zomefab/mesh_order.hpp"
 
 namespace zomefab {
 namespace {
@@ -1051,6 +1053,44 @@ TEST(MeshSharedExtra, CowReasonNamesThePinchedVertex) {
   ASSERT_FALSE(s.ok());
   EXPECT_TRUE(contains(s.error().message, "e.g. vertex " + std::to_string(r.nonmanifold_vertex_examples[0])))
       << s.error().message;
+}
+
+// The same triangles in any order, with any vertex numbering and any starting corner, give one
+// canonical mesh (what makes a repaired model's build repeatable).
+TEST(MeshOrder, CanonicalOrderIgnoresHowTheMeshWasNumbered) {
+  const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, {3, 2, 1}, 2);
+  TriangleMesh shuffled;
+  std::vector<int> perm(m.vertices.size());
+  std::iota(perm.begin(), perm.end(), 0);
+  std::reverse(perm.begin(), perm.end());
+  std::rotate(perm.begin(), perm.begin() + 7, perm.end());
+  shuffled.vertices.resize(m.vertices.size());
+  for (std::size_t v = 0; v < perm.size(); ++v) shuffled.vertices[static_cast<std::size_t>(perm[v])] = m.vertices[v];
+  shuffled.vertices.push_back({9, 9, 9});  // unreferenced: dropped
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    const auto& t = m.triangles[(f * 7) % m.triangles.size()];  // 7 is prime to 320 triangles
+    std::array<int, 3> u{perm[static_cast<std::size_t>(t[0])], perm[static_cast<std::size_t>(t[1])], perm[static_cast<std::size_t>(t[2])]};
+    std::rotate(u.begin(), u.begin() + static_cast<long>(f % 3), u.end());
+    shuffled.triangles.push_back(u);
+  }
+  ASSERT_EQ(m.triangles.size(), 320u);
+  const TriangleMesh a = in_canonical_order(m), b = in_canonical_order(shuffled);
+  EXPECT_EQ(a.triangles, b.triangles);
+  EXPECT_EQ(a.vertices, b.vertices);
+  EXPECT_EQ(a.vertices.size(), m.vertices.size());
+  EXPECT_NEAR(analyze_mesh(b).signed_volume, analyze_mesh(m).signed_volume, 1e-12);  // orientation kept
+  EXPECT_NE(m.triangles, a.triangles);  // the generator's order is not already canonical
+}
+
+TEST(MeshOrder, NumberedByTrianglesFollowsFirstUse) {
+  TriangleMesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 5, 5}, {0, 0, 1}};
+  m.triangles = {{4, 2, 1}, {0, 1, 2}};
+  const TriangleMesh n = numbered_by_triangles(m);
+  ASSERT_EQ(n.vertices.size(), 4u);
+  EXPECT_EQ(n.triangles, (std::vector<std::array<int, 3>>{{0, 1, 2}, {3, 2, 1}}));
+  EXPECT_EQ(n.vertices[0], m.vertices[4]);
+  EXPECT_EQ(n.vertices[3], m.vertices[0]);
 }
 
 }  // namespace

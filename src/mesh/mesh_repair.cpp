@@ -11,6 +11,7 @@
 
 #include "mesh/cgal_repair.hpp"
 #include "mesh/cgal_self_intersect.hpp"
+#include "zomefab/mesh_order.hpp"
 #include "zomefab/boolean.hpp"
 #include "zomefab/mesh.hpp"
 
@@ -212,7 +213,7 @@ Result<TriangleMesh> wrap_mesh(const TriangleMesh& mesh, const RepairOptions& o,
   report.parts = split_parts(*w).size();
   report.steps.push_back(fmt::format("rebuilt the surface by CGAL's alpha wrap (alpha {:.2f} mm, offset {:.2f} mm): {} triangles",
                                      alpha, offset, w->triangles.size()));
-  TriangleMesh out = oriented_outward(std::move(*w), r);
+  TriangleMesh out = in_canonical_order(oriented_outward(std::move(*w), r));
   measure_deviation(mesh, out, report);
   return out;
 }
@@ -228,7 +229,9 @@ Result<TriangleMesh> repair_mesh(const TriangleMesh& mesh, const RepairOptions& 
     const MeshReport r = analyze_mesh(*a.mesh);
     if (Status s = check_usable(r); s) {
       report.changed = true;
-      TriangleMesh out = oriented_outward(std::move(*a.mesh), r);
+      // CGAL's union and repairs can give the same triangles in another order from run to run;
+      // the frame and the partition follow the order, so it is fixed here (mesh_order.hpp).
+      TriangleMesh out = in_canonical_order(oriented_outward(std::move(*a.mesh), r));
       measure_deviation(mesh, out, report);
       return out;
     } else {

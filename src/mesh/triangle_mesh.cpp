@@ -9,6 +9,7 @@
 #include "mesh/cgal_cleanup.hpp"
 #include "mesh/cgal_self_intersect.hpp"
 #include "zomefab/mesh.hpp"
+#include "zomefab/mesh_order.hpp"
 
 namespace zomefab {
 namespace {
@@ -196,7 +197,7 @@ Result<PreparedModel> prepare_model(const std::filesystem::path& path, const Sca
   if (!remove_self_intersections(repaired)) {
     failed = "CGAL could not take the mesh for repair";
   } else {
-    repaired = without_unreferenced(std::move(repaired));
+    repaired = in_canonical_order(std::move(repaired));  // CGAL's order can change from run to run
     after = analyze_mesh(repaired);
     check_self_intersections(repaired, after);
     if (Status s = check_usable(after); !s)

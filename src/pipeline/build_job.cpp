@@ -17,6 +17,7 @@
 
 #include "zomefab/assembly_io.hpp"
 #include "zomefab/connect.hpp"
+#include "zomefab/mesh_order.hpp"
 #include "zomefab/coverage.hpp"
 #include "zomefab/pipeline.hpp"
 #include "zomefab/stl.hpp"
@@ -27,26 +28,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-// The vertices renumbered in the order the triangles first use them. The booleans give the same
-// triangles in the same order from run to run but not always the same vertex numbering (spot
-// at 250 mm: two builds' assembled.3mf and one view differed, their STLs not); the 3MF and the
-// views list vertices, so they follow this numbering.
-TriangleMesh numbered_by_triangles(TriangleMesh mesh) {
-  std::vector<int> remap(mesh.vertices.size(), -1);
-  std::vector<Eigen::Vector3d> vertices;
-  vertices.reserve(mesh.vertices.size());
-  for (auto& t : mesh.triangles)
-    for (int& v : t) {
-      int& to = remap[static_cast<std::size_t>(v)];
-      if (to < 0) {
-        to = static_cast<int>(vertices.size());
-        vertices.push_back(mesh.vertices[static_cast<std::size_t>(v)]);
-      }
-      v = to;
-    }
-  mesh.vertices = std::move(vertices);
-  return mesh;
-}
 // The `count` most tortuous seams: the two pieces (labels), length, tortuosity and a point
 // half way along, to find them on the model.
 nlohmann::json worst_seams(const SeamTortuosity& t, std::size_t count) {
@@ -431,6 +412,9 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     p.label = c.label;
     p.landing = out.partition.labels[static_cast<std::size_t>(c.label)];
     p.connectors = (*connectors)[ui];
+    // The booleans give the same triangles in the same order from run to run but not always the
+    // same vertex numbering (spot at 250 mm: two builds' assembled.3mf and one view differed,
+    // their STLs not); the 3MF and the views list vertices, so they follow this numbering.
     p.assembled = numbered_by_triangles(std::move(solids[ui]));
     p.volume_mm3 = analyze_mesh(p.assembled).signed_volume;
     p.pegs_volume_mm3 = p.volume_mm3 - c.volume_mm3;  // the pegs added, the engraved number taken away

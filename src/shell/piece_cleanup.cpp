@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mesh/cgal_cleanup.hpp"
+#include "zomefab/mesh_order.hpp"
 
 namespace zomefab::detail {
 
@@ -53,14 +54,7 @@ void keep_components(TriangleMesh& m, const Components& c, Keep keep) {
   for (std::size_t f = 0; f < m.triangles.size(); ++f)
     if (keep(c.of_triangle[f])) kept.push_back(m.triangles[f]);
   m.triangles = std::move(kept);
-  std::vector<int> remap(m.vertices.size(), -1);
-  std::vector<Eigen::Vector3d> verts;
-  for (auto& t : m.triangles)
-    for (int& i : t) {
-      if (remap[static_cast<std::size_t>(i)] < 0) remap[static_cast<std::size_t>(i)] = static_cast<int>(verts.size()), verts.push_back(m.vertices[static_cast<std::size_t>(i)]);
-      i = remap[static_cast<std::size_t>(i)];
-    }
-  m.vertices = std::move(verts);
+  m = numbered_by_triangles(std::move(m));
 }
 
 }  // namespace
