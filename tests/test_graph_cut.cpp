@@ -1,6 +1,12 @@
 // Alpha-expansion graph cut (paper §4's partition solver) on small synthetic problems whose
 // optimum is known: by brute force over all labelings, or by construction.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <cstdio>
+#include <fstream>
+#include <string>
 
 #include <algorithm>
 #include <cmath>
@@ -418,6 +424,47 @@ TEST(GraphCutErrors, Rejected) {
   EXPECT_TRUE(std::isinf(labeling_energy(ok, {0, 0})));
   EXPECT_TRUE(std::isinf(labeling_energy(ok, {0})));
   EXPECT_DOUBLE_EQ(labeling_energy(ok, {0, 1}), 1.0 + 0.0 + 1.0);
+}
+
+// Out of memory in the max-flow graph is an error value ("out of memory: use a smaller model"),
+// not a crash: a child process limits its address space to what it uses plus 48 MB, then cuts a
+// chain of 3 million nodes, whose max-flow graph needs more (nodes and arcs: ~300 MB).
+TEST(GraphCutErrors, OutOfMemoryIsAnError) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space: no limit can be set";
+#endif
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    LabelingProblem pb;
+    pb.nodes = 3'000'000;
+    pb.labels = 2;
+    pb.data.resize(static_cast<std::size_t>(pb.nodes));
+    for (int p = 0; p < pb.nodes; ++p) pb.data[static_cast<std::size_t>(p)] = {{0, p % 2 ? 1.0 : 0.0}, {1, p % 2 ? 0.0 : 1.0}};
+    for (int p = 0; p + 1 < pb.nodes; ++p) pb.edges.push_back({p, p + 1}), pb.edge_weight.push_back(0.25);
+    long pages = 0;
+    std::ifstream("/proc/self/statm") >> pages;
+    const rlim_t used = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE));
+    const rlimit limit{used + (48u << 20), used + (48u << 20)};
+    if (setrlimit(RLIMIT_AS, &limit) != 0) _exit(4);
+    LabelingOptions opt;
+    opt.max_cycles = 1;
+    try {
+      auto r = alpha_expansion(pb, opt);
+      if (r) _exit(1);  // it fitted after all: the test proves nothing
+      std::fprintf(stderr, "%s\n", r.error().message.c_str());
+      _exit(r.error().message.find("out of memory") != std::string::npos ? 0 : 2);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "escaped: %s\n", e.what());
+      _exit(3);  // an exception escaped
+    } catch (...) {
+      _exit(3);
+    }
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "the child was killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "1: it fitted; 2: another error; 3: an exception escaped; 4: no limit";
 }
 
 TEST(GraphCutEdgeCases, EmptyAndTrivial) {

@@ -437,7 +437,9 @@ double labeling_energy(const LabelingProblem& problem, const std::vector<int>& l
   return energy_of(problem, label).total();
 }
 
-Result<LabelingResult> alpha_expansion(const LabelingProblem& problem, const LabelingOptions& options) {
+namespace {
+
+Result<LabelingResult> run_alpha_expansion(const LabelingProblem& problem, const LabelingOptions& options) {
   if (Status s = validate(problem); !s) return s.error();
   if (options.max_cycles < 0) return invalid("max_cycles must be >= 0");
   if (!std::isfinite(options.integer_scale) || options.integer_scale < 0) return invalid("integer_scale must be finite and >= 0");
@@ -478,17 +480,10 @@ Result<LabelingResult> alpha_expansion(const LabelingProblem& problem, const Lab
 
   LabelingResult out;
   Solver solver(problem, std::move(initial));
-  try {
-    if (options.integer_scale > 0)
-      solver.run<long long>(options.max_cycles, options.integer_scale, out);
-    else
-      solver.run<double>(options.max_cycles, 0.0, out);
-  } catch (const MaxflowFailed& e) {
-    return make_error(ErrorCode::kInvalidArgument, std::string("graph cut: the max-flow graph could not be allocated (") + e.what() +
-                                                       "); out of memory: use a smaller model or a machine with more memory");
-  } catch (const std::bad_alloc&) {
-    return make_error(ErrorCode::kInvalidArgument, "graph cut: out of memory: use a smaller model or a machine with more memory");
-  }
+  if (options.integer_scale > 0)
+    solver.run<long long>(options.max_cycles, options.integer_scale, out);
+  else
+    solver.run<double>(options.max_cycles, 0.0, out);
 
   out.label = solver.label();
   Energy e = energy_of(problem, out.label);
@@ -499,6 +494,21 @@ Result<LabelingResult> alpha_expansion(const LabelingProblem& problem, const Lab
   std::vector<char> used(static_cast<size_t>(problem.labels), 0);
   for (int l : out.label) out.labels_used += used[l] ? 0 : 1, used[l] = 1;
   return out;
+}
+
+}  // namespace
+
+// Every allocation (the solver's arrays, libmaxflow's graph) is inside: running out of memory
+// anywhere is an error value, not an escaped exception (a test limits a child's address space).
+Result<LabelingResult> alpha_expansion(const LabelingProblem& problem, const LabelingOptions& options) {
+  try {
+    return run_alpha_expansion(problem, options);
+  } catch (const MaxflowFailed& e) {
+    return make_error(ErrorCode::kInvalidArgument, std::string("graph cut: the max-flow graph could not be allocated (") + e.what() +
+                                                       "); out of memory: use a smaller model or a machine with more memory");
+  } catch (const std::bad_alloc&) {
+    return make_error(ErrorCode::kInvalidArgument, "graph cut: out of memory: use a smaller model or a machine with more memory");
+  }
 }
 
 }  // namespace zomefab
