@@ -391,7 +391,7 @@ TEST(Pieces, UnusedLabelsGiveNoPiece) {
 // A 12 mm cavity in a 40 mm cube, open to the top only through a 0.2 mm shaft (narrower than a
 // voxel): the volume fills it as solid, so the label of its walls gives no piece, and the
 // cavity's surface is measured apart from the outer face's.
-TEST(Pieces, ACavitySealedBelowAVoxelGivesNoPiece) {
+TEST(Pieces, ACavitySealedBelowAVoxelIsFilledSolid) {
   const auto in_box = [](const Eigen::Vector3d& c, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
     return (c.array() > lo.array()).all() && (c.array() < hi.array()).all();
   };
@@ -420,6 +420,15 @@ TEST(Pieces, ACavitySealedBelowAVoxelGivesNoPiece) {
   for (const CutPiece& p : cut->pieces) expect_solid(p);
   EXPECT_LT(cut->outer_hausdorff_mm, 0.5);
   EXPECT_GT(cut->sealed_cavity_hausdorff_mm, 10);  // the cavity's walls lie 14 mm deep
+  // With the cavity's walls in the outer labels (by x alone), the same two pieces; the walls
+  // are told apart by the field, not by their label.
+  for (std::size_t f = 0; f < labels.size(); ++f) labels[f] = centroid(m, f).x() < 20 ? 0 : 1;
+  auto by_x = cut_pieces(m, labels, 2, o);
+  ASSERT_TRUE(by_x) << by_x.error().message;
+  ASSERT_EQ(by_x->pieces.size(), 2u);
+  EXPECT_EQ(by_x->labels_without_volume, 0u);
+  EXPECT_LT(by_x->outer_hausdorff_mm, 0.5);
+  EXPECT_GT(by_x->sealed_cavity_hausdorff_mm, 10);
 }
 
 // A 20 mm block with an arm that ends in a 7 mm thick plate: the plate's inside, deeper than the

@@ -98,7 +98,10 @@ struct CutResult {
   double outer_hausdorff_mm = 0;
   double seam_hausdorff_mm = 0;
   double thin_feature_hausdorff_mm = 0;
-  double sealed_cavity_hausdorff_mm = 0;  // input points of the labels without volume
+  // Input points on the walls of a cavity closed off below a voxel, which the volume fills as
+  // solid (the field at a triangle's centroid is over 2 voxels from zero, or its label has no
+  // volume): kept out of outer_hausdorff_mm.
+  double sealed_cavity_hausdorff_mm = 0;
   // Where it is reached (model millimetres) and on which side: true when an input point is that
   // far from every piece (a feature the pieces lost), false when a piece vertex is that far
   // from the input.

@@ -458,6 +458,9 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
   std::optional<SeamIndex> seams;  // index space
   // Model triangles moved by min_feature (a vertex shifted): measured apart from the rest.
   std::vector<char> moved(outer_mm.triangles.size(), 0);
+  // Model triangles the distance field does not see as surface (|d| > 2 voxels at the centroid):
+  // the walls of a cavity closed off by a gap narrower than a voxel, filled as solid.
+  std::vector<char> sealed(outer_mm.triangles.size(), 0);
   Eigen::Vector3d band_origin = Eigen::Vector3d::Zero();
   auto hausdorff_start = Clock::now();
   try {
@@ -480,6 +483,17 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       out.thin_wall_area_mm2 = thin.wall_area_mm2;
       out.thin_gap_area_mm2 = thin.gap_area_mm2;
       if (thin.wall_triangles + thin.gap_triangles > 0) shift_thin_features(band, thin.vertex_shift_mm);
+    }
+    {
+      const openvdb::math::Transform& xf = band.dist->transform();
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, outer_mm.triangles.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+        openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(band.dist->getConstAccessor(), xf);
+        for (std::size_t f = r.begin(); f != r.end(); ++f) {
+          Eigen::Vector3d c = Eigen::Vector3d::Zero();
+          for (int k : outer_mm.triangles[f]) c += outer_mm.vertices[static_cast<std::size_t>(k)] / 3;
+          sealed[f] = std::abs(sampler.wsSample(openvdb::Vec3d(c.x(), c.y(), c.z()))) > 2 * h;
+        }
+      });
     }
     out.seconds.band = lap();
     out.stored_voxels = static_cast<std::size_t>(band.dist->tree().activeVoxelCount());
@@ -800,7 +814,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     for (std::size_t j = 0; j < best.size(); ++j) {
       if (!std::isfinite(best[j])) continue;
       const int label = triangle_label[j / 4];
-      if (own[j] < 0) {  // a label without volume: the sealed cavity's walls, filled on purpose
+      if (own[j] < 0 || sealed[j / 4]) {  // a sealed cavity's walls, filled on purpose
         out.sealed_cavity_hausdorff_mm = std::max(out.sealed_cavity_hausdorff_mm, best[j]);
         continue;
       }
