@@ -30,6 +30,7 @@ add_executable(zomefab_tests
   test_peg_placement.cpp
   test_piece_label.cpp
   test_seams.cpp
+  test_piece_cleanup.cpp
 )
 target_include_directories(zomefab_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_tests PRIVATE zomefab_core GTest::gtest_main pugixml::pugixml PkgConfig::LIBZIP)

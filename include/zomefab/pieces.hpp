@@ -57,6 +57,9 @@ struct CutPiece {
   // Voxel-sized closed specks the mesher left apart from the piece (removed) and their volume.
   std::size_t dropped_specks = 0;
   double dropped_volume_mm3 = 0;
+  // Solid islands apart from the piece, below a cube of the shell's thickness (removed).
+  std::size_t dropped_islands = 0;
+  double dropped_island_volume_mm3 = 0;
   // Closed voids inside the piece (bubbles of the inner offset under one label), filled.
   std::size_t filled_voids = 0;
   double filled_volume_mm3 = 0;

@@ -247,7 +247,8 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     else
       for (int i = 0; i < n && recut_failed.empty(); ++i) {
         const CutPiece& c = recut->pieces[static_cast<std::size_t>(i)];
-        if (!c.closed_manifold || c.components != 1) recut_failed = fmt::format("{} came out as {} components", piece_name(i, n), c.components);
+        if (c.label != out.cut.pieces[static_cast<std::size_t>(i)].label) recut_failed = "it gave pieces for other labels";
+        else if (!c.closed_manifold || c.components != 1) recut_failed = fmt::format("{} came out as {} components", piece_name(i, n), c.components);
       }
     out.recut_unplaced_before = static_cast<int>(plan->order.unplaced.size());
     if (recut_failed.empty()) {
@@ -321,7 +322,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     std::string failed;
     if (!recut)
       failed = recut.error().message;
-    else if (static_cast<int>(recut->pieces.size()) != merged.pieces)
+    else if (static_cast<int>(recut->pieces.size() + recut->labels_without_volume) != merged.pieces)
       failed = "the joined cut gave another number of pieces";
     for (std::size_t i = 0; failed.empty() && i < recut->pieces.size(); ++i)
       if (!recut->pieces[i].closed_manifold || recut->pieces[i].components != 1) failed = fmt::format("a joined piece came out as {} components", recut->pieces[i].components);
@@ -329,10 +330,14 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       std::vector<TriangleMesh> again;
       for (const CutPiece& c : recut->pieces) again.push_back(c.mesh);
       // Every piece starts from the direction it had (a joined one: its neighbour's).
-      std::vector<int> preferred(static_cast<std::size_t>(merged.pieces), -1);
+      // (Indexed by piece: a label without volume has none, so pieces and labels differ.)
+      std::vector<int> piece_of_label(static_cast<std::size_t>(merged.pieces), -1);
+      for (std::size_t k = 0; k < recut->pieces.size(); ++k) piece_of_label[static_cast<std::size_t>(recut->pieces[k].label)] = static_cast<int>(k);
+      std::vector<int> preferred(recut->pieces.size(), -1);
       for (int i = n - 1; i >= 0; --i) {
         const int l = out.cut.pieces[static_cast<std::size_t>(i)].label;
-        if (root(l) == l) preferred[static_cast<std::size_t>(renumber[static_cast<std::size_t>(l)])] = plan->connectors[static_cast<std::size_t>(i)].direction_index;
+        const int k = root(l) == l ? piece_of_label[static_cast<std::size_t>(renumber[static_cast<std::size_t>(l)])] : -1;
+        if (k >= 0) preferred[static_cast<std::size_t>(k)] = plan->connectors[static_cast<std::size_t>(i)].direction_index;
       }
       auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, o.max_direction_changes, progress_fn, preferred);
       if (!plan2) return plan2.error();
@@ -573,6 +578,8 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"repaired_self_intersecting_pairs", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.repaired_self_intersections; })},
       {"voids_filled", {{"count", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.filled_voids; })},
                         {"volume_mm3", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), 0.0, [](double a, const CutPiece& c) { return a + c.filled_volume_mm3; })}}},
+      {"islands_dropped", {{"count", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.dropped_islands; })},
+                           {"volume_mm3", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), 0.0, [](double a, const CutPiece& c) { return a + c.dropped_island_volume_mm3; })}}},
       {"labels_without_volume", {{"count", out.cut.labels_without_volume}, {"model_area_mm2", out.cut.area_without_volume_mm2}}},
       {"thin_walls_thickened", {{"triangles", out.cut.thin_wall_triangles}, {"area_mm2", out.cut.thin_wall_area_mm2}}},
       {"narrow_gaps_widened", {{"triangles", out.cut.thin_gap_triangles}, {"area_mm2", out.cut.thin_gap_area_mm2}}},

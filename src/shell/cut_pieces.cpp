@@ -57,6 +57,7 @@ namespace zomefab {
 namespace {
 
 using detail::drop_specks;
+using detail::drop_islands;
 using detail::fill_voids;
 using detail::fmt_mm;
 using detail::remove_crossings;
@@ -665,6 +666,8 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
         continue;
       }
       if (std::count(used.begin(), used.end(), 1) > 1) piece.filled_voids = fill_voids(piece.mesh, &piece.filled_volume_mm3);
+      // Islands below a cube of the shell's thickness: no printable piece of their own.
+      piece.dropped_islands = drop_islands(piece.mesh, t * t * t, &piece.dropped_island_volume_mm3);
       MeshReport report = analyze_mesh(piece.mesh);
       if (report.degenerate_triangles > 0) {
         piece.removed_degenerate = report.degenerate_triangles;

@@ -70,6 +70,23 @@ std::size_t drop_specks(TriangleMesh& m, double min_volume, double* dropped) {
   return removed;
 }
 
+std::size_t drop_islands(TriangleMesh& m, double max_volume, double* dropped) {
+  const Components c = components_of(m);
+  if (c.volume.size() < 2) return 0;
+  int largest = c.volume.begin()->first;
+  for (const auto& [root, v] : c.volume)
+    if (v > c.volume.at(largest)) largest = root;
+  std::size_t removed = 0;
+  for (const auto& [root, v] : c.volume)
+    if (root != largest && v > 0 && v < max_volume) ++removed, *dropped += v;
+  if (removed == 0) return 0;
+  keep_components(m, c, [&](int root) {
+    const double v = c.volume.at(root);
+    return root == largest || !(v > 0 && v < max_volume);
+  });
+  return removed;
+}
+
 std::size_t fill_voids(TriangleMesh& m, double* filled) {
   const Components c = components_of(m);
   std::size_t voids = 0;

@@ -12,6 +12,12 @@ namespace zomefab::detail {
 // leaves where a piece's field grazes zero); returns how many, adding their volume to *dropped.
 std::size_t drop_specks(TriangleMesh& m, double min_volume, double* dropped);
 
+// Removes the solid components of `m` other than its largest whose volume is below
+// `max_volume`: islands of a piece's field cut off from it, too small to print or place as a
+// piece of their own (ogre at 400 mm: 3.6 mm³ beside a 2,400 mm³ piece, at the lips of its
+// sealed mouth). Returns how many, adding their volume to *dropped.
+std::size_t drop_islands(TriangleMesh& m, double max_volume, double* dropped);
+
 // Fills the closed voids inside `m` (its inward-facing components) when it has a solid one.
 // Where a part of the model is a little thicker than twice the shell but joined to the rest by
 // a thinner neck, the inner offset leaves a bubble; under one piece it is out of the frame's

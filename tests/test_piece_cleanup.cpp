@@ -1,0 +1,78 @@
+// Mesh-level clean-up of a cut piece (src/shell/piece_cleanup.cpp): boxes with exact volumes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "shapes.hpp"
+#include "shell/piece_cleanup.hpp"
+#include "zomefab/mesh.hpp"
+
+namespace zomefab {
+namespace {
+
+TriangleMesh inward(TriangleMesh m) {
+  for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  return m;
+}
+
+// A 10 mm cube with a 4 mm void inside it.
+TriangleMesh cube_with_void() {
+  TriangleMesh m = test::make_cube(10);
+  test::append_mesh(m, inward(test::make_box({3, 3, 3}, {7, 7, 7})));
+  return m;
+}
+
+TEST(PieceCleanup, AVoidInsideIsFilled) {
+  TriangleMesh m = cube_with_void();
+  ASSERT_NEAR(analyze_mesh(m).signed_volume, 1000 - 64, 1e-9);
+  double filled = 0;
+  EXPECT_EQ(detail::fill_voids(m, &filled), 1u);
+  EXPECT_NEAR(filled, 64, 1e-9);
+  const MeshReport r = analyze_mesh(m);
+  EXPECT_EQ(r.components, 1u);
+  EXPECT_NEAR(r.signed_volume, 1000, 1e-9);
+  EXPECT_EQ(m.vertices.size(), 8u);  // the void's corners are gone too
+}
+
+TEST(PieceCleanup, AVoidAloneIsLeftAlone) {
+  TriangleMesh m = inward(test::make_cube(4));
+  double filled = 0;
+  EXPECT_EQ(detail::fill_voids(m, &filled), 0u);
+  EXPECT_EQ(m.triangles.size(), 12u);
+  EXPECT_EQ(filled, 0);
+}
+
+TEST(PieceCleanup, SmallIslandsBesideTheLargestAreDropped) {
+  TriangleMesh m = test::make_cube(10);
+  test::append_mesh(m, test::make_box({20, 0, 0}, {22, 2, 2}));  // 8 mm³: an island
+  test::append_mesh(m, test::make_box({30, 0, 0}, {33, 3, 3}));  // 27 mm³: kept at a limit of 15.6
+  double dropped = 0;
+  EXPECT_EQ(detail::drop_islands(m, 2.5 * 2.5 * 2.5, &dropped), 1u);
+  EXPECT_NEAR(dropped, 8, 1e-9);
+  const MeshReport r = analyze_mesh(m);
+  EXPECT_EQ(r.components, 2u);
+  EXPECT_NEAR(r.signed_volume, 1027, 1e-9);
+}
+
+TEST(PieceCleanup, TheLargestComponentIsKeptHoweverSmall) {
+  TriangleMesh m = test::make_box({0, 0, 0}, {2, 2, 2});
+  test::append_mesh(m, test::make_box({5, 0, 0}, {6, 1, 1}));
+  test::append_mesh(m, inward(test::make_box({0.5, 0.5, 0.5}, {1, 1, 1})));  // a void: not an island
+  double dropped = 0;
+  EXPECT_EQ(detail::drop_islands(m, 100, &dropped), 1u);
+  EXPECT_NEAR(dropped, 1, 1e-9);
+  EXPECT_NEAR(analyze_mesh(m).signed_volume, 8 - 0.125, 1e-9);
+}
+
+TEST(PieceCleanup, SpecksBelowTheLimitAreDroppedWhateverTheirSign) {
+  TriangleMesh m = test::make_cube(10);
+  test::append_mesh(m, test::make_box({20, 0, 0}, {20.5, 0.5, 0.5}));
+  test::append_mesh(m, inward(test::make_box({4, 4, 4}, {4.5, 4.5, 4.5})));
+  double dropped = 0;
+  EXPECT_EQ(detail::drop_specks(m, 1.0, &dropped), 2u);
+  EXPECT_NEAR(dropped, 0, 1e-9);  // +0.125 and -0.125
+  EXPECT_NEAR(analyze_mesh(m).signed_volume, 1000, 1e-9);
+}
+
+}  // namespace
+}  // namespace zomefab
