@@ -283,7 +283,10 @@ SnapResult snap_to_input(TriangleMesh& m, const detail::DistanceBand& band, cons
   std::vector<Eigen::Vector3d> target(m.vertices);
   std::vector<char> moving(nv, 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
-    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(band.dist->getConstAccessor(), band.dist->transform());
+    // The sampler keeps a pointer to the accessor: a named one (a temporary died at the ';',
+    // AddressSanitizer's stack-use-after-scope).
+    const openvdb::FloatGrid::ConstAccessor accessor = band.dist->getConstAccessor();
+    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(accessor, band.dist->transform());
     openvdb::tree::ValueAccessor<const Int32Tree, false> cacc(band.closest->tree());
     openvdb::tree::ValueAccessor<const openvdb::BoolTree, false> kacc(keep);
     std::vector<openvdb::Int32> near;
@@ -488,7 +491,10 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     {
       const openvdb::math::Transform& xf = band.dist->transform();
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, outer_mm.triangles.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-        openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(band.dist->getConstAccessor(), xf);
+        // The sampler keeps a pointer to the accessor: a named one (a temporary died at the ';',
+        // AddressSanitizer's stack-use-after-scope).
+        const openvdb::FloatGrid::ConstAccessor accessor = band.dist->getConstAccessor();
+        openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(accessor, xf);
         for (std::size_t f = r.begin(); f != r.end(); ++f) {
           Eigen::Vector3d c = Eigen::Vector3d::Zero();
           for (int k : outer_mm.triangles[f]) c += outer_mm.vertices[static_cast<std::size_t>(k)] / 3;
@@ -731,7 +737,10 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
         tbb::combinable<Worst> w([] { return Worst{0.0, 0}; });
         tbb::combinable<double> thin([] { return 0.0; });
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, piece.mesh.vertices.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-          openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(band.dist->getConstAccessor(), xf);
+          // The sampler keeps a pointer to the accessor: a named one (a temporary died at the ';',
+          // AddressSanitizer's stack-use-after-scope).
+          const openvdb::FloatGrid::ConstAccessor accessor = band.dist->getConstAccessor();
+          openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(accessor, xf);
           openvdb::tree::ValueAccessor<const Int32Tree, false> ca(closest);
           Worst& m = w.local();
           for (std::size_t i = r.begin(); i != r.end(); ++i) {

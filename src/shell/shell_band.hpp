@@ -173,7 +173,10 @@ inline TriangleMesh mesh_level_set(const openvdb::FloatGrid& grid, double iso, d
   std::vector<std::array<int, 6>> split(quads.size());
   tbb::combinable<std::size_t> dropped([] { return std::size_t{0}; });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, quads.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(grid.getConstAccessor(), grid.transform());
+    // The sampler keeps a pointer to the accessor: a named one (a temporary died at the ';',
+    // AddressSanitizer's stack-use-after-scope).
+    const openvdb::FloatGrid::ConstAccessor accessor = grid.getConstAccessor();
+    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(accessor, grid.transform());
     const auto phi = [&](const Eigen::Vector3d& x) { return static_cast<double>(sampler.wsSample(openvdb::Vec3d(x.x(), x.y(), x.z()))); };
     const auto agreement = [&](unsigned a, unsigned b, unsigned c) {  // cos(normal, grad phi)
       const Eigen::Vector3d n = sigma * (V[b] - V[a]).cross(V[c] - V[a]);
