@@ -283,10 +283,7 @@ SnapResult snap_to_input(TriangleMesh& m, const detail::DistanceBand& band, cons
   std::vector<Eigen::Vector3d> target(m.vertices);
   std::vector<char> moving(nv, 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv), [&](const tbb::blocked_range<std::size_t>& r) {
-    // The sampler keeps a pointer to the accessor: a named one (a temporary died at the ';',
-    // AddressSanitizer's stack-use-after-scope).
-    const openvdb::FloatGrid::ConstAccessor accessor = band.dist->getConstAccessor();
-    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(accessor, band.dist->transform());
+    const detail::FieldSampler field(*band.dist);
     openvdb::tree::ValueAccessor<const Int32Tree, false> cacc(band.closest->tree());
     openvdb::tree::ValueAccessor<const openvdb::BoolTree, false> kacc(keep);
     std::vector<openvdb::Int32> near;
@@ -294,7 +291,7 @@ SnapResult snap_to_input(TriangleMesh& m, const detail::DistanceBand& band, cons
       const Eigen::Vector3d& x = m.vertices[i];
       // Not the inner face (at -thickness, >= 2 voxels); cut faces are in `keep`. Vertices cut
       // off a corner lie up to ~0.6 voxel inside.
-      if (std::abs(sampler.wsSample(openvdb::Vec3d(x.x(), x.y(), x.z()))) > h) continue;
+      if (std::abs(field(x)) > h) continue;
       const Eigen::Vector3d p = (x - band.origin) / h;
       const openvdb::Coord c(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.z())));
       if (kacc.isValueOn(c)) continue;
@@ -489,16 +486,12 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       if (thin.wall_triangles + thin.gap_triangles > 0) shift_thin_features(band, thin.vertex_shift_mm);
     }
     {
-      const openvdb::math::Transform& xf = band.dist->transform();
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, outer_mm.triangles.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-        // The sampler keeps a pointer to the accessor: a named one (a temporary died at the ';',
-        // AddressSanitizer's stack-use-after-scope).
-        const openvdb::FloatGrid::ConstAccessor accessor = band.dist->getConstAccessor();
-        openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(accessor, xf);
+        const detail::FieldSampler field(*band.dist);
         for (std::size_t f = r.begin(); f != r.end(); ++f) {
           Eigen::Vector3d c = Eigen::Vector3d::Zero();
           for (int k : outer_mm.triangles[f]) c += outer_mm.vertices[static_cast<std::size_t>(k)] / 3;
-          sealed[f] = std::abs(sampler.wsSample(openvdb::Vec3d(c.x(), c.y(), c.z()))) > 2 * h;
+          sealed[f] = std::abs(field(c)) > 2 * h;
         }
       });
     }
@@ -650,6 +643,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
           0.5 * (outer_mm.vertices[static_cast<std::size_t>(tri[1])] - a).cross(outer_mm.vertices[static_cast<std::size_t>(tri[2])] - a).norm();
       used[static_cast<std::size_t>(triangle_label[f])] = 1;
     }
+    const bool several_labels = std::count(used.begin(), used.end(), 1) > 1;
     for (int l = 0; l < labels; ++l) {
       if (!used[static_cast<std::size_t>(l)]) continue;
       CutPiece piece;
@@ -660,8 +654,6 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       grids[static_cast<std::size_t>(l)] = nullptr;
       // Specks: below a cube of one voxel edge... times 8 (a 2-voxel cube).
       piece.dropped_specks = drop_specks(piece.mesh, 8 * h * h * h, &piece.dropped_volume_mm3);
-      // With one label the piece's void would be the frame's room; with more, a void under one
-      // label is a bubble the frame cannot reach (fill_voids).
       // A label whose surface the band never reaches gives no piece: the walls of a cavity
       // closed off by a gap narrower than a voxel (ogre's mouth at 400 mm: 2,131 mm² of
       // teeth and tongue behind lips that meet), which the volume fills as solid. The shell
@@ -671,7 +663,9 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
         out.area_without_volume_mm2 += piece.outer_area_mm2;
         continue;
       }
-      if (std::count(used.begin(), used.end(), 1) > 1) piece.filled_voids = fill_voids(piece.mesh, &piece.filled_volume_mm3);
+      // With one label the piece's void would be the frame's room; with more, a void under one
+      // label is a bubble the frame cannot reach (fill_voids).
+      if (several_labels) piece.filled_voids = fill_voids(piece.mesh, &piece.filled_volume_mm3);
       // Islands below a cube of the shell's thickness: no printable piece of their own.
       piece.dropped_islands = drop_islands(piece.mesh, t * t * t, &piece.dropped_island_volume_mm3);
       MeshReport report = analyze_mesh(piece.mesh);
@@ -731,21 +725,17 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     // interpolated field), each to the nearest of the closest triangles of its 27 voxels (an
     // upper bound on the true distance, from real triangles).
     {
-      const openvdb::math::Transform& xf = band.dist->transform();
       using Worst = std::pair<double, std::size_t>;  // distance, vertex
       for (const CutPiece& piece : out.pieces) {
         tbb::combinable<Worst> w([] { return Worst{0.0, 0}; });
         tbb::combinable<double> thin([] { return 0.0; });
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, piece.mesh.vertices.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-          // The sampler keeps a pointer to the accessor: a named one (a temporary died at the ';',
-          // AddressSanitizer's stack-use-after-scope).
-          const openvdb::FloatGrid::ConstAccessor accessor = band.dist->getConstAccessor();
-          openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(accessor, xf);
+          const detail::FieldSampler field(*band.dist);
           openvdb::tree::ValueAccessor<const Int32Tree, false> ca(closest);
           Worst& m = w.local();
           for (std::size_t i = r.begin(); i != r.end(); ++i) {
             const Eigen::Vector3d& x = piece.mesh.vertices[i];
-            if (std::abs(sampler.wsSample(openvdb::Vec3d(x.x(), x.y(), x.z()))) > h / 2) continue;
+            if (std::abs(field(x)) > h / 2) continue;
             const Eigen::Vector3d p = (x - band.origin) / h;
             const openvdb::Coord c(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.z())));
             double best = std::numeric_limits<double>::infinity();

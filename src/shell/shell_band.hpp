@@ -46,6 +46,21 @@ inline void init_openvdb() {
 }
 
 
+// Trilinear samples of a grid at world points, for one thread. It owns its accessor: OpenVDB's
+// GridSampler keeps a pointer to the one it is given, and a temporary getConstAccessor() died at
+// the end of the statement (AddressSanitizer: stack-use-after-scope in 17 tests).
+class FieldSampler {
+ public:
+  explicit FieldSampler(const openvdb::FloatGrid& grid) : accessor_(grid.getConstAccessor()), sampler_(accessor_, grid.transform()) {}
+  FieldSampler(const FieldSampler&) = delete;
+  FieldSampler& operator=(const FieldSampler&) = delete;
+  double operator()(const Eigen::Vector3d& x) const { return sampler_.wsSample(openvdb::Vec3d(x.x(), x.y(), x.z())); }
+
+ private:
+  openvdb::FloatGrid::ConstAccessor accessor_;
+  openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler_;
+};
+
 inline double point_triangle_dist2(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   return (p - closest_point_on_triangle(p, a, b, c)).squaredNorm();
 }
@@ -173,11 +188,7 @@ inline TriangleMesh mesh_level_set(const openvdb::FloatGrid& grid, double iso, d
   std::vector<std::array<int, 6>> split(quads.size());
   tbb::combinable<std::size_t> dropped([] { return std::size_t{0}; });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, quads.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-    // The sampler keeps a pointer to the accessor: a named one (a temporary died at the ';',
-    // AddressSanitizer's stack-use-after-scope).
-    const openvdb::FloatGrid::ConstAccessor accessor = grid.getConstAccessor();
-    openvdb::tools::GridSampler<openvdb::FloatGrid::ConstAccessor, openvdb::tools::BoxSampler> sampler(accessor, grid.transform());
-    const auto phi = [&](const Eigen::Vector3d& x) { return static_cast<double>(sampler.wsSample(openvdb::Vec3d(x.x(), x.y(), x.z()))); };
+    const FieldSampler phi(grid);
     const auto agreement = [&](unsigned a, unsigned b, unsigned c) {  // cos(normal, grad phi)
       const Eigen::Vector3d n = sigma * (V[b] - V[a]).cross(V[c] - V[a]);
       const Eigen::Vector3d m = (V[a] + V[b] + V[c]) / 3;
