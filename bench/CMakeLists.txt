@@ -1,3 +1,8 @@
 add_executable(zomefab_bench bench_main.cpp bench_anneal.cpp bench_graph_cut.cpp bench_boolean.cpp)
 target_link_libraries(zomefab_bench PRIVATE zomefab_core benchmark::benchmark)
 target_compile_definitions(zomefab_bench PRIVATE ZOMEFAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
+# The generated models of the robustness corpus (scripts/corpus.py --generated).
+add_executable(zomefab_shapes corpus_shapes.cpp)
+target_include_directories(zomefab_shapes PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(zomefab_shapes PRIVATE zomefab_core OpenVDB::openvdb TBB::tbb)

@@ -4,8 +4,14 @@
 docs/results.md keeps ("Robustness corpus") and writes it, with one JSON line per run, to OUT.
 
 Usage: scripts/corpus.py OUT [--heights 300,400,600] [--printers ultimaker3,prusa-mk4]
-                             [--models a.obj,b.ply] [--jobs 1] [--bin build/zomefab] [--keep]
-                             [build options...]
+                             [--models a.obj,b.ply | --generated] [--jobs 1] [--bin build/zomefab]
+                             [--keep] [build options...]
+
+--generated runs the models bench/corpus_shapes.cpp makes (a squirrel with its arms and tail 2 mm
+off the body, a genus-2 pretzel on a base, a fish with thin fins, a hare with long ears, an
+L-bracket and a hollow housing: the cases the shared set lacks) instead of the shared ones:
+`build/bench/zomefab_shapes OUT/shapes` writes them first (--shapes-bin to use another).
+Models are looked up in ../shared/meshes unless the name holds a "/"; records name the file.
 
 A run is "ok" when build and validate both exit 0; otherwise the exit code and the first line of
 the message are recorded (exit 2 = refused as bad input, with its reason; 3 = internal: a bug).
@@ -40,10 +46,14 @@ def checkout_commit():
 COMMIT = checkout_commit()
 
 
-def run_one(binary, model, height, printer, extra, out, keep):
+GENERATED = ["squirrel.obj", "pretzel.obj", "fish.obj", "hare.obj", "bracket.obj", "housing.obj"]
+
+
+def run_one(binary, path, height, printer, extra, out, keep):
+    model = os.path.basename(path)
     name = f"{os.path.splitext(model)[0]}-{height}-{printer}"
     folder = os.path.join(out, name)
-    cmd = [binary, "build", os.path.join(MESHES, model), "--height", str(height), "--printer", printer, "-o", folder,
+    cmd = [binary, "build", path if os.sep in path else os.path.join(MESHES, path), "--height", str(height), "--printer", printer, "-o", folder,
            "--force", "-q"] + extra
     t0 = time.time()
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -111,13 +121,19 @@ def main():
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--bin", default=os.path.join(HERE, "build", "zomefab"))
     ap.add_argument("--keep", action="store_true")
+    ap.add_argument("--generated", action="store_true")
+    ap.add_argument("--shapes-bin", default=os.path.join(HERE, "build", "bench", "zomefab_shapes"))
     args, extra = ap.parse_known_args()
     os.makedirs(args.out, exist_ok=True)
+    if args.generated:
+        shapes = os.path.join(args.out, "shapes")
+        subprocess.run([args.shapes_bin, shapes], check=True)
+        args.models = ",".join(os.path.join(shapes, m) for m in GENERATED)
     log = os.path.join(args.out, "runs.jsonl")
     done = []
     if os.path.exists(log):
         done = [json.loads(l) for l in open(log) if l.strip()]
-    key = lambda m, h, p: (m, int(h), p, tuple(extra))
+    key = lambda m, h, p: (os.path.basename(m), int(h), p, tuple(extra))
     have = {key(r["model"], r["height"], r["printer"]) for r in done if tuple(r.get("options", [])) == tuple(extra)}
     todo = [(m, int(h), p) for p in args.printers.split(",") for h in args.heights.split(",") for m in args.models.split(",")
             if key(m, h, p) not in have]

@@ -156,6 +156,23 @@ TEST(Partition, LabelCostMeansFewerPieces) {
   EXPECT_GE(b->pieces, 1);
 }
 
+// A second part of the model that holds no landing (teapot_newell's lid beside its body) is a
+// problem that names it, not pieces without pegs.
+TEST(Partition, ASeparatePartWithoutLandingsIsNamed) {
+  const Eigen::Vector3d r(120, 100, 80);
+  TriangleMesh m = test::make_ellipsoid({0, 0, 0}, r, 4);
+  test::append_mesh(m, test::make_box({200, -20, -10}, {260, 20, 30}));
+  PartitionOptions o;
+  o.label_cost = 0;
+  auto p = partition_surface(m, six_landings(r), o);
+  ASSERT_TRUE(p) << p.error().message;
+  ASSERT_EQ(p->problems.size(), 1u) << p->problems[0];
+  EXPECT_EQ(p->problems[0],
+            "12 triangles lie on 1 separate part(s) of the model that no peg landing reaches (the largest 60 x 40 x 40 mm): the "
+            "frame fills one part; build a separate part (a lid, a loose piece) from a file of its own, or join it to the rest");
+  EXPECT_EQ(p->pieces, 6);
+}
+
 TEST(Partition, NoLandingsIsAnError) {
   const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, {50, 50, 50}, 2);
   auto p = partition_surface(m, {});

@@ -630,6 +630,8 @@ Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::
   std::vector<Tris> tris(out.labels.size());
   for (std::size_t t = 0; t < nt; ++t) tris[static_cast<std::size_t>(out.triangle_label[t])].push_back(static_cast<int>(t));
   std::vector<int> scratch(nt, -1);
+  std::sort(stranded.begin(), stranded.end());
+  const Tris& stranded_sorted = stranded;
   const auto problem = [&](std::size_t i, const std::string& why) {
     out.problems.push_back(fmt::format("piece {} ({}): {}", i, landing_name(out.labels[i]), why));
   };
@@ -638,7 +640,11 @@ Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::
     piece.triangles = static_cast<int>(tris[i].size());
     piece.area_mm2 = s.area_of(tris[i]);
     piece.landing_triangle = out.labels[i].triangle;
-    piece.connected = components(s, tris[i], scratch).size() == 1;
+    // A separate part no landing reaches keeps a label but is reported once, below.
+    Tris reached;
+    for (int t : tris[i])
+      if (!std::binary_search(stranded_sorted.begin(), stranded_sorted.end(), t)) reached.push_back(t);
+    piece.connected = components(s, reached, scratch).size() == 1;
     if (c.has_printer()) {
       piece.orientation = c.orientation(tris[i]);
       piece.fits = piece.orientation.fits;
@@ -661,8 +667,25 @@ Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::
                              piece.area_mm2, o.min_piece_area_mm2));
     out.piece_info.push_back(std::move(piece));
   }
-  if (!stranded.empty())
-    out.problems.push_back(fmt::format("{} triangles lie on a part of the surface no landing reaches", stranded.size()));
+  if (!stranded.empty()) {
+    // Stranded triangles touch no placed piece, so they are whole separate parts of the model
+    // (teapot_newell's lid): the frame is one connected structure inside one part.
+    const std::vector<Tris> parts = components(s, stranded, scratch);
+    Eigen::AlignedBox3d largest;
+    std::size_t most = 0;
+    for (const Tris& part : parts) {
+      if (part.size() <= most) continue;
+      most = part.size();
+      largest.setEmpty();
+      for (int t : part)
+        for (int k = 0; k < 3; ++k) largest.extend(s.vertex(static_cast<std::size_t>(t), static_cast<std::size_t>(k)));
+    }
+    const Eigen::Vector3d size = largest.sizes();
+    out.problems.push_back(fmt::format(
+        "{} triangles lie on {} separate part(s) of the model that no peg landing reaches (the largest {:.0f} x {:.0f} x {:.0f} mm): "
+        "the frame fills one part; build a separate part (a lid, a loose piece) from a file of its own, or join it to the rest",
+        stranded.size(), parts.size(), size.x(), size.y(), size.z()));
+  }
   if (changed && o.max_rounds > 0)
     out.problems.push_back(fmt::format("the constraint loop stopped after {} rounds with pieces still changing", out.rounds));
   return out;

@@ -1,0 +1,265 @@
+// zomefab_shapes DIR: writes the generated models of the robustness corpus (docs/results.md,
+// "Generated models") as OBJ files into DIR. They stand in for the models users bring that the
+// shared set lacks: limbs pressed against a body and a tail along the back a few shell
+// thicknesses away (the squirrel of issue 10), handles (genus 2 and 3), thin fins and ears, flat
+// bases and sharp-edged CAD parts with holes. Organic shapes are signed-distance functions meshed
+// by OpenVDB (closed, manifold, bumpy like a scan); CAD parts are unions of grid cells
+// (tests/shapes.hpp), with exact flat faces and sharp edges. Deterministic: no randomness.
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/LevelSetUtil.h>
+#include <openvdb/tools/SignedFloodFill.h>
+#include <openvdb/tools/VolumeToMesh.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <string>
+
+#include "shapes.hpp"
+#include "zomefab/mesh.hpp"
+
+namespace {
+
+using zomefab::TriangleMesh;
+using V = Eigen::Vector3d;
+
+// Signed distances (negative inside), in mm.
+double sphere(const V& p, const V& c, double r) { return (p - c).norm() - r; }
+// Not an exact distance off the surface, but the right sign and close near it.
+double ellipsoid(const V& p, const V& c, const V& r) {
+  const V q = (p - c).cwiseQuotient(r);
+  const double k = q.norm();
+  return (k - 1) * r.minCoeff();
+}
+double capsule(const V& p, const V& a, const V& b, double ra, double rb) {
+  const V ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (p - (a + t * ab)).norm() - (ra + t * (rb - ra));
+}
+double torus(const V& p, const V& c, double big, double small) {  // axis z
+  const V q = p - c;
+  return std::hypot(std::hypot(q.x(), q.y()) - big, q.z()) - small;
+}
+double box(const V& p, const V& c, const V& half) {
+  const V d = (p - c).cwiseAbs() - half;
+  return d.cwiseMax(0.0).norm() + std::min(d.maxCoeff(), 0.0);
+}
+// Polynomial smooth minimum: blends two shapes over about k mm, as sculpted joints are.
+double smin(double a, double b, double k) {
+  const double h = std::clamp(0.5 + 0.5 * (b - a) / k, 0.0, 1.0);
+  return b + (a - b) * h - k * h * (1 - h);
+}
+double bumps(const V& p, double amplitude, double period) {
+  const double w = 2 * M_PI / period;
+  return amplitude * std::sin(w * p.x() + 0.3) * std::sin(w * 0.83 * p.y() + 1.1) * std::sin(w * 1.17 * p.z() + 0.7);
+}
+
+// The connected part with the most triangles: bumps can leave specks of a few triangles in a
+// 2 mm gap, which a scan's clean-up would have removed.
+TriangleMesh largest_part(const TriangleMesh& m) {
+  std::vector<int> parent(m.vertices.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  const std::function<int(int)> root = [&](int x) { return parent[x] == x ? x : parent[x] = root(parent[x]); };
+  for (const auto& t : m.triangles) parent[root(t[0])] = root(t[1]), parent[root(t[1])] = root(t[2]);
+  std::vector<int> count(m.vertices.size(), 0);
+  for (const auto& t : m.triangles) ++count[root(t[0])];
+  const int keep = static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
+  TriangleMesh out;
+  std::vector<int> index(m.vertices.size(), -1);
+  for (const auto& t : m.triangles) {
+    if (root(t[0]) != keep) continue;
+    std::array<int, 3> u{};
+    for (int c = 0; c < 3; ++c) {
+      if (index[t[c]] < 0) index[t[c]] = static_cast<int>(out.vertices.size()), out.vertices.push_back(m.vertices[t[c]]);
+      u[c] = index[t[c]];
+    }
+    out.triangles.push_back(u);
+  }
+  return out;
+}
+
+// Wound outward: positive volume.
+TriangleMesh outward(TriangleMesh m) {
+  double volume = 0;
+  for (const auto& t : m.triangles) volume += m.vertices[t[0]].dot(m.vertices[t[1]].cross(m.vertices[t[2]])) / 6;
+  if (volume < 0)
+    for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  return m;
+}
+
+// Meshes {sdf < 0} inside [lo, hi] at `voxel` mm: OpenVDB's level set mesher, quads split.
+TriangleMesh mesh_implicit(const std::function<double(const V&)>& sdf, const V& lo, const V& hi, double voxel) {
+  const float band = static_cast<float>(3 * voxel);
+  auto grid = openvdb::FloatGrid::create(band);
+  grid->setTransform(openvdb::math::Transform::createLinearTransform(voxel));
+  grid->setGridClass(openvdb::GRID_LEVEL_SET);
+  auto acc = grid->getAccessor();
+  const openvdb::Coord a(static_cast<int>(std::floor(lo.x() / voxel)) - 4, static_cast<int>(std::floor(lo.y() / voxel)) - 4,
+                         static_cast<int>(std::floor(lo.z() / voxel)) - 4);
+  const openvdb::Coord b(static_cast<int>(std::ceil(hi.x() / voxel)) + 4, static_cast<int>(std::ceil(hi.y() / voxel)) + 4,
+                         static_cast<int>(std::ceil(hi.z() / voxel)) + 4);
+  for (int i = a.x(); i <= b.x(); ++i)
+    for (int j = a.y(); j <= b.y(); ++j)
+      for (int k = a.z(); k <= b.z(); ++k) {
+        const double d = sdf(V(i, j, k) * voxel);
+        if (std::abs(d) < band) acc.setValue(openvdb::Coord(i, j, k), static_cast<float>(d));
+      }
+  openvdb::tools::signedFloodFill(grid->tree());
+  std::vector<openvdb::Vec3s> points;
+  std::vector<openvdb::Vec3I> tris;
+  std::vector<openvdb::Vec4I> quads;
+  openvdb::tools::volumeToMesh(*grid, points, tris, quads, 0.0, 0.0);
+  TriangleMesh m;
+  for (const auto& q : points) m.vertices.emplace_back(q.x(), q.y(), q.z());
+  for (const auto& t : tris) m.triangles.push_back({int(t[0]), int(t[2]), int(t[1])});
+  for (const auto& q : quads) {
+    m.triangles.push_back({int(q[0]), int(q[2]), int(q[1])});
+    m.triangles.push_back({int(q[0]), int(q[3]), int(q[2])});
+  }
+  return outward(largest_part(m));
+}
+
+// A sitting squirrel, 330 mm: arms down along the belly and a bushy tail up the back, each 2 mm
+// off the body over most of its length, joined to it at the shoulders and the base.
+TriangleMesh squirrel() {
+  const auto sdf = [](const V& p) {
+    double d = ellipsoid(p, V(0, 0, 110), V(62, 58, 95));                     // body
+    d = smin(d, sphere(p, V(0, -8, 238), 48), 14);                           // head
+    d = smin(d, ellipsoid(p, V(0, -52, 228), V(20, 22, 17)), 8);             // snout
+    for (double s : {-1.0, 1.0}) {
+      d = smin(d, capsule(p, V(s * 22, -4, 270), V(s * 30, 0, 318), 9, 4), 6);  // ears
+      d = smin(d, ellipsoid(p, V(s * 30, -25, 30), V(24, 40, 16)), 10);         // feet
+      // Arms: shoulder inside the body, hand 2 mm in front of the belly (body at y = -58 at z = 110).
+      d = std::min(d, smin(capsule(p, V(s * 30, -30, 170), V(s * 22, -58 - 11 - 2, 112), 13, 11),
+                           sphere(p, V(s * 14, -58 - 9 - 2, 104), 9), 4));
+    }
+    // Tail: from the base behind the body up the back 2 mm off it, then curling forward.
+    const V t0(0, 35, 45), t1(0, 58 + 24 + 2, 110), t2(0, 58 + 2, 215), t3(0, 20, 300);
+    double tail = smin(capsule(p, t0, t1, 20, 24), capsule(p, t1, t2, 24, 22), 6);
+    tail = smin(tail, capsule(p, t2, t3, 22, 16), 6);
+    d = std::min(d, tail);
+    return d + bumps(p, 1.2, 14);
+  };
+  return mesh_implicit(sdf, V(-90, -110, -2), V(90, 120, 330), 3.0);
+}
+
+// Two tori fused side by side (genus 2), on a flat-bottomed base plate: handles, and a base.
+TriangleMesh pretzel() {
+  const auto sdf = [](const V& p) {
+    // Standing up: axes along y, so the holes are seen from the front.
+    const V q(p.x(), p.z() - 95, p.y());
+    double d = smin(torus(q, V(-62, 0, 0), 58, 20), torus(q, V(62, 0, 0), 58, 20), 10);
+    d = smin(d, box(p, V(0, 0, 10), V(110, 40, 10)), 12);
+    return d;
+  };
+  return mesh_implicit(sdf, V(-150, -50, -2), V(150, 50, 200), 2.2);
+}
+
+// A fish: a body with a dorsal fin, two pectoral fins and a tail fin 2.4 mm thick at 340 mm long.
+TriangleMesh fish() {
+  const auto sdf = [](const V& p) {
+    double d = ellipsoid(p, V(0, 0, 0), V(150, 36, 60));
+    // Fins: thin boxes (half thickness 2 mm), blended a little at the root.
+    d = smin(d, box(p, V(-10, 0, 70), V(50, 1.2, 25)), 6);               // dorsal
+    d = smin(d, box(p, V(-165, 0, 0), V(25, 1.2, 55)), 6);               // tail
+    for (double s : {-1.0, 1.0})
+      d = smin(d, capsule(p, V(40, s * 30, -20), V(10, s * 70, -45), 1.6, 1.4), 4);  // pectoral
+    return d + bumps(p, 0.6, 20);
+  };
+  auto m = mesh_implicit(sdf, V(-195, -80, -70), V(155, 80, 100), 1.4);
+  // Standing on its belly: the length along x, the height along z as meshed.
+  return m;
+}
+
+// A bust with two long thin ears (a hare): ears 16 mm thick, 120 mm long at 330 mm.
+TriangleMesh hare() {
+  const auto sdf = [](const V& p) {
+    double d = ellipsoid(p, V(0, 0, 60), V(80, 60, 60));                     // shoulders
+    d = smin(d, ellipsoid(p, V(0, -5, 150), V(52, 56, 58)), 20);             // head
+    for (double s : {-1.0, 1.0})
+      d = smin(d, capsule(p, V(s * 20, 5, 190), V(s * 45, 15, 320), 9, 7), 8);
+    return d + bumps(p, 0.8, 11);
+  };
+  return mesh_implicit(sdf, V(-90, -70, -2), V(90, 70, 332), 2.0);
+}
+
+// A CAD part: an L-bracket with a gusset, two through holes in the base, a slot in the upright,
+// sharp edges and flat faces (grid cells: exact).
+TriangleMesh bracket() {
+  const auto solid = [](const V& c) {
+    const bool base = c.z() < 20;
+    const bool upright = c.x() < 25;
+    const bool gusset = c.y() > 45 && c.y() < 55 && c.x() < 25 + (160 - c.z()) * 0.6 && c.z() < 160;
+    const bool hole = c.z() < 20 && (std::hypot(c.x() - 130, c.y() - 25) < 12 || std::hypot(c.x() - 130, c.y() - 75) < 12);
+    const bool slot = c.x() < 25 && c.z() > 80 && c.z() < 140 && std::abs(c.y() - 25) < 8;
+    return (base || upright || gusset) && !hole && !slot;
+  };
+  std::array<std::vector<double>, 3> axes{std::vector<double>{0, 170}, {0, 100}, {0, 200}};
+  return zomefab::test::make_cells(axes, 2.5, solid);
+}
+
+// A stepped housing: a hollow box open at the bottom, with bosses (a thin-walled CAD shape).
+TriangleMesh housing() {
+  const auto solid = [](const V& c) {
+    const bool outer = c.z() < 120;
+    const bool cavity = c.x() > 12 && c.x() < 188 && c.y() > 12 && c.y() < 138 && c.z() < 100;
+    const bool boss = c.z() >= 120 && c.z() < 150 && std::hypot(c.x() - 100, c.y() - 75) < 40 &&
+                      std::hypot(c.x() - 100, c.y() - 75) > 16;
+    return (outer && !cavity) || boss;
+  };
+  std::array<std::vector<double>, 3> axes{std::vector<double>{0, 200}, {0, 150}, {0, 150}};
+  return zomefab::test::make_cells(axes, 2.5, solid);
+}
+
+bool write_obj(const TriangleMesh& m, const std::filesystem::path& path, const std::string& what) {
+  std::ofstream out(path);
+  out << "# zomefab_shapes: " << what << "\n";
+  char line[96];
+  for (const auto& v : m.vertices) {
+    std::snprintf(line, sizeof line, "v %.5f %.5f %.5f\n", v.x(), v.y(), v.z());
+    out << line;
+  }
+  for (const auto& t : m.triangles) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
+  return static_cast<bool>(out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::cerr << "usage: zomefab_shapes DIR   (writes the generated corpus models as OBJ files)\n";
+    return 2;
+  }
+  openvdb::initialize();
+  const std::filesystem::path dir = argv[1];
+  std::filesystem::create_directories(dir);
+  struct Shape {
+    const char* name;
+    const char* what;
+    TriangleMesh (*make)();
+  };
+  const Shape shapes[] = {
+      {"squirrel", "a sitting squirrel: arms and tail 2 mm off the body", squirrel},
+      {"pretzel", "two fused tori on a base plate (genus 2)", pretzel},
+      {"fish", "a body with 2.4 mm fins", fish},
+      {"hare", "a bust with long thin ears", hare},
+      {"bracket", "an L-bracket with holes, a slot and a gusset (sharp edges)", bracket},
+      {"housing", "a hollow box open at the bottom, with a boss (thin walls)", housing},
+  };
+  int failed = 0;
+  for (const auto& s : shapes) {
+    const TriangleMesh m = s.make();
+    const auto report = zomefab::analyze_mesh(m);
+    const auto usable = zomefab::check_usable(report);
+    const auto path = dir / (std::string(s.name) + ".obj");
+    const bool written = write_obj(m, path, s.what);
+    std::cout << path.string() << ": " << m.triangles.size() << " triangles, " << report.components << " part(s), "
+              << (usable.ok() ? "usable" : "NOT usable: " + usable.error().message) << '\n';
+    if (!written || !usable.ok()) ++failed;
+  }
+  return failed ? 1 : 0;
+}
