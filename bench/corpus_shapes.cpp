@@ -220,7 +220,8 @@ bool write_obj(const TriangleMesh& m, const std::filesystem::path& path, const s
   out << "# zomefab_shapes: " << what << "\n";
   char line[96];
   for (const auto& v : m.vertices) {
-    std::snprintf(line, sizeof line, "v %.5f %.5f %.5f\n", v.x(), v.y(), v.z());
+    // Modelled z-up; written y-up, as OBJ files usually are (the build's default up axis).
+    std::snprintf(line, sizeof line, "v %.5f %.5f %.5f\n", v.x(), v.z(), -v.y());
     out << line;
   }
   for (const auto& t : m.triangles) out << "f " << t[0] + 1 << ' ' << t[1] + 1 << ' ' << t[2] + 1 << '\n';
