@@ -74,5 +74,23 @@ TEST(PieceCleanup, SpecksBelowTheLimitAreDroppedWhateverTheirSign) {
   EXPECT_NEAR(analyze_mesh(m).signed_volume, 1000, 1e-9);
 }
 
+TEST(PieceCleanup, SolidPartsAreSplitOffLargestFirstAndVoidsStop) {
+  TriangleMesh m = test::make_cube(10);
+  test::append_mesh(m, test::make_box({20, 0, 0}, {22, 2, 2}));   // 8 mm³
+  test::append_mesh(m, test::make_box({30, 0, 0}, {33, 3, 3}));   // 27 mm³
+  std::vector<TriangleMesh> parts = detail::split_off_parts(m);
+  ASSERT_EQ(parts.size(), 2u);
+  EXPECT_NEAR(analyze_mesh(m).signed_volume, 1000, 1e-9);
+  EXPECT_NEAR(analyze_mesh(parts[0]).signed_volume, 27, 1e-9);
+  EXPECT_NEAR(analyze_mesh(parts[1]).signed_volume, 8, 1e-9);
+  for (const TriangleMesh& p : parts) EXPECT_EQ(p.vertices.size(), 8u);
+  EXPECT_TRUE(detail::split_off_parts(m).empty());  // one part left
+  // A void means a shell round the frame or a bubble: not split.
+  TriangleMesh hollow = cube_with_void();
+  test::append_mesh(hollow, test::make_box({20, 0, 0}, {22, 2, 2}));
+  EXPECT_TRUE(detail::split_off_parts(hollow).empty());
+  EXPECT_EQ(analyze_mesh(hollow).components, 3u);
+}
+
 }  // namespace
 }  // namespace zomefab

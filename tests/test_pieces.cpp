@@ -431,6 +431,32 @@ TEST(Pieces, ACavitySealedBelowAVoxelIsFilledSolid) {
   EXPECT_GT(by_x->sealed_cavity_hausdorff_mm, 10);
 }
 
+// A label whose patch is connected on the surface but whose solid is not: the top and the
+// bottom of a 40 mm cube joined by a 0.1 mm strip down one side, narrower than the kerf, which
+// cuts it away. Each part becomes a piece of its own (same label), both closed solids.
+TEST(Pieces, ALabelCutInTwoLargePartsGivesTwoPieces) {
+  const std::vector<double> x{0, 20, 20.1, 40}, yz{0, 40};
+  const TriangleMesh m = test::make_cells({x, yz, yz}, 2.0, [](const Eigen::Vector3d&) { return true; });
+  std::vector<int> labels(m.triangles.size());
+  for (std::size_t f = 0; f < labels.size(); ++f) {
+    const Eigen::Vector3d c = centroid(m, f);
+    const bool cap = c.z() < 1e-9 || c.z() > 40 - 1e-9, strip = c.y() < 1e-9 && c.x() > 20 && c.x() < 20.1;
+    labels[f] = cap || strip ? 0 : 1;
+  }
+  auto cut = cut_pieces(m, labels, 2, {});
+  ASSERT_TRUE(cut) << cut.error().message;
+  ASSERT_EQ(cut->pieces.size(), 3u);
+  int of_label0 = 0;
+  for (const CutPiece& p : cut->pieces) {
+    expect_solid(p);
+    if (p.label != 0) continue;
+    ++of_label0;
+    EXPECT_GT(p.volume_mm3, 0.8 * 40 * 40 * 2.5);
+  }
+  EXPECT_EQ(of_label0, 2);
+  EXPECT_EQ(cut->parts_split_off, 1u);
+}
+
 // A 20 mm block with an arm that ends in a 7 mm thick plate: the plate's inside, deeper than the
 // 2.5 mm shell, is a bubble apart from the block's (the arm is 4 mm thick), all under one label.
 // Its piece is printed solid there: one component holding the bubble's volume. The block's

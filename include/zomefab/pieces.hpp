@@ -80,11 +80,15 @@ struct CutPiece {
 };
 
 struct CutResult {
-  std::vector<CutPiece> pieces;  // one per label that has triangles and a volume, in label order
+  std::vector<CutPiece> pieces;  // one per label that has triangles and a volume (more: parts_split_off), in label order
   // Labels with triangles whose field is empty (a cavity sealed off below a voxel, filled as
   // solid by the volume): no piece, and the model area they hold.
   std::size_t labels_without_volume = 0;
   double area_without_volume_mm2 = 0;
+  // Pieces beyond one per label: a label's solid in several parts, each at least a cube of the
+  // shell's thickness (the kerf cut it through where its patch narrows below the kerf), gives a
+  // piece per part, with the same label.
+  std::size_t parts_split_off = 0;
   // Model triangles on a wall thinner than min_feature (the inward ray from the centroid meets
   // the surface sooner: thickened) or beside a narrower gap (the outward ray: widened).
   std::size_t thin_wall_triangles = 0, thin_gap_triangles = 0;

@@ -322,7 +322,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     std::string failed;
     if (!recut)
       failed = recut.error().message;
-    else if (static_cast<int>(recut->pieces.size() + recut->labels_without_volume) != merged.pieces)
+    else if (static_cast<int>(recut->pieces.size() + recut->labels_without_volume - recut->parts_split_off) != merged.pieces)
       failed = "the joined cut gave another number of pieces";
     for (std::size_t i = 0; failed.empty() && i < recut->pieces.size(); ++i)
       if (!recut->pieces[i].closed_manifold || recut->pieces[i].components != 1) failed = fmt::format("a joined piece came out as {} components", recut->pieces[i].components);
@@ -581,6 +581,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       {"islands_dropped", {{"count", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), std::size_t{0}, [](std::size_t a, const CutPiece& c) { return a + c.dropped_islands; })},
                            {"volume_mm3", std::accumulate(out.cut.pieces.begin(), out.cut.pieces.end(), 0.0, [](double a, const CutPiece& c) { return a + c.dropped_island_volume_mm3; })}}},
       {"labels_without_volume", {{"count", out.cut.labels_without_volume}, {"model_area_mm2", out.cut.area_without_volume_mm2}}},
+      {"parts_split_off", out.cut.parts_split_off},
       {"thin_walls_thickened", {{"triangles", out.cut.thin_wall_triangles}, {"area_mm2", out.cut.thin_wall_area_mm2}}},
       {"narrow_gaps_widened", {{"triangles", out.cut.thin_gap_triangles}, {"area_mm2", out.cut.thin_gap_area_mm2}}},
       {"kerf_mm", co.kerf_mm},

@@ -644,6 +644,65 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       used[static_cast<std::size_t>(triangle_label[f])] = 1;
     }
     const bool several_labels = std::count(used.begin(), used.end(), 1) > 1;
+    // What every cut piece goes through once its solid is one part: degenerate triangles, the
+    // snap to the input, crossing triangles, repair.
+    const auto finish_piece = [&](CutPiece& p) {
+      MeshReport report = analyze_mesh(p.mesh);
+      if (report.degenerate_triangles > 0) {
+        p.removed_degenerate = report.degenerate_triangles;
+        remove_degenerate_triangles(p.mesh);  // if CGAL cannot, the report below says so
+        // Slivers whose corners are only nearly collinear (a U with a 1 mm slot at 330 mm: 15
+        // pieces failed on them; CGAL's exact removal above does not see them).
+        if (analyze_mesh(p.mesh).degenerate_triangles > 0) remove_almost_degenerate_triangles(p.mesh);
+      }
+      // Adaptive merging leaves a few triangles crossing others of the same piece (fandisk's STLs
+      // before the snap: 4 pairs in 2 of its 19 pieces; none at adaptivity 0): counted (by the
+      // snap when it runs) and reported.
+      std::optional<std::size_t> crossing;
+      if (options.snap_to_input) {
+        const SnapResult snap = snap_to_input(p.mesh, band, *no_merge, moved, true);
+        p.snapped_vertices = snap.moved;
+        crossing = snap.crossing_pairs;
+      } else {
+        crossing = count_self_intersections(p.mesh, nullptr);
+      }
+      p.self_intersections = crossing.value_or(0);
+      if (p.self_intersections > 0) remove_crossings(p);
+      report = analyze_mesh(p.mesh);
+      p.components = report.components;
+      p.closed_manifold = report.closed() && report.manifold() && report.consistently_oriented() && report.degenerate_triangles == 0;
+      if (!p.closed_manifold && p.components == 1) {
+        repair_piece(p, h);
+        report = analyze_mesh(p.mesh);
+      }
+      p.volume_mm3 = report.signed_volume;
+    };
+    // The label's outer area shared among its parts: each model triangle of the label to the
+    // part with the nearest vertex (sampled; a rare path).
+    const auto split_outer_area = [&](CutPiece& first, std::vector<CutPiece>& rest) {
+      std::vector<CutPiece*> all{&first};
+      for (CutPiece& r : rest) all.push_back(&r);
+      for (CutPiece* c : all) c->outer_area_mm2 = 0;
+      for (std::size_t f = 0; f < outer_mm.triangles.size(); ++f) {
+        if (triangle_label[f] != first.label) continue;
+        const auto& tri = outer_mm.triangles[f];
+        const Eigen::Vector3d& a = outer_mm.vertices[static_cast<std::size_t>(tri[0])];
+        const Eigen::Vector3d& b = outer_mm.vertices[static_cast<std::size_t>(tri[1])];
+        const Eigen::Vector3d& c = outer_mm.vertices[static_cast<std::size_t>(tri[2])];
+        const Eigen::Vector3d centre = (a + b + c) / 3;
+        std::size_t best = 0;
+        double best_d = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < all.size(); ++k) {
+          const auto& vs = all[k]->mesh.vertices;
+          const std::size_t stride = std::max<std::size_t>(1, vs.size() / 4000);
+          for (std::size_t i = 0; i < vs.size(); i += stride) {
+            const double d = (vs[i] - centre).squaredNorm();
+            if (d < best_d) best_d = d, best = k;
+          }
+        }
+        all[best]->outer_area_mm2 += 0.5 * (b - a).cross(c - a).norm();
+      }
+    };
     for (int l = 0; l < labels; ++l) {
       if (!used[static_cast<std::size_t>(l)]) continue;
       CutPiece piece;
@@ -668,36 +727,26 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       if (several_labels) piece.filled_voids = fill_voids(piece.mesh, &piece.filled_volume_mm3);
       // Islands below a cube of the shell's thickness: no printable piece of their own.
       piece.dropped_islands = drop_islands(piece.mesh, t * t * t, &piece.dropped_island_volume_mm3);
-      MeshReport report = analyze_mesh(piece.mesh);
-      if (report.degenerate_triangles > 0) {
-        piece.removed_degenerate = report.degenerate_triangles;
-        remove_degenerate_triangles(piece.mesh);  // if CGAL cannot, the report below says so
-        // Slivers whose corners are only nearly collinear (a U with a 1 mm slot at 330 mm: 15
-        // pieces failed on them; CGAL's exact removal above does not see them).
-        if (analyze_mesh(piece.mesh).degenerate_triangles > 0) remove_almost_degenerate_triangles(piece.mesh);
+      // Larger parts apart from the piece (the kerf cut the label's solid through where its
+      // patch narrows below it) are pieces of their own, each with the label triangles nearest
+      // to it as its outer area.
+      std::vector<CutPiece> parts;
+      if (several_labels)
+        for (TriangleMesh& part : detail::split_off_parts(piece.mesh)) {
+          CutPiece extra;
+          extra.label = l;
+          extra.mesh = std::move(part);
+          parts.push_back(std::move(extra));
+        }
+      if (!parts.empty()) {
+        out.parts_split_off += parts.size();
+        split_outer_area(piece, parts);
       }
-      // Adaptive merging leaves a few triangles crossing others of the same piece (fandisk's STLs
-      // before the snap: 4 pairs in 2 of its 19 pieces; none at adaptivity 0): counted (by the
-      // snap when it runs) and reported.
-      std::optional<std::size_t> crossing;
-      if (options.snap_to_input) {
-        const SnapResult snap = snap_to_input(piece.mesh, band, *no_merge, moved, true);
-        piece.snapped_vertices = snap.moved;
-        crossing = snap.crossing_pairs;
-      } else {
-        crossing = count_self_intersections(piece.mesh, nullptr);
+      parts.insert(parts.begin(), std::move(piece));
+      for (CutPiece& part : parts) {
+        finish_piece(part);
+        out.pieces.push_back(std::move(part));
       }
-      piece.self_intersections = crossing.value_or(0);
-      if (piece.self_intersections > 0) remove_crossings(piece);
-      report = analyze_mesh(piece.mesh);
-      piece.components = report.components;
-      piece.closed_manifold = report.closed() && report.manifold() && report.consistently_oriented() && report.degenerate_triangles == 0;
-      if (!piece.closed_manifold && piece.components == 1) {
-        repair_piece(piece, h);
-        report = analyze_mesh(piece.mesh);
-      }
-      piece.volume_mm3 = report.signed_volume;
-      out.pieces.push_back(std::move(piece));
     }
 
     out.seconds.meshing = lap();

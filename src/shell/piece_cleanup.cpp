@@ -87,6 +87,24 @@ std::size_t drop_islands(TriangleMesh& m, double max_volume, double* dropped) {
   return removed;
 }
 
+std::vector<TriangleMesh> split_off_parts(TriangleMesh& m) {
+  const Components c = components_of(m);
+  if (c.volume.size() < 2) return {};
+  for (const auto& [root, v] : c.volume)
+    if (!(v > 0)) return {};
+  std::vector<std::pair<double, int>> by_volume;
+  for (const auto& [root, v] : c.volume) by_volume.emplace_back(-v, root);
+  std::sort(by_volume.begin(), by_volume.end());
+  std::vector<TriangleMesh> parts;
+  for (std::size_t k = 1; k < by_volume.size(); ++k) {
+    TriangleMesh part = m;
+    keep_components(part, c, [&](int root) { return root == by_volume[k].second; });
+    parts.push_back(std::move(part));
+  }
+  keep_components(m, c, [&](int root) { return root == by_volume[0].second; });
+  return parts;
+}
+
 std::size_t fill_voids(TriangleMesh& m, double* filled) {
   const Components c = components_of(m);
   std::size_t voids = 0;

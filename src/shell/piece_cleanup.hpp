@@ -2,6 +2,7 @@
 // manifold solid): specks dropped, crossing triangles and mesher faults repaired. No OpenVDB.
 #pragma once
 #include <cstddef>
+#include <vector>
 
 #include "zomefab/mesh.hpp"
 #include "zomefab/pieces.hpp"
@@ -17,6 +18,12 @@ std::size_t drop_specks(TriangleMesh& m, double min_volume, double* dropped);
 // piece of their own (ogre at 400 mm: 3.6 mm³ beside a 2,400 mm³ piece, at the lips of its
 // sealed mouth). Returns how many, adding their volume to *dropped.
 std::size_t drop_islands(TriangleMesh& m, double max_volume, double* dropped);
+
+// Takes the solid components of `m` other than its largest out of it and returns them (largest
+// first), when every component of `m` is solid (no void left). A label's patch is connected on
+// the surface, but its solid need not be: where the patch narrows below the kerf, the kerf cuts
+// it through. Each part is printed and placed as a piece of its own (same label).
+std::vector<TriangleMesh> split_off_parts(TriangleMesh& m);
 
 // Fills the closed voids inside `m` (its inward-facing components) when it has a solid one.
 // Where a part of the model is a little thicker than twice the shell but joined to the rest by
