@@ -54,6 +54,7 @@ add_library(zomefab_core STATIC
   fab/print_orientation.cpp
   partition/alpha_expansion.cpp
   partition/surface_partition.cpp
+  partition/loose_parts.cpp
   connect/peg_placement.cpp
   connect/sweep.cpp
   connect/push_direction.cpp

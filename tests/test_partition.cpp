@@ -173,6 +173,45 @@ TEST(Partition, ASeparatePartWithoutLandingsIsNamed) {
   EXPECT_EQ(p->pieces, 6);
 }
 
+// The same loose box gets landings of its own (no ball), every triangle within the spacing of
+// one; with them the partition has no problem and the box's pieces hang on those landings.
+TEST(Partition, ALoosePartGetsLandingsOfItsOwn) {
+  const Eigen::Vector3d r(120, 100, 80);
+  TriangleMesh m = test::make_ellipsoid({0, 0, 0}, r, 4);
+  const auto body_triangles = static_cast<int>(m.triangles.size());
+  test::append_mesh(m, test::make_fine_box({200, -20, -10}, {260, 20, 30}, 8));
+  std::vector<PegLanding> frame_landings = six_landings(r);
+  for (PegLanding& l : frame_landings) {  // named by triangle, as peg_landings names them
+    double best = 1e300;
+    for (int t = 0; t < body_triangles; ++t) {
+      const double d = (centroid(m, static_cast<std::size_t>(t)) - l.point).norm();
+      if (d < best) best = d, l.triangle = t;
+    }
+  }
+  EXPECT_EQ(loose_part_landings(m, frame_landings, 1000).size(), 1u);
+  const std::vector<PegLanding> loose = loose_part_landings(m, frame_landings, 30);
+  ASSERT_GE(loose.size(), 2u);
+  for (const PegLanding& l : loose) {
+    EXPECT_EQ(l.ball, -1);
+    EXPECT_GE(l.triangle, body_triangles);
+  }
+  for (std::size_t t = static_cast<std::size_t>(body_triangles); t < m.triangles.size(); ++t) {
+    double nearest = 1e300;
+    for (const PegLanding& l : loose) nearest = std::min(nearest, (centroid(m, t) - l.point).norm());
+    EXPECT_LE(nearest, 30 + 1e-9);
+  }
+  EXPECT_EQ(loose_part_landings(m, frame_landings, 30).size(), loose.size());  // deterministic
+  std::vector<PegLanding> all = frame_landings;
+  all.insert(all.end(), loose.begin(), loose.end());
+  PartitionOptions o;
+  o.label_cost = 0;
+  auto p = partition_surface(m, all, o);
+  ASSERT_TRUE(p) << p.error().message;
+  EXPECT_TRUE(p->problems.empty()) << p->problems.front();
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    EXPECT_EQ(p->labels[static_cast<std::size_t>(p->triangle_label[t])].ball < 0, static_cast<int>(t) >= body_triangles) << t;
+}
+
 TEST(Partition, NoLandingsIsAnError) {
   const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, {50, 50, 50}, 2);
   auto p = partition_surface(m, {});

@@ -96,4 +96,13 @@ struct SurfacePartition {
 Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::vector<PegLanding>& landings,
                                            const PartitionOptions& options = {});
 
+// Landings for the separate parts of `mesh` that hold none of `landings` (by triangle): a
+// lid beside its body, a loose part the frame, one connected structure, does not reach. Each
+// such part gets landings at triangle centroids chosen farthest-first until every triangle lies
+// within `spacing_mm` of one (at least one per part), with ball = hole = -1 and reach 0: the
+// partition cuts the part into pieces that fit the printer like any other, and they have no peg
+// (glued to their neighbours). `landings` must name their triangles of `mesh`. Deterministic.
+std::vector<PegLanding> loose_part_landings(const TriangleMesh& mesh, const std::vector<PegLanding>& landings,
+                                            double spacing_mm);
+
 }  // namespace zomefab

@@ -97,6 +97,9 @@ struct BuildJobResult {
   std::vector<PrintedPiece> pieces;  // with their pegs fused in
   AssemblyOrder order;
   bool coverable_partition = false;  // the partition kept every piece coverable by one push
+  // Separate parts of the model the frame does not reach (a lid): their landings (no ball),
+  // added to the frame's for the partition; their pieces have no peg and are glued.
+  int loose_part_landings = 0;
   bool recut = false;        // the shell was cut a second time with cuts along the motion
   double recut_seconds = 0;
   int recut_unplaced_before = 0;  // pieces the exact order left out after the first cut

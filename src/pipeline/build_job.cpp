@@ -132,7 +132,15 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   const auto t1 = Clock::now();
   say("partitioning the surface");
   const SurfaceRaycaster rays(mesh);
-  const std::vector<PegLanding> landings = peg_landings(out.frame.frame, rays, fo.coverage);
+  std::vector<PegLanding> landings = peg_landings(out.frame.frame, rays, fo.coverage);
+  // Separate parts the frame does not reach (teapot_newell's lid): pieces of their own, glued
+  // to each other, landings a little under half the printer's smallest side apart (the label
+  // cost then merges what fits as one).
+  {
+    const std::vector<PegLanding> loose = loose_part_landings(mesh, landings, 0.4 * o.printer.build_mm.minCoeff());
+    out.loose_part_landings = static_cast<int>(loose.size());
+    landings.insert(landings.end(), loose.begin(), loose.end());
+  }
   PartitionOptions po = o.partition;
   po.printer = o.printer;
   po.solid_growth_mm = thickness;
@@ -612,6 +620,8 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
                                                     [](std::size_t a, const Subassembly& s) { return a + s.pieces.size(); })},
         {"pieces_labelled", labelled},
         {"coverable_partition", out.coverable_partition},
+        {"loose_parts", {{"landings", out.loose_part_landings},
+                         {"pieces", std::count_if(out.pieces.begin(), out.pieces.end(), [](const PrintedPiece& p) { return p.landing.ball < 0; })}}},
         {"cut_again_along_the_motion", out.recut},
         {"second_cut_seconds", out.recut_seconds},
         {"unplaced_after_first_cut", out.recut_unplaced_before},
