@@ -159,23 +159,21 @@ TriangleMesh pretzel() {
   return mesh_implicit(sdf, V(-150, -50, -2), V(150, 50, 200), 2.2);
 }
 
-// A fish: a body with a dorsal fin, two pectoral fins and a tail fin 2.4 mm thick at 340 mm long.
+// A fish, 340 mm long and 155 mm tall: dorsal and tail fins 2.4 mm thick, pectoral fins about 3 mm.
 TriangleMesh fish() {
   const auto sdf = [](const V& p) {
     double d = ellipsoid(p, V(0, 0, 0), V(150, 36, 60));
-    // Fins: thin boxes (half thickness 2 mm), blended a little at the root.
+    // Fins: thin boxes (half thickness 1.2 mm), blended a little at the root.
     d = smin(d, box(p, V(-10, 0, 70), V(50, 1.2, 25)), 6);               // dorsal
     d = smin(d, box(p, V(-165, 0, 0), V(25, 1.2, 55)), 6);               // tail
     for (double s : {-1.0, 1.0})
       d = smin(d, capsule(p, V(40, s * 30, -20), V(10, s * 70, -45), 1.6, 1.4), 4);  // pectoral
     return d + bumps(p, 0.6, 20);
   };
-  auto m = mesh_implicit(sdf, V(-195, -80, -70), V(155, 80, 100), 1.4);
-  // Standing on its belly: the length along x, the height along z as meshed.
-  return m;
+  return mesh_implicit(sdf, V(-195, -80, -70), V(155, 80, 100), 1.4);
 }
 
-// A bust with two long thin ears (a hare): ears 16 mm thick, 120 mm long at 330 mm.
+// A bust with two long ears (a hare), 332 mm tall: ears 18 mm thick tapering to 14, 133 mm long.
 TriangleMesh hare() {
   const auto sdf = [](const V& p) {
     double d = ellipsoid(p, V(0, 0, 60), V(80, 60, 60));                     // shoulders
