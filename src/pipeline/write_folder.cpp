@@ -1,5 +1,7 @@
 // Writing a job's folder: staged beside the target, checked by the validator when asked, moved
 // into place only when complete (and valid).
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 
 #include <fmt/format.h>
@@ -29,6 +31,12 @@ Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path
     if (!v->ok()) {
       std::string list;
       for (const auto& p : v->problems) list += "\n  " + p;
+      // For a look at what failed (docs/design.md, Diagnostics): the staged folder copied to
+      // ZOMEFAB_DEBUG_FAILED_FOLDER before it is removed.
+      if (const char* keep = std::getenv("ZOMEFAB_DEBUG_FAILED_FOLDER")) {
+        std::error_code ec;
+        std::filesystem::copy(out->staging(), keep, std::filesystem::copy_options::recursive | std::filesystem::copy_options::overwrite_existing, ec);
+      }
       return make_error(ErrorCode::kInternal,
                         fmt::format("the result failed its own validation ({} problems); nothing written:{}", v->problems.size(), list));
     }
