@@ -61,17 +61,15 @@ double bumps(const V& p, double amplitude, double period) {
 // The connected part with the most triangles: bumps can leave specks of a few triangles in a
 // 2 mm gap, which a scan's clean-up would have removed.
 TriangleMesh largest_part(const TriangleMesh& m) {
-  std::vector<int> parent(m.vertices.size());
-  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-  const std::function<int(int)> root = [&](int x) { return parent[x] == x ? x : parent[x] = root(parent[x]); };
-  for (const auto& t : m.triangles) parent[root(t[0])] = root(t[1]), parent[root(t[1])] = root(t[2]);
-  std::vector<int> count(m.vertices.size(), 0);
-  for (const auto& t : m.triangles) ++count[root(t[0])];
+  const std::vector<int> part = zomefab::triangle_parts(m);
+  std::vector<int> count(m.triangles.size(), 0);
+  for (int p : part) ++count[static_cast<std::size_t>(p)];
   const int keep = static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
   TriangleMesh out;
   std::vector<int> index(m.vertices.size(), -1);
-  for (const auto& t : m.triangles) {
-    if (root(t[0]) != keep) continue;
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    const auto& t = m.triangles[f];
+    if (part[f] != keep) continue;
     std::array<int, 3> u{};
     for (int c = 0; c < 3; ++c) {
       if (index[t[c]] < 0) index[t[c]] = static_cast<int>(out.vertices.size()), out.vertices.push_back(m.vertices[t[c]]);

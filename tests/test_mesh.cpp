@@ -185,6 +185,21 @@ TEST(MeshAnalysis, UnitCubeIsClosedManifoldWithVolumeOne) {
   EXPECT_TRUE(check_usable(r).ok());
 }
 
+// Parts numbered by their first triangle; a shared vertex alone joins two parts.
+TEST(MeshAnalysis, TrianglePartsFollowSharedVertices) {
+  TriangleMesh m = test::make_box({5, 0, 0}, {6, 1, 1});
+  test::append_mesh(m, test::make_cube(1));
+  std::vector<int> want(24, 0);
+  std::fill(want.begin() + 12, want.end(), 1);
+  EXPECT_EQ(triangle_parts(m), want);
+  // A triangle from the first box's corner (5, 0, 0), vertex 0, to the cube's: one part.
+  m.vertices.push_back({3, 0.5, 0.5});
+  m.triangles.push_back({0, 8 + 1, static_cast<int>(m.vertices.size()) - 1});
+  const std::vector<int> joined = triangle_parts(m);
+  EXPECT_TRUE(std::all_of(joined.begin(), joined.end(), [](int p) { return p == 0; }));
+  EXPECT_TRUE(triangle_parts(TriangleMesh{}).empty());
+}
+
 TEST(MeshAnalysis, VolumeScalesWithBox) {
   TriangleMesh m;
   add_box(m, Eigen::Vector3d(-3, 5, 2), Eigen::Vector3d(2, 3, 4));

@@ -77,6 +77,10 @@ Status check_usable(const MeshReport& report);
 // Returns the crossing pairs found; `left` (if given) the pairs the mesh still has.
 std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left = nullptr);
 
+// Each triangle's part: triangles joined through shared vertices are one part; parts are
+// numbered 0, 1, ... in the order of their first triangle. Deterministic.
+std::vector<int> triangle_parts(const TriangleMesh& mesh);
+
 // Reverses every triangle if the mesh is wound inward (negative volume).
 TriangleMesh oriented_outward(TriangleMesh mesh, const MeshReport& report);
 

@@ -275,4 +275,27 @@ Status check_usable(const MeshReport& r) {
   return {};
 }
 
+std::vector<int> triangle_parts(const TriangleMesh& mesh) {
+  std::vector<int> parent(mesh.vertices.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto find = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x)
+      x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    return x;
+  };
+  for (const auto& t : mesh.triangles) {
+    parent[static_cast<std::size_t>(find(t[0]))] = find(t[1]);
+    parent[static_cast<std::size_t>(find(t[1]))] = find(t[2]);
+  }
+  std::vector<int> part_of_root(mesh.vertices.size(), -1), part;
+  part.reserve(mesh.triangles.size());
+  int parts = 0;
+  for (const auto& t : mesh.triangles) {
+    int& p = part_of_root[static_cast<std::size_t>(find(t[0]))];
+    if (p < 0) p = parts++;
+    part.push_back(p);
+  }
+  return part;
+}
+
 }  // namespace zomefab

@@ -21,21 +21,13 @@ namespace {
 // Parts connected through shared vertices (after repair_soup every edge and vertex is manifold,
 // so this is the halfedge mesh's connected components). Vertices are renumbered per part.
 std::vector<TriangleMesh> split_parts(const TriangleMesh& mesh) {
-  std::vector<int> parent(mesh.vertices.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto find = [&](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (const auto& t : mesh.triangles)
-    for (int i = 1; i < 3; ++i) parent[find(t[i])] = find(t[0]);
-  std::vector<int> part_of_root(mesh.vertices.size(), -1);
+  const std::vector<int> part_of = triangle_parts(mesh);
   std::vector<TriangleMesh> parts;
   std::vector<int> local(mesh.vertices.size(), -1);
-  for (const auto& t : mesh.triangles) {
-    int& p = part_of_root[find(t[0])];
-    if (p < 0) p = static_cast<int>(parts.size()), parts.emplace_back();
-    TriangleMesh& part = parts[static_cast<std::size_t>(p)];
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const auto& t = mesh.triangles[f];
+    if (part_of[f] >= static_cast<int>(parts.size())) parts.emplace_back();
+    TriangleMesh& part = parts[static_cast<std::size_t>(part_of[f])];
     std::array<int, 3> tri{};
     for (int i = 0; i < 3; ++i) {
       int& l = local[t[i]];

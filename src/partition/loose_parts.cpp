@@ -1,8 +1,5 @@
 // Landings for separate parts of the model that no frame landing reaches (partition.hpp).
 #include <algorithm>
-#include <cmath>
-#include <limits>
-#include <numeric>
 #include <vector>
 
 #include "zomefab/partition.hpp"
@@ -11,32 +8,20 @@ namespace zomefab {
 
 std::vector<PegLanding> loose_part_landings(const TriangleMesh& mesh, const std::vector<PegLanding>& landings,
                                             double spacing_mm) {
-  const std::size_t nv = mesh.vertices.size(), nt = mesh.triangles.size();
-  // Parts: triangles connected through shared vertices.
-  std::vector<int> parent(nv);
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto find = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x)
-      x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-    return x;
-  };
-  for (const auto& t : mesh.triangles) {
-    parent[static_cast<std::size_t>(find(t[0]))] = find(t[1]);
-    parent[static_cast<std::size_t>(find(t[1]))] = find(t[2]);
+  const std::size_t nt = mesh.triangles.size();
+  const std::vector<int> part_of = triangle_parts(mesh);
+  std::vector<std::vector<int>> all_parts;
+  for (std::size_t f = 0; f < nt; ++f) {
+    if (part_of[f] >= static_cast<int>(all_parts.size())) all_parts.emplace_back();
+    all_parts[static_cast<std::size_t>(part_of[f])].push_back(static_cast<int>(f));
   }
-  std::vector<char> reached(nv, 0);
+  std::vector<char> reached(all_parts.size(), 0);
   for (const PegLanding& l : landings)
-    if (l.triangle >= 0 && static_cast<std::size_t>(l.triangle) < nt)
-      reached[static_cast<std::size_t>(find(mesh.triangles[static_cast<std::size_t>(l.triangle)][0]))] = 1;
+    if (l.triangle >= 0 && static_cast<std::size_t>(l.triangle) < nt) reached[static_cast<std::size_t>(part_of[static_cast<std::size_t>(l.triangle)])] = 1;
   // The triangles of each unreached part, parts in order of their first triangle.
   std::vector<std::vector<int>> parts;
-  std::vector<int> part_of_root(nv, -1);
-  for (std::size_t f = 0; f < nt; ++f) {
-    const auto root = static_cast<std::size_t>(find(mesh.triangles[f][0]));
-    if (reached[root]) continue;
-    if (part_of_root[root] < 0) part_of_root[root] = static_cast<int>(parts.size()), parts.emplace_back();
-    parts[static_cast<std::size_t>(part_of_root[root])].push_back(static_cast<int>(f));
-  }
+  for (std::size_t p = 0; p < all_parts.size(); ++p)
+    if (!reached[p]) parts.push_back(std::move(all_parts[p]));
   std::vector<PegLanding> out;
   const double spacing2 = spacing_mm * spacing_mm;
   for (const std::vector<int>& part : parts) {

@@ -631,7 +631,6 @@ Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::
   for (std::size_t t = 0; t < nt; ++t) tris[static_cast<std::size_t>(out.triangle_label[t])].push_back(static_cast<int>(t));
   std::vector<int> scratch(nt, -1);
   std::sort(stranded.begin(), stranded.end());
-  const Tris& stranded_sorted = stranded;
   const auto problem = [&](std::size_t i, const std::string& why) {
     out.problems.push_back(fmt::format("piece {} ({}): {}", i, landing_name(out.labels[i]), why));
   };
@@ -643,7 +642,7 @@ Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::
     // A separate part no landing reaches keeps a label but is reported once, below.
     Tris reached;
     for (int t : tris[i])
-      if (!std::binary_search(stranded_sorted.begin(), stranded_sorted.end(), t)) reached.push_back(t);
+      if (!std::binary_search(stranded.begin(), stranded.end(), t)) reached.push_back(t);
     piece.connected = components(s, reached, scratch).size() == 1;
     if (c.has_printer()) {
       piece.orientation = c.orientation(tris[i]);

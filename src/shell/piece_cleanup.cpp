@@ -18,30 +18,19 @@ namespace zomefab::detail {
 
 namespace {
 
-// Each triangle's edge-connected component (by its first corner's root) and each component's
-// signed volume.
+// Each triangle's component (triangle_parts) and each component's signed volume.
 struct Components {
   std::vector<int> of_triangle;
   std::map<int, double> volume;
 };
 
 Components components_of(const TriangleMesh& m) {
-  std::vector<int> parent(m.vertices.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto find = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-    return x;
-  };
-  for (const auto& t : m.triangles) {
-    parent[static_cast<std::size_t>(find(t[0]))] = find(t[1]);
-    parent[static_cast<std::size_t>(find(t[1]))] = find(t[2]);
-  }
   Components c;
-  c.of_triangle.reserve(m.triangles.size());
-  for (const auto& t : m.triangles) {
-    const int root = find(t[0]);
-    c.of_triangle.push_back(root);
-    c.volume[root] += m.vertices[static_cast<std::size_t>(t[0])].dot(m.vertices[static_cast<std::size_t>(t[1])].cross(m.vertices[static_cast<std::size_t>(t[2])])) / 6;
+  c.of_triangle = triangle_parts(m);
+  for (std::size_t f = 0; f < m.triangles.size(); ++f) {
+    const auto& t = m.triangles[f];
+    c.volume[c.of_triangle[f]] +=
+        m.vertices[static_cast<std::size_t>(t[0])].dot(m.vertices[static_cast<std::size_t>(t[1])].cross(m.vertices[static_cast<std::size_t>(t[2])])) / 6;
   }
   return c;
 }
