@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "mesh/cgal_intersect.hpp"
 #include "shapes.hpp"
 #include "zomefab/boolean.hpp"
 #include "zomefab/connect.hpp"
@@ -158,6 +159,40 @@ TEST(PegPlacement, AHoleIsUsedOnceAndOnlyWhenFree) {
     }
   EXPECT_EQ(used.size(), 4u);
   EXPECT_EQ((*r)[1].direction_index, hole_towards(-Eigen::Vector3d::UnitZ()));
+}
+
+TEST(PegPlacement, APegWhoseBossWouldReachIntoANeighbourAcrossASeamIsNotUsed) {
+  // The plate with a 1.8 mm square hole 1.3 mm off ball 0's vertical axis, and in it a 1.2 mm
+  // island (another piece, a 0.3 mm kerf round it): the axis and every corner of the boss land on
+  // the plate (the island lies within the boss's inscribed radius, 3.04 mm, and off its axis),
+  // but the boss would run through the island.
+  TwoBalls t;
+  const auto holed = mesh_difference(t.plate, make_box({1.3, -0.9, 29}, {3.1, 0.9, 33.5}));
+  ASSERT_TRUE(holed.ok()) << holed.error().message;
+  const TriangleMesh island = make_box({1.6, -0.6, 30}, {2.8, 0.6, 32.5});
+  const int up = hole_towards(Eigen::Vector3d::UnitZ());
+  const auto has_up_peg_at_ball_0 = [&](const PieceConnectors& c) {
+    for (const Peg& g : c.pegs)
+      if (g.ball == 0 && g.hole == up) return true;
+    return false;
+  };
+  // Alone, the holed plate takes ball 0's peg straight up (the hole is only air under the boss).
+  const auto alone = place_pegs(t.frame, {*holed});
+  ASSERT_TRUE(alone.ok());
+  EXPECT_TRUE(has_up_peg_at_ball_0(alone->front()));
+  // With the island beside it, not; and no peg of either piece meets the other piece.
+  const auto both = place_pegs(t.frame, {*holed, island});
+  ASSERT_TRUE(both.ok());
+  ASSERT_EQ(both->size(), 2u);
+  EXPECT_FALSE(has_up_peg_at_ball_0((*both)[0]));
+  EXPECT_FALSE((*both)[0].pegs.empty());  // it still hangs on pegs (another direction, or ball 1)
+  const std::vector<TriangleMesh> pieces{*holed, island};
+  for (std::size_t p = 0; p < 2; ++p)
+    for (const TriangleMesh& peg : peg_solids(t.frame, (*both)[p], ConnectOptions{}.shape)) EXPECT_FALSE(surfaces_intersect(peg, pieces[1 - p]));
+  // The straight-up peg at ball 0 as it would have been printed does meet the island.
+  bool reaches = false;
+  for (const TriangleMesh& peg : peg_solids(t.frame, alone->front(), ConnectOptions{}.shape)) reaches = reaches || surfaces_intersect(peg, island);
+  EXPECT_TRUE(reaches);
 }
 
 TEST(PegPlacement, PegsFuseIntoOneSolidWithThePiece) {

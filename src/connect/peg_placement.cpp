@@ -16,6 +16,7 @@
 #include <numeric>
 
 #include "connect/sweep_grid.hpp"
+#include "mesh/cgal_intersect.hpp"
 #include "zomefab/collision.hpp"
 #include "zomefab/connect.hpp"
 #include "zomefab/frame.hpp"
@@ -26,6 +27,22 @@ namespace zomefab {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+
+Eigen::AlignedBox3d bounds(const TriangleMesh& m) {
+  Eigen::AlignedBox3d b;
+  for (const Eigen::Vector3d& v : m.vertices) b.extend(v);
+  return b;
+}
+
+// A peg as printed: peg_mesh with the boss's last ring (peg_mesh_local's last ring: the mesh's
+// last vertices, in outline order) raised corner by corner to where the shell is.
+TriangleMesh peg_solid(const Frame& frame, const Peg& g, const PegShapeOptions& shape) {
+  TriangleMesh m = peg_mesh(frame, g.ball, g.hole, g.root_mm, shape);
+  const Eigen::Vector3d u = frame.transform.direction_to_mm(hole(g.hole).unit);
+  const std::size_t n = g.boss_top_mm.size();
+  for (std::size_t k = 0; k < n && n <= m.vertices.size(); ++k) m.vertices[m.vertices.size() - n + k] += (g.boss_top_mm[k] - g.root_mm) * u;
+  return m;
+}
 
 struct AllPieces {
   TriangleMesh mesh;                // every piece, one mesh
@@ -64,12 +81,13 @@ struct Context {
   AllPieces all;
   SurfaceRaycaster all_rays;
   std::vector<SurfaceRaycaster> piece_rays;
+  std::vector<Eigen::AlignedBox3d> piece_boxes;
   CollisionIndex frame_parts;
   std::vector<std::uint64_t> used;  // per ball: holes taken by struts
   std::vector<std::vector<int>> struts_of_ball;
   Context(const Frame& f, const std::vector<TriangleMesh>& p, const ConnectOptions& opt)
       : frame(f), pieces(p), o(opt), all(concatenate(p)), all_rays(all.mesh), frame_parts(24.0, opt.frame_clearance_mm) {
-    for (const auto& m : p) piece_rays.emplace_back(m);
+    for (const auto& m : p) piece_rays.emplace_back(m), piece_boxes.push_back(bounds(m));
     const int nb = static_cast<int>(f.balls.size());
     for (int i = 0; i < nb; ++i) frame_parts.insert(i, ball_shape(f, i));
     for (int s = 0; s < static_cast<int>(f.struts.size()); ++s) frame_parts.insert(nb + s, strut_shape(f, s));
@@ -87,7 +105,7 @@ struct Context {
 };
 
 // Why candidate pegs were turned down (counted for the report).
-enum Reject { kOtherPiece, kFromInside, kGrazing, kTooLong, kTooShort, kWall, kRim, kRimWall, kFrame, kOwnStruts, kRejectKinds };
+enum Reject { kOtherPiece, kFromInside, kGrazing, kTooLong, kTooShort, kWall, kRim, kRimWall, kFrame, kOwnStruts, kNeighbour, kRejectKinds };
 std::array<std::atomic<long>, kRejectKinds> g_rejects{};
 
 // The peg of `ball` through `hole` into piece `piece`, if it fits (without the other pegs).
@@ -158,6 +176,16 @@ std::optional<Peg> try_peg(const Context& cx, int piece, int ball, int hole_inde
     const PartShape st = strut_shape(cx.frame, s);
     if (segment_segment_distance(caps[1].a, caps[1].b, st.a, st.b) < caps[1].radius + st.radius + cx.o.frame_clearance_mm) return no(kOwnStruts);
   }
+  // Every corner's line lands on this piece, but a seam can still cross the boss between two
+  // corners (a kerf bending across its footprint): the boss then reaches through the kerf into
+  // the neighbour, and the two pieces overlap as assembled (the squirrel at 600 mm, two pegs of
+  // one ball either side of a seam). The solid as printed against every other piece near it,
+  // exactly; the nub sits in a ball hole, outside every piece, so surfaces that do not meet
+  // mean solids apart.
+  const TriangleMesh solid = peg_solid(cx.frame, peg, shape);
+  const Eigen::AlignedBox3d box = bounds(solid);
+  for (std::size_t q = 0; q < cx.pieces.size(); ++q)
+    if (static_cast<int>(q) != piece && cx.piece_boxes[q].intersects(box) && surfaces_intersect(solid, cx.pieces[q])) return no(kNeighbour);
   return peg;
 }
 
@@ -316,7 +344,7 @@ PegPlanner::~PegPlanner() = default;
 
 std::vector<PieceConnectors> PegPlanner::place_all() const {
   if (std::getenv("ZOMEFAB_DEBUG_PEGS")) {
-    const char* names[] = {"other piece", "from inside", "grazing", "too long", "too short", "wall", "rim", "rim wall", "frame", "own struts"};
+    const char* names[] = {"other piece", "from inside", "grazing", "too long", "too short", "wall", "rim", "rim wall", "frame", "own struts", "neighbour"};
     for (int r = 0; r < kRejectKinds; ++r) std::fprintf(stderr, "peg rejects: %s %ld\n", names[r], g_rejects[r].load());
     int free_dirs = 0, fit_dirs = 0;
     for (int p = 0; p < impl_->n; ++p)
@@ -442,16 +470,7 @@ Result<std::vector<PieceConnectors>> place_pegs(const Frame& frame, const std::v
 
 std::vector<TriangleMesh> peg_solids(const Frame& frame, const PieceConnectors& connectors, const PegShapeOptions& shape) {
   std::vector<TriangleMesh> out;
-  for (const Peg& g : connectors.pegs) {
-    TriangleMesh m = peg_mesh(frame, g.ball, g.hole, g.root_mm, shape);
-    // The boss's last ring (peg_mesh_local's last ring: the mesh's last vertices, in outline
-    // order) raised corner by corner to where the shell is.
-    const Eigen::Vector3d u = frame.transform.direction_to_mm(hole(g.hole).unit);
-    const std::size_t n = g.boss_top_mm.size();
-    for (std::size_t k = 0; k < n && n <= m.vertices.size(); ++k)
-      m.vertices[m.vertices.size() - n + k] += (g.boss_top_mm[k] - g.root_mm) * u;
-    out.push_back(std::move(m));
-  }
+  for (const Peg& g : connectors.pegs) out.push_back(peg_solid(frame, g, shape));
   return out;
 }
 

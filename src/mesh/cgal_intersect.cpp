@@ -121,6 +121,12 @@ Eigen::Vector3d some_vertex(const TriangleMesh& m) {
 }
 }  // namespace
 
+bool surfaces_intersect(const TriangleMesh& a, const TriangleMesh& b) {
+  const Eigen::AlignedBox3d box_a = bounds(a), box_b = bounds(b);
+  if (box_a.isEmpty() || box_b.isEmpty() || !box_a.intersects(box_b)) return false;
+  return surfaces_meet(a, b, box_a.intersection(box_b));
+}
+
 bool solids_intersect(const TriangleMesh& a, const TriangleMesh& b) {
   const Eigen::AlignedBox3d box_a = bounds(a), box_b = bounds(b);
   if (box_a.isEmpty() || box_b.isEmpty() || !box_a.intersects(box_b)) return false;

@@ -11,4 +11,9 @@ namespace zomefab {
 // for open ones it is a best guess.
 bool solids_intersect(const TriangleMesh& a, const TriangleMesh& b);
 
+// True when the surfaces of `a` and `b` meet (touching counts; exact predicates), without the
+// containment test: for callers that know neither solid can hold the other (a peg, whose nub
+// sits in a ball hole, against a shell piece), so no distance tree is built.
+bool surfaces_intersect(const TriangleMesh& a, const TriangleMesh& b);
+
 }  // namespace zomefab
