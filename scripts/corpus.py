@@ -73,6 +73,8 @@ def run_one(binary, path, height, printer, extra, out, keep):
         rep = json.load(open(os.path.join(folder, "report.json")))
         b = rep["build"]
         c = b["connectors"]
+        if "pieces_in_blocking_cycles" in c:  # since the steps after the order (assembly.json unplaced_steps)
+            rec["in_cycles"] = c["pieces_in_blocking_cycles"]
         rec.update({"pieces": b["pieces"], "in_order": c["pieces_in_order"], "peak_mb": round(b["peak_memory_mb"]["total"]),
                     "total_s": round(b["timing_s"]["total"], 1), "outer_hausdorff_mm": round(b["outer_hausdorff_mm"], 2),
                     "self_intersecting_pairs": b.get("self_intersecting_pairs", 0)})
@@ -100,6 +102,15 @@ def status(r):
     return "ok"
 
 
+def in_order(r):
+    """'in order / pieces', and, where the record has it, how many of the rest block each other in
+    cycles (every other piece left over still has a checked step after the order)."""
+    text = f"{r.get('in_order', '-')} / {r.get('pieces')}"
+    if "in_cycles" in r and r.get("in_order") != r.get("pieces"):
+        text += f" ({r['in_cycles']} in cycles)"
+    return text
+
+
 def table(records):
     lines = ["| model | height (mm) | printer | result | pieces | in order | outer Hausdorff (mm) | repair (max deviation) | total (s) | peak (MB) | commit |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -107,7 +118,7 @@ def table(records):
         ok = status(r) == "ok"
         rep = f"{r['repair']} ({r['repair_max_mm']} mm)" if r.get("repair") else "-"
         lines.append(f"| {r['model']} | {r['height']} | {r['printer']} | {status(r)} | {r.get('pieces', '-') if ok else '-'} | "
-                     f"{str(r.get('in_order', '-')) + ' / ' + str(r.get('pieces')) if ok else '-'} | {r.get('outer_hausdorff_mm', '-') if ok else '-'} | "
+                     f"{in_order(r) if ok else '-'} | {r.get('outer_hausdorff_mm', '-') if ok else '-'} | "
                      f"{rep} | {r.get('total_s', r['seconds'])} | {r.get('peak_mb', '-')} | {r.get('commit', '-')} |")
     return "\n".join(lines)
 

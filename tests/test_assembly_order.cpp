@@ -71,6 +71,8 @@ TEST(AssemblyOrder, PiecesGluedIntoASubassemblyGoOnTogether) {
   const AssemblyOrder alone = topological_order(before, height, moves);
   EXPECT_EQ(alone.order, (std::vector<int>{2}));
   EXPECT_EQ(alone.unplaced, (std::vector<int>{0, 1, 3}));
+  // Left over, still in steps: the cycle (lowest first), then 3, which only it held up.
+  EXPECT_EQ(alone.unplaced_steps, (std::vector<std::vector<int>>{{0, 1}, {3}}));
   Subassembly s;
   s.pieces = {1, 0};
   s.join_direction = {Eigen::Vector3d::UnitX()};
@@ -82,6 +84,28 @@ TEST(AssemblyOrder, PiecesGluedIntoASubassemblyGoOnTogether) {
   std::vector<char> stuck = moves;
   stuck[0] = 0;
   EXPECT_EQ(topological_order(before, height, stuck, {s}).order, (std::vector<int>{2}));
+}
+
+TEST(AssemblyOrder, PiecesACycleHoldsUpGoOnInStepsAfterIt) {
+  // 0 goes on freely; 1 -> 2 -> 3 -> 1 is a cycle; 4 must follow 1 and 5 must follow 4; 6 and 7
+  // block each other and 7 must follow 5; 8 must follow 2 but precede 6. What is left over goes
+  // on in steps: each cycle together, each other piece alone, every step after all it needs.
+  const std::vector<std::pair<int, int>> before{{1, 2}, {2, 3}, {3, 1}, {1, 4}, {4, 5}, {6, 7}, {7, 6}, {5, 7}, {2, 8}, {8, 6}};
+  const std::vector<double> height{0, 5, 4, 3, 2, 1, 0, 1, 9};
+  const AssemblyOrder o = topological_order(before, height, std::vector<char>(9, 1));
+  EXPECT_EQ(o.order, (std::vector<int>{0}));
+  EXPECT_EQ(o.unplaced, (std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8}));
+  // After the first cycle, 4 (height 2) and 8 (height 9) are both free: the lower first.
+  EXPECT_EQ(o.unplaced_steps, (std::vector<std::vector<int>>{{3, 2, 1}, {4}, {5}, {8}, {6, 7}}));
+  // Every "before" pair holds between steps, and within a step only pieces of that step block.
+  std::vector<int> step_of(9, -1);
+  for (std::size_t k = 0; k < o.unplaced_steps.size(); ++k)
+    for (int p : o.unplaced_steps[k]) step_of[static_cast<std::size_t>(p)] = static_cast<int>(k);
+  for (const auto& [a, b] : before) EXPECT_LE(step_of[static_cast<std::size_t>(a)], step_of[static_cast<std::size_t>(b)]);
+  // Without cycles there is nothing left over.
+  const AssemblyOrder plain = topological_order({{0, 1}, {1, 2}}, {2, 1, 0}, std::vector<char>(3, 1));
+  EXPECT_EQ(plain.order, (std::vector<int>{0, 1, 2}));
+  EXPECT_TRUE(plain.unplaced_steps.empty());
 }
 
 TEST(Sweep, FrameHitsAreTheBallsInTheWay) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <set>
 #include <string>
 #include <unistd.h>
 
@@ -123,6 +124,14 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
   }
   EXPECT_GE(pegs, static_cast<int>(assembly["pieces"].size()));  // most pieces hold by two or more
   EXPECT_EQ(assembly["order"].size() + assembly["unplaced"].size(), assembly["pieces"].size());
+  // The unplaced pieces again, in the steps they go on in after the order, each once.
+  {
+    std::multiset<std::string> stepped, unplaced;
+    for (const auto& st : assembly["unplaced_steps"])
+      for (const auto& n : st) stepped.insert(n.get<std::string>());
+    for (const auto& n : assembly["unplaced"]) unplaced.insert(n.get<std::string>());
+    EXPECT_EQ(stepped, unplaced);
+  }
   EXPECT_EQ(report["build"]["connectors"]["pegs"].get<int>(), pegs);
   const std::string md = slurp((d / "out" / "assembly.md").string());
   for (const auto& p : assembly["pieces"]) {

@@ -4,6 +4,7 @@
 // frame or a piece already placed. src/connect/ holds the implementation: peg_placement.cpp
 // (directions and pegs), sweep.cpp (the swept-motion tests), assembly_order.cpp (the order).
 #pragma once
+#include <algorithm>
 #include <Eigen/Core>
 #include <functional>
 #include <limits>
@@ -153,8 +154,23 @@ struct AssemblyOrder {
   // Pairs (a, b): a must go on before b (b, seated, stands in a's way).
   std::vector<std::pair<int, int>> before;
   std::vector<int> unplaced;  // pieces no order could place (a cycle or a frame collision)
+  // The unplaced pieces again, in steps that still go on in sequence after `order`: a step is
+  // one piece, or the pieces of one cycle of the blocking relation (they stand in each other's
+  // way, so they go on together, eased past each other). Every piece of a step passes the frame
+  // and every piece of `order` and of the steps before it; only a step's own pieces block each
+  // other. (The strongly connected components of what is left, in a topological order of them.)
+  std::vector<std::vector<int>> unplaced_steps;
   std::vector<std::string> problems;
   bool complete() const { return unplaced.empty(); }
+  // Whether unplaced_steps[k] is a cycle: pieces that block each other, rather than one piece or
+  // one subassembly (whose pieces go on together anyway).
+  bool step_is_cycle(std::size_t k) const {
+    const std::vector<int>& st = unplaced_steps[k];
+    if (st.size() < 2) return false;
+    for (const Subassembly& s : subassemblies)
+      if (std::is_permutation(st.begin(), st.end(), s.pieces.begin(), s.pieces.end())) return false;
+    return true;
+  }
 };
 
 // An order in which the pieces (with their pegs, as assembled) go on one at a time, each moving

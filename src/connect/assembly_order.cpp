@@ -60,6 +60,82 @@ AssemblyOrder topological_order(const std::vector<std::pair<int, int>>& before, 
   for (int p : out.order) placed[static_cast<std::size_t>(p)] = 1;
   for (int i = 0; i < n; ++i)
     if (!placed[static_cast<std::size_t>(i)]) out.unplaced.push_back(i);
+  // What is left is still ordered but for its cycles: one cycle stalls every piece that must
+  // follow it (the squirrel at 600 mm: 40 of 47 pieces left over by 4 cycles holding 21), so the
+  // left-over nodes are grouped into strongly connected components (Tarjan, iteratively) and
+  // the components taken in a topological order of their own, lowest first.
+  std::vector<int> comp(nodes, -1), index(nodes, -1), lowlink(nodes, 0);
+  std::vector<char> on_stack(nodes, 0);
+  std::vector<int> stack;
+  int counter = 0, components = 0;
+  for (std::size_t root = 0; root < nodes; ++root) {
+    if (done[root] || index[root] >= 0) continue;
+    std::vector<std::pair<int, std::size_t>> call{{static_cast<int>(root), 0}};  // (node, next edge)
+    index[root] = lowlink[root] = counter++;
+    stack.push_back(static_cast<int>(root)), on_stack[root] = 1;
+    while (!call.empty()) {
+      auto& [v, e] = call.back();
+      const auto uv = static_cast<std::size_t>(v);
+      if (e < after[uv].size()) {
+        const auto w = static_cast<std::size_t>(after[uv][e++]);
+        if (done[w]) continue;
+        if (index[w] < 0) {
+          index[w] = lowlink[w] = counter++;
+          stack.push_back(static_cast<int>(w)), on_stack[w] = 1;
+          call.emplace_back(static_cast<int>(w), 0);
+        } else if (on_stack[w]) {
+          lowlink[uv] = std::min(lowlink[uv], index[w]);
+        }
+        continue;
+      }
+      if (lowlink[uv] == index[uv]) {
+        for (;;) {
+          const int w = stack.back();
+          stack.pop_back(), on_stack[static_cast<std::size_t>(w)] = 0;
+          comp[static_cast<std::size_t>(w)] = components;
+          if (w == v) break;
+        }
+        ++components;
+      }
+      const int finished = v;
+      call.pop_back();
+      if (!call.empty()) {
+        const auto up = static_cast<std::size_t>(call.back().first);
+        lowlink[up] = std::min(lowlink[up], lowlink[static_cast<std::size_t>(finished)]);
+      }
+    }
+  }
+  std::vector<std::vector<int>> comp_nodes(static_cast<std::size_t>(components));
+  for (std::size_t k = 0; k < nodes; ++k)
+    if (comp[k] >= 0) comp_nodes[static_cast<std::size_t>(comp[k])].push_back(static_cast<int>(k));
+  std::vector<int> comp_in(static_cast<std::size_t>(components), 0);
+  std::vector<double> comp_low(static_cast<std::size_t>(components), std::numeric_limits<double>::infinity());
+  for (std::size_t k = 0; k < nodes; ++k) {
+    if (comp[k] < 0) continue;
+    comp_low[static_cast<std::size_t>(comp[k])] = std::min(comp_low[static_cast<std::size_t>(comp[k])], low[k]);
+    for (int b : after[k])
+      if (comp[static_cast<std::size_t>(b)] >= 0 && comp[static_cast<std::size_t>(b)] != comp[k]) ++comp_in[static_cast<std::size_t>(comp[static_cast<std::size_t>(b)])];
+  }
+  std::vector<char> comp_done(static_cast<std::size_t>(components), 0);
+  for (int taken = 0; taken < components; ++taken) {
+    int pick = -1;
+    for (int c = 0; c < components; ++c) {
+      const auto uc = static_cast<std::size_t>(c);
+      if (comp_done[uc] || comp_in[uc] != 0) continue;
+      if (pick < 0 || comp_low[uc] < comp_low[static_cast<std::size_t>(pick)] - 1e-9) pick = c;
+    }
+    if (pick < 0) break;  // cannot happen: the components of a graph form no cycle
+    comp_done[static_cast<std::size_t>(pick)] = 1;
+    std::vector<int> ns = comp_nodes[static_cast<std::size_t>(pick)];
+    std::sort(ns.begin(), ns.end(), [&](int a, int b) { return low[static_cast<std::size_t>(a)] != low[static_cast<std::size_t>(b)] ? low[static_cast<std::size_t>(a)] < low[static_cast<std::size_t>(b)] : a < b; });
+    std::vector<int> step;
+    for (int k : ns) {
+      for (int p : members[static_cast<std::size_t>(k)]) step.push_back(p);
+      for (int b : after[static_cast<std::size_t>(k)])
+        if (comp[static_cast<std::size_t>(b)] >= 0 && comp[static_cast<std::size_t>(b)] != pick) --comp_in[static_cast<std::size_t>(comp[static_cast<std::size_t>(b)])];
+    }
+    out.unplaced_steps.push_back(std::move(step));
+  }
   if (!out.unplaced.empty()) {
     std::string list;
     for (int i : out.unplaced) list += fmt::format(" {}", i);

@@ -61,6 +61,12 @@ nlohmann::json assembly_json(const AssemblyDoc& doc) {
   nlohmann::json order = nlohmann::json::array(), list = nlohmann::json::array(), unplaced = nlohmann::json::array();
   for (int i : ord.order) order.push_back(pieces[static_cast<std::size_t>(i)].name);
   for (int i : ord.unplaced) unplaced.push_back(pieces[static_cast<std::size_t>(i)].name);
+  nlohmann::json unplaced_steps = nlohmann::json::array();
+  for (const std::vector<int>& st : ord.unplaced_steps) {
+    nlohmann::json names = nlohmann::json::array();
+    for (int i : st) names.push_back(pieces[static_cast<std::size_t>(i)].name);
+    unplaced_steps.push_back(names);
+  }
   std::vector<int> step(pieces.size(), -1), sub(pieces.size(), -1);
   for (std::size_t k = 0; k < ord.order.size(); ++k) step[static_cast<std::size_t>(ord.order[k])] = static_cast<int>(k + 1);
   nlohmann::json subs = nlohmann::json::array();
@@ -110,6 +116,7 @@ nlohmann::json assembly_json(const AssemblyDoc& doc) {
           {"complete", ord.complete()},
           {"order", order},
           {"unplaced", unplaced},
+          {"unplaced_steps", unplaced_steps},
           {"subassemblies", subs},
           {"frame_layers", layers},
           {"peg_shape",
@@ -168,9 +175,9 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
                  "it straight in along them. The order was checked in geometry: every piece listed here slides on "
                  "without touching the frame or a piece already on (a subassembly's pieces, glued to each other "
                  "first, go on together).\n\n");
-  const auto piece_block = [&](int i, const std::string& title, bool placed) {
+  const auto piece_block = [&](int i, const std::string& title, bool placed, const char* heading = "###") {
     const PrintedPiece& p = pieces[static_cast<std::size_t>(i)];
-    fmt::format_to(it, "### {}\n\n", title);
+    fmt::format_to(it, "{} {}\n\n", heading, title);
     fmt::format_to(it, "![{0}: the frame seen from where it comes in, its pegs' balls ringed](views/{0}.svg)\n\n", p.name);
     const Eigen::Vector3d tips = -p.connectors.direction;
     if (p.connectors.pegs.empty()) {
@@ -223,11 +230,28 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
     piece_block(i, fmt::format("Step {}: {}{}", ++step, pieces[ui].name, sub[ui] >= 0 ? fmt::format(" (subassembly {})", sub[ui] + 1) : ""), true);
   }
   if (!ord.unplaced.empty()) {
-    fmt::format_to(it, "## 3. Pieces without a checked order\n\n");
+    fmt::format_to(it, "## 3. The pieces left over, in this order\n\n");
     fmt::format_to(it,
-                   "No order was found in which these slide on without touching a piece already on (they block each "
-                   "other along their cuts); put them on last, easing them past their neighbours.\n\n");
-    for (int i : ord.unplaced) piece_block(i, pieces[static_cast<std::size_t>(i)].name, false);
+                   "No order was found in which these slide on one at a time: some of them stand in each other's way "
+                   "along their cuts. They still go on in the steps below, after all of the above: the pieces of a step "
+                   "that names several block each other, so bring them up together and ease them home past each other "
+                   "(or glue them to each other first where their pegs allow). Checked in geometry: every piece of a "
+                   "step passes the frame and every piece of the earlier steps; only a step's own pieces meet.\n\n");
+    std::vector<char> stepped(pieces.size(), 0);
+    for (const std::vector<int>& st : ord.unplaced_steps) {
+      std::string names;
+      for (int p : st) names += (names.empty() ? "" : ", ") + pieces[static_cast<std::size_t>(p)].name, stepped[static_cast<std::size_t>(p)] = 1;
+      ++step;
+      if (st.size() == 1) {
+        piece_block(st.front(), fmt::format("Step {}: {}", step, names), true);
+        continue;
+      }
+      fmt::format_to(it, "### Step {}: {} together\n\n", step, names);
+      for (int p : st) piece_block(p, pieces[static_cast<std::size_t>(p)].name, true, "####");
+    }
+    // Pieces no step holds (an order from before the steps): as they are.
+    for (int i : ord.unplaced)
+      if (!stepped[static_cast<std::size_t>(i)]) piece_block(i, pieces[static_cast<std::size_t>(i)].name, false);
   }
   return fmt::to_string(out);
 }

@@ -477,9 +477,18 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     if (!frame_hits[static_cast<std::size_t>(i)].empty())
       out.connect_problems.push_back(fmt::format("{}: moving in along its pegs it touches {} frame part(s)", p.name, frame_hits[static_cast<std::size_t>(i)].size()));
   }
-  for (int i : out.order.unplaced)
-    out.connect_problems.push_back(fmt::format("{}: no collision-free place in the assembly order (pieces block each other in a cycle)",
-                                               out.pieces[static_cast<std::size_t>(i)].name));
+  for (std::size_t k = 0; k < out.order.unplaced_steps.size(); ++k) {
+    const std::vector<int>& st = out.order.unplaced_steps[k];
+    std::vector<std::string> names;
+    for (int i : st) names.push_back(out.pieces[static_cast<std::size_t>(i)].name);
+    const int at = static_cast<int>(out.order.order.size() + k + 1);
+    if (out.order.step_is_cycle(k))
+      out.connect_problems.push_back(fmt::format("{}: block each other along their cuts; they go on together, eased past each other (step {} of assembly.md)",
+                                                 fmt::join(names, ", "), at));
+    else
+      out.connect_problems.push_back(fmt::format("{}: {} on after pieces that block each other (step {} of assembly.md)", fmt::join(names, ", "),
+                                                 names.size() > 1 ? "go" : "goes", at));
+  }
   const double t_orient = since(t3);
 
   out.summary.printer = o.printer;
@@ -608,6 +617,17 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
                                                   [](double a, const PrintedPiece& q) { return a + q.pegs_support_area_mm2; })},
         {"order_complete", out.order.complete()},
         {"pieces_in_order", out.order.order.size()},
+        {"steps_after_the_order", out.order.unplaced_steps.size()},
+        {"pieces_in_blocking_cycles", [&] {
+           std::size_t c = 0;
+           for (std::size_t k = 0; k < out.order.unplaced_steps.size(); ++k) c += out.order.step_is_cycle(k) ? out.order.unplaced_steps[k].size() : 0;
+           return c;
+         }()},
+        {"largest_blocking_cycle", [&] {
+           std::size_t c = 0;
+           for (std::size_t k = 0; k < out.order.unplaced_steps.size(); ++k) c = std::max(c, out.order.step_is_cycle(k) ? out.order.unplaced_steps[k].size() : 0);
+           return c;
+         }()},
         {"blocking_pairs", out.order.before.size()},
         {"problems", out.connect_problems},
         {"direction_changes", plan->direction_changes},

@@ -4,6 +4,7 @@
 // so it is there and reaches its depth; the hole's bottom must be outside, so it does not
 // bottom out.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
@@ -39,6 +40,12 @@ Result<ListedAssembly> read_assembly(const std::filesystem::path& dir) {
       return make_error(ErrorCode::kFormat, "assembly.json: \"format\" is not \"zomefab-assembly\"");
     for (const auto& n : j.at("order")) a.order.push_back(n.get<std::string>());
     for (const auto& n : j.value("unplaced", nlohmann::json::array())) a.unplaced.push_back(n.get<std::string>());
+    for (const auto& js : j.value("unplaced_steps", nlohmann::json::array())) {
+      std::vector<std::string> step;
+      for (const auto& n : js) step.push_back(n.get<std::string>());
+      if (step.empty()) return make_error(ErrorCode::kFormat, "assembly.json: a step of \"unplaced_steps\" names no piece");
+      a.unplaced_steps.push_back(std::move(step));
+    }
     for (const auto& js : j.value("subassemblies", nlohmann::json::array())) {
       ListedSubassembly s;
       for (const auto& n : js.at("pieces")) s.pieces.push_back(n.get<std::string>());
@@ -95,12 +102,32 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
     const std::set<std::string> declared(a.unplaced.begin(), a.unplaced.end());
     for (const std::string& n : a.unplaced)
       if (seen.count(n)) add("assembly order", fmt::format("assembly.json lists {} both in the order and as unplaced", n));
+    // An unplaced piece in a step of its own has a checked place after all (replayed below);
+    // the pieces of a longer step block each other: one warning per step.
+    std::map<std::string, std::size_t> step_size;
+    for (const auto& st : a.unplaced_steps)
+      for (const std::string& n : st) step_size[n] = st.size();
     for (const AssembledPiece& p : pieces) {
       if (seen.count(p.name)) continue;
-      if (declared.count(p.name))
-        warn(fmt::format("{} has no collision-free place in the assembly order (assembly.json says so)", p.name));
-      else
+      if (!declared.count(p.name))
         add("assembly order", fmt::format("{} has no place in the assembly order", p.name));
+      else if (!step_size.count(p.name))
+        warn(fmt::format("{} has no collision-free place in the assembly order (assembly.json says so)", p.name));
+    }
+    for (std::size_t k = 0; k < a.unplaced_steps.size(); ++k)
+      if (a.unplaced_steps[k].size() > 1)
+        warn(fmt::format("{} stand in each other's way: they go on together, step {} of assembly.md (assembly.json says so)",
+                         fmt::join(a.unplaced_steps[k], ", "), a.order.size() + k + 1));
+    // The steps after the order hold the unplaced pieces, each once.
+    if (!a.unplaced_steps.empty()) {
+      std::set<std::string> stepped;
+      for (const auto& st : a.unplaced_steps)
+        for (const std::string& n : st) {
+          if (!declared.count(n)) add("assembly order", fmt::format("assembly.json's unplaced_steps name {}, which is not listed as unplaced", n));
+          if (!stepped.insert(n).second) add("assembly order", fmt::format("assembly.json's unplaced_steps name {} twice", n));
+        }
+      for (const std::string& n : a.unplaced)
+        if (!stepped.count(n)) add("assembly order", fmt::format("{} is unplaced but in none of assembly.json's unplaced_steps", n));
     }
   }
 
@@ -220,13 +247,23 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
     bool join;
   };
   std::vector<SweepPair> sweep_pairs;
-  for (const std::string& n : a.order) {
+  // The order, then the steps after it (AssemblyOrder::unplaced_steps): a step's pieces are not
+  // swept against each other (they block each other, which is why they are a step), but against
+  // the frame and every piece before the step.
+  std::vector<std::pair<std::string, int>> sequence;  // (piece, its step after the order, or -1)
+  std::map<std::string, int> step_of;
+  for (const std::string& n : a.order) sequence.emplace_back(n, -1);
+  for (std::size_t k = 0; k < a.unplaced_steps.size(); ++k)
+    for (const std::string& n : a.unplaced_steps[k]) sequence.emplace_back(n, static_cast<int>(k)), step_of.emplace(n, static_cast<int>(k));
+  const auto same_step = [&](const std::string& x, const std::string& y) { return step_of.count(x) && step_of.count(y) && step_of.at(x) == step_of.at(y); };
+  for (const auto& [n, step] : sequence) {
     // A glued piece (no pegs) in the order moves along its direction too.
     if (!mesh_of.count(n) || !mesh_of[n] || !a.pieces.count(n) || a.pieces.at(n).direction.norm() < 0.5) continue;
+    if (std::count(placed.begin(), placed.end(), n)) continue;  // named twice: reported above
     const Eigen::Vector3d dir = a.pieces.at(n).direction.normalized();
     sweep_pairs.push_back({n, "", dir, false});
     for (const std::string& q : placed)
-      if (!same_sub(n, q)) sweep_pairs.push_back({n, q, dir, false});
+      if (!same_sub(n, q) && !same_step(n, q)) sweep_pairs.push_back({n, q, dir, false});
     if (in_sub.count(n) && in_sub.at(n).second > 0) {
       const ListedSubassembly& s = a.subassemblies[in_sub.at(n).first];
       const std::size_t m = in_sub.at(n).second;

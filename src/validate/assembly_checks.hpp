@@ -40,6 +40,9 @@ struct ListedAssembly {
   std::vector<std::string> order;
   std::vector<ListedSubassembly> subassemblies;
   std::vector<std::string> unplaced;  // declared: pieces no order could place
+  // The unplaced pieces in the steps they still go on in (AssemblyOrder::unplaced_steps); empty
+  // in a folder written before there were steps.
+  std::vector<std::vector<std::string>> unplaced_steps;
   std::map<std::string, ListedPiece> pieces;
   double clearance_mm = 0, nub_length_mm = 0, chamfer_mm = 0;
 };
