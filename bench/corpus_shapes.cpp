@@ -211,6 +211,69 @@ TriangleMesh housing() {
   return zomefab::test::make_cells(axes, 2.5, solid);
 }
 
+// Primitives as CAD programs export them: few, long triangles (a cube of 12; a cylinder of 64
+// strips 300 mm long with fanned caps; poles of slivers on a UV sphere), which the partition and
+// its seams meet on nothing else here.
+TriangleMesh cube() {
+  return zomefab::test::make_box(V::Zero(), V::Constant(100));
+}
+
+// A grid of (rows + 1) × columns points wrapped in the columns (and in the rows when
+// `closed_rows`), two triangles per cell, wound outward by `outward`.
+TriangleMesh wrapped_grid(int rows, int columns, bool closed_rows, const std::function<V(int, int)>& point) {
+  TriangleMesh m;
+  const int ring_count = closed_rows ? rows : rows + 1;
+  for (int i = 0; i < ring_count; ++i)
+    for (int j = 0; j < columns; ++j) m.vertices.push_back(point(i, j));
+  const auto at = [&](int i, int j) { return (i % ring_count) * columns + (j % columns); };
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < columns; ++j) {
+      m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  return m;
+}
+
+TriangleMesh cylinder() {  // r 100 mm, 300 mm long, lying along y
+  constexpr int kSides = 64;
+  TriangleMesh m = wrapped_grid(1, kSides, false, [](int i, int j) {
+    const double a = 2 * M_PI * j / kSides;
+    return V(100 * std::cos(a), 300.0 * i, 100 + 100 * std::sin(a));
+  });
+  const int c0 = static_cast<int>(m.vertices.size());
+  m.vertices.push_back(V(0, 0, 100));
+  m.vertices.push_back(V(0, 300, 100));
+  for (int j = 0; j < kSides; ++j) {
+    m.triangles.push_back({c0, j, (j + 1) % kSides});
+    m.triangles.push_back({c0 + 1, kSides + (j + 1) % kSides, kSides + j});
+  }
+  return outward(m);
+}
+
+TriangleMesh uv_sphere() {  // r 100 mm, 48 rings of 96
+  constexpr int kRings = 48, kColumns = 96;
+  TriangleMesh m = wrapped_grid(kRings - 2, kColumns, false, [](int i, int j) {
+    const double polar = M_PI * (i + 1) / kRings, a = 2 * M_PI * j / kColumns;
+    return V(100 * std::sin(polar) * std::cos(a), 100 * std::sin(polar) * std::sin(a), 100 + 100 * std::cos(polar));
+  });
+  const int top = static_cast<int>(m.vertices.size()), last = (kRings - 2) * kColumns;
+  m.vertices.push_back(V(0, 0, 200));
+  m.vertices.push_back(V(0, 0, 0));
+  for (int j = 0; j < kColumns; ++j) {
+    m.triangles.push_back({top, j, (j + 1) % kColumns});
+    m.triangles.push_back({top + 1, last + (j + 1) % kColumns, last + j});
+  }
+  return outward(m);
+}
+
+TriangleMesh ring() {  // a torus standing up: R 150 mm, tube r 60, 96 × 48 quads
+  constexpr int kAround = 96, kTube = 48;
+  return outward(wrapped_grid(kAround, kTube, true, [](int i, int j) {
+    const double u = 2 * M_PI * i / kAround, v = 2 * M_PI * j / kTube;
+    return V((150 + 60 * std::cos(v)) * std::cos(u), 60 * std::sin(v), 210 + (150 + 60 * std::cos(v)) * std::sin(u));
+  }));
+}
+
 bool write_obj(const TriangleMesh& m, const std::filesystem::path& path, const std::string& what) {
   std::ofstream out(path);
   out << "# zomefab_shapes: " << what << "\n";
@@ -246,6 +309,10 @@ int main(int argc, char** argv) {
       {"hare", "a bust with long thin ears", hare},
       {"bracket", "an L-bracket with holes, a slot and a gusset (sharp edges)", bracket},
       {"housing", "a hollow box open at the bottom, with a boss (thin walls)", housing},
+      {"cube", "a cube of 12 triangles", cube},
+      {"cylinder", "a 64-sided cylinder lying down, fanned caps", cylinder},
+      {"sphere", "a UV sphere, slivers at the poles", uv_sphere},
+      {"ring", "a torus standing up (genus 1), 96 x 48 quads", ring},
   };
   int failed = 0;
   for (const auto& s : shapes) {
