@@ -4,7 +4,7 @@
 docs/results.md keeps ("Robustness corpus") and writes it, with one JSON line per run, to OUT.
 
 Usage: scripts/corpus.py OUT [--heights 300,400,600] [--printers ultimaker3,prusa-mk4]
-                             [--models a.obj,b.ply | --generated] [--jobs 1] [--bin build/zomefab]
+                             [--models a.obj,b.ply] [--generated] [--jobs 1] [--bin build/zomefab]
                              [--keep] [build options...]
 
 --generated runs the models bench/corpus_shapes.cpp makes (a squirrel with its arms and tail 2 mm
@@ -130,7 +130,7 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--heights", default="300,400,600")
     ap.add_argument("--printers", default="ultimaker3,prusa-mk4")
-    ap.add_argument("--models", default=",".join(WATERTIGHT + BROKEN))
+    ap.add_argument("--models", default=None, help="comma-separated; with --generated, a choice among the generated ones")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--bin", default=os.path.join(HERE, "build", "zomefab"))
     ap.add_argument("--keep", action="store_true")
@@ -141,7 +141,10 @@ def main():
     if args.generated:
         shapes = os.path.join(args.out, "shapes")
         subprocess.run([args.shapes_bin, shapes], check=True)
-        args.models = ",".join(os.path.join(shapes, m) for m in GENERATED)
+        chosen = args.models.split(",") if args.models else GENERATED
+        args.models = ",".join(os.path.join(shapes, m) for m in GENERATED if m in chosen)
+    elif not args.models:
+        args.models = ",".join(WATERTIGHT + BROKEN)
     log = os.path.join(args.out, "runs.jsonl")
     done = []
     if os.path.exists(log):
