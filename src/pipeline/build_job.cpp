@@ -334,6 +334,17 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       failed = "the joined cut gave another number of pieces";
     for (std::size_t i = 0; failed.empty() && i < recut->pieces.size(); ++i)
       if (!recut->pieces[i].closed_manifold || recut->pieces[i].components != 1) failed = fmt::format("a joined piece came out as {} components", recut->pieces[i].components);
+    // The two were measured apart; cut as one, the kerf between them is solid again, and a pair
+    // that fitted within a kerf's width no longer does (suzanne at 300 mm on prusa-mk4: 254.0 x
+    // 213.4 x 208.0 mm on a 250 x 210 x 220 bed). A joined piece must fit as cut.
+    if (failed.empty()) {
+      std::vector<char> joined_label(static_cast<std::size_t>(merged.pieces), 0);
+      for (int l = 0; l < labels; ++l)
+        if (root(l) != l) joined_label[static_cast<std::size_t>(renumber[static_cast<std::size_t>(root(l))])] = 1;
+      for (std::size_t i = 0; failed.empty() && i < recut->pieces.size(); ++i)
+        if (joined_label[static_cast<std::size_t>(recut->pieces[i].label)] && !best_print_orientation(recut->pieces[i].mesh, o.printer, o.orientation).fits)
+          failed = "a joined piece does not fit the printer as cut";
+    }
     if (failed.empty()) {
       std::vector<TriangleMesh> again;
       for (const CutPiece& c : recut->pieces) again.push_back(c.mesh);
@@ -435,6 +446,37 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     OrientationOptions oo = o.orientation;
     if (!p.connectors.pegs.empty()) oo.peg_up = -p.connectors.direction;
     p.print = best_print_orientation(p.assembled, o.printer, oo);
+    // A piece that fits bare can stick out of the printer with its pegs (a peg runs up to
+    // max_length_mm out of the shell: suzanne at 300 mm on prusa-mk4 gave a piece of 254.0 x
+    // 213.4 x 208.0 mm). Its pegs are dropped and it is glued. The order found with them still
+    // holds (a smaller solid meets nothing the larger one did not) and the piece keeps its
+    // direction; its sweep past the frame is redone without a peg's ball left out.
+    if (!p.print.fits && !p.connectors.pegs.empty()) {
+      TriangleMesh bare = c.mesh;
+      if (labels[ui].placed) {
+        auto engraved = engrave_label(bare, labels[ui], o.label);
+        if (engraved && analyze_mesh(*engraved).components == 1)
+          bare = std::move(*engraved);
+        else
+          labels[ui].placed = false;
+      }
+      std::size_t left = 0;
+      solid_crossings[ui] += repair_crossings(bare, &left);
+      OrientationOptions ob = o.orientation;
+      PrintOrientation print = best_print_orientation(bare, o.printer, ob);
+      if (print.fits) {
+        p.connectors.problem = fmt::format("pegs dropped: with them it is {:.1f} x {:.1f} x {:.1f} mm and does not fit {}", p.print.extent_mm.x(),
+                                           p.print.extent_mm.y(), p.print.extent_mm.z(), o.printer.name);
+        p.connectors.pegs.clear();
+        p.assembled = numbered_by_triangles(std::move(bare));
+        p.volume_mm3 = analyze_mesh(p.assembled).signed_volume;
+        p.pegs_volume_mm3 = p.volume_mm3 - c.volume_mm3;
+        p.print = print;
+        oo = ob;
+        solid_crossings_left[ui] = left;
+        frame_hits[ui] = sweep_frame_hits(out.frame.frame, p.assembled, p.connectors.direction, {}, o.connect.frame_clearance_mm);
+      }
+    }
     if (!p.connectors.pegs.empty())
       p.peg_angle_deg = std::acos(std::clamp((p.print.rotation * oo.peg_up).z(), -1.0, 1.0)) * 180 / 3.14159265358979323846;
     {
@@ -460,10 +502,12 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     c.mesh = TriangleMesh{};
     report(progress, "orientation", static_cast<double>(++oriented) / n);
   });
+  labelled = 0;  // again: a piece glued for its size was engraved anew
+  for (const LabelPlacement& l : labels) labelled += l.placed;
   for (const PrintedPiece& p : out.pieces)
     if (!p.print.fits)
-      bad.push_back(fmt::format("{}: {:.1f} x {:.1f} x {:.1f} mm does not fit {}", p.name, p.print.extent_mm.x(), p.print.extent_mm.y(),
-                                p.print.extent_mm.z(), o.printer.name));
+      bad.push_back(fmt::format("{}: {:.1f} x {:.1f} x {:.1f} mm does not fit {} ({})", p.name, p.print.extent_mm.x(), p.print.extent_mm.y(),
+                                p.print.extent_mm.z(), o.printer.name, p.connectors.pegs.empty() ? "without pegs" : "with its pegs, and as cut"));
   if (!bad.empty()) {
     std::string list;
     for (const auto& b : bad) list += "\n  " + b;
