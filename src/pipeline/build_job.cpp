@@ -446,9 +446,9 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     OrientationOptions oo = o.orientation;
     if (!p.connectors.pegs.empty()) oo.peg_up = -p.connectors.direction;
     p.print = best_print_orientation(p.assembled, o.printer, oo);
-    // A piece that fits bare can stick out of the printer with its pegs (a peg runs up to
-    // max_length_mm out of the shell: suzanne at 300 mm on prusa-mk4 gave a piece of 254.0 x
-    // 213.4 x 208.0 mm). Its pegs are dropped and it is glued. The order found with them still
+    // A piece that fits bare could stick out of the printer with its pegs (a peg runs up to
+    // max_length_mm out of the shell; no build has met it yet, and no test makes it: suzanne's
+    // oversized piece came from the joining above). Its pegs are dropped and it is glued. The order found with them still
     // holds (a smaller solid meets nothing the larger one did not) and the piece keeps its
     // direction; its sweep past the frame is redone without a peg's ball left out.
     if (!p.print.fits && !p.connectors.pegs.empty()) {
