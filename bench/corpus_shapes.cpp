@@ -234,19 +234,25 @@ TriangleMesh wrapped_grid(int rows, int columns, bool closed_rows, const std::fu
   return m;
 }
 
+// Closes an open wrapped_grid (its first and last rings of `columns` points) with a fan from
+// `first` and one from `last`, as CAD exporters cap a cylinder and close a sphere's poles.
+void fan_ends(TriangleMesh& m, int columns, const V& first, const V& last) {
+  const int apex = static_cast<int>(m.vertices.size()), ring = apex - columns;
+  m.vertices.push_back(first);
+  m.vertices.push_back(last);
+  for (int j = 0; j < columns; ++j) {
+    m.triangles.push_back({apex, j, (j + 1) % columns});
+    m.triangles.push_back({apex + 1, ring + (j + 1) % columns, ring + j});
+  }
+}
+
 TriangleMesh cylinder() {  // r 100 mm, 300 mm long, lying along y
   constexpr int kSides = 64;
   TriangleMesh m = wrapped_grid(1, kSides, false, [](int i, int j) {
     const double a = 2 * M_PI * j / kSides;
     return V(100 * std::cos(a), 300.0 * i, 100 + 100 * std::sin(a));
   });
-  const int c0 = static_cast<int>(m.vertices.size());
-  m.vertices.push_back(V(0, 0, 100));
-  m.vertices.push_back(V(0, 300, 100));
-  for (int j = 0; j < kSides; ++j) {
-    m.triangles.push_back({c0, j, (j + 1) % kSides});
-    m.triangles.push_back({c0 + 1, kSides + (j + 1) % kSides, kSides + j});
-  }
+  fan_ends(m, kSides, V(0, 0, 100), V(0, 300, 100));
   return outward(m);
 }
 
@@ -256,13 +262,7 @@ TriangleMesh uv_sphere() {  // r 100 mm, 48 rings of 96
     const double polar = M_PI * (i + 1) / kRings, a = 2 * M_PI * j / kColumns;
     return V(100 * std::sin(polar) * std::cos(a), 100 * std::sin(polar) * std::sin(a), 100 + 100 * std::cos(polar));
   });
-  const int top = static_cast<int>(m.vertices.size()), last = (kRings - 2) * kColumns;
-  m.vertices.push_back(V(0, 0, 200));
-  m.vertices.push_back(V(0, 0, 0));
-  for (int j = 0; j < kColumns; ++j) {
-    m.triangles.push_back({top, j, (j + 1) % kColumns});
-    m.triangles.push_back({top + 1, last + (j + 1) % kColumns, last + j});
-  }
+  fan_ends(m, kColumns, V(0, 0, 200), V(0, 0, 0));
   return outward(m);
 }
 

@@ -20,7 +20,10 @@ Each record names the checkout's commit (`git describe --always --dirty`): build
 from it. Build folders are
 deleted after validation (a 600 mm build holds ~100 MB) but for report.json, kept as
 OUT/NAME.report.json; --keep keeps them whole. Runs already in OUT/runs.jsonl with the same model, height, printer and options are not redone
-(delete the file to start again)."""
+(delete the file to start again).
+
+`scripts/corpus.py --update-docs` rewrites the two tables in docs/results.md from the records kept
+in docs/corpus/runs.jsonl (shared models) and docs/corpus/generated.jsonl (generated ones)."""
 import argparse
 import concurrent.futures
 import json
@@ -125,7 +128,32 @@ def table(records):
     return "\n".join(lines)
 
 
+DOCS = os.path.join(HERE, "docs")
+# The records kept in the repo and the section of docs/results.md whose table each one fills.
+KEPT = [(os.path.join(DOCS, "corpus", "runs.jsonl"), "## Robustness corpus (issue 10)"),
+        (os.path.join(DOCS, "corpus", "generated.jsonl"), "## Generated models (issue 10)")]
+TABLE_HEAD = "| model | height (mm) | printer | result |"
+
+
+def update_docs(results=os.path.join(DOCS, "results.md")):
+    """Rewrites the corpus tables of docs/results.md from docs/corpus/*.jsonl: in each section,
+    the table that starts with TABLE_HEAD (the rest of the section is prose, kept as it is)."""
+    text = open(results).read()
+    for log, anchor in KEPT:
+        records = [json.loads(l) for l in open(log) if l.strip()]
+        at = text.index(anchor)
+        start = text.index(TABLE_HEAD, at)
+        end = start
+        while end < len(text) and text.startswith("|", end):
+            end = text.find("\n", end) + 1 or len(text)
+        text = text[:start] + table(records) + "\n" + text[end:]
+    open(results, "w").write(text)
+
+
 def main():
+    if sys.argv[1:] == ["--update-docs"]:
+        update_docs()
+        return
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out")
     ap.add_argument("--heights", default="300,400,600")

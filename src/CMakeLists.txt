@@ -49,6 +49,7 @@ add_library(zomefab_core STATIC
   validate/assembly_checks.cpp
   pipeline/frame_job.cpp
   pipeline/build_job.cpp
+  pipeline/pegs_to_fit.cpp
   pipeline/coupon_job.cpp
   pipeline/write_folder.cpp
   fab/print_orientation.cpp

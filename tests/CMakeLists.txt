@@ -32,6 +32,7 @@ add_executable(zomefab_tests
   test_piece_label.cpp
   test_seams.cpp
   test_piece_cleanup.cpp
+  test_pegs_to_fit.cpp
 )
 target_include_directories(zomefab_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_tests PRIVATE zomefab_core GTest::gtest_main pugixml::pugixml PkgConfig::LIBZIP)

@@ -76,6 +76,28 @@ TEST(AssemblyChecks, StepsMustHoldEachUnplacedPieceOnce) {
   EXPECT_TRUE(mentions(t.problems(), "name c, which is not listed as unplaced"));
 }
 
+TEST(AssemblyChecks, APieceWithNoDirectionIsInNoStepAndSaidSo) {
+  Blocked t;
+  t.listed.pieces["d"] = {"d", "no peg fits: glued", Eigen::Vector3d::Zero(), {}};
+  t.listed.unplaced = {"a", "b", "d"};
+  t.listed.unplaced_steps = {{"a", "b"}};
+  const TriangleMesh d = make_box({80, 0, 0}, {90, 10, 2});
+  std::vector<std::string> problems, warnings;
+  const std::vector<AssembledPiece> pieces{{"a", &t.a}, {"b", &t.b}, {"c", &t.c}, {"d", &d}};
+  const auto run = [&] {
+    problems.clear(), warnings.clear();
+    check_assembly(Frame{}, t.listed, pieces, [&](const std::string& kind, const std::string& text) { problems.push_back(kind + ": " + text); },
+                   [&](const std::string& text) { warnings.push_back(text); });
+  };
+  run();
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  EXPECT_TRUE(mentions(warnings, "d has no direction free of the frame"));
+  // A step cannot hold it: there is no sweep to check.
+  t.listed.unplaced_steps = {{"a", "b"}, {"d"}};
+  run();
+  EXPECT_TRUE(mentions(problems, "name d, which has no direction to come in along"));
+}
+
 TEST(AssemblyChecks, AStepIsSweptAgainstTheOrderBeforeIt) {
   // c moved under b: b (in a step after the order) now runs into c as it comes down.
   Blocked t;

@@ -108,6 +108,25 @@ TEST(AssemblyOrder, PiecesACycleHoldsUpGoOnInStepsAfterIt) {
   EXPECT_TRUE(plain.unplaced_steps.empty());
 }
 
+TEST(AssemblyOrder, APieceWithNoDirectionIsLeftOverInNoStep) {
+  // 1 and 2 block each other; 3 cannot move at all (no direction free of the frame): it is left
+  // over like the cycle but in no step, since no sweep of it is checked, and the problems say
+  // which is which.
+  const std::vector<std::pair<int, int>> before{{1, 2}, {2, 1}};
+  const AssemblyOrder o = topological_order(before, {0, 1, 2, 3}, {1, 1, 1, 0});
+  EXPECT_EQ(o.order, (std::vector<int>{0}));
+  EXPECT_EQ(o.unplaced, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(o.unplaced_steps, (std::vector<std::vector<int>>{{1, 2}}));
+  ASSERT_EQ(o.problems.size(), 2u);
+  EXPECT_NE(o.problems[0].find("2 piece(s) block each other"), std::string::npos) << o.problems[0];
+  EXPECT_NE(o.problems[1].find("1 piece(s) have no direction to come in along (piece indices: 3)"), std::string::npos) << o.problems[1];
+  // Alone, a still piece is left over with no step at all.
+  const AssemblyOrder alone = topological_order({}, {0, 1}, {1, 0});
+  EXPECT_EQ(alone.order, (std::vector<int>{0}));
+  EXPECT_EQ(alone.unplaced, (std::vector<int>{1}));
+  EXPECT_TRUE(alone.unplaced_steps.empty());
+}
+
 TEST(Sweep, FrameHitsAreTheBallsInTheWay) {
   // A cube frame; a plate over it moving in from +z (the frame's +z side) touches nothing, a
   // plate under the frame coming in from +z must pass through it.

@@ -63,13 +63,14 @@ AssemblyOrder topological_order(const std::vector<std::pair<int, int>>& before, 
   // What is left is still ordered but for its cycles: one cycle stalls every piece that must
   // follow it (the squirrel at 600 mm: 40 of 47 pieces left over by 4 cycles holding 21), so the
   // left-over nodes are grouped into strongly connected components (Tarjan, iteratively) and
-  // the components taken in a topological order of their own, lowest first.
+  // the components taken in a topological order of their own, lowest first. A node that cannot
+  // move (a piece with no direction free of the frame) is in no step: no sweep checks it.
   std::vector<int> comp(nodes, -1), index(nodes, -1), lowlink(nodes, 0);
   std::vector<char> on_stack(nodes, 0);
   std::vector<int> stack;
   int counter = 0, components = 0;
   for (std::size_t root = 0; root < nodes; ++root) {
-    if (done[root] || index[root] >= 0) continue;
+    if (done[root] || !node_moves[root] || index[root] >= 0) continue;
     std::vector<std::pair<int, std::size_t>> call{{static_cast<int>(root), 0}};  // (node, next edge)
     index[root] = lowlink[root] = counter++;
     stack.push_back(static_cast<int>(root)), on_stack[root] = 1;
@@ -78,7 +79,7 @@ AssemblyOrder topological_order(const std::vector<std::pair<int, int>>& before, 
       const auto uv = static_cast<std::size_t>(v);
       if (e < after[uv].size()) {
         const auto w = static_cast<std::size_t>(after[uv][e++]);
-        if (done[w]) continue;
+        if (done[w] || !node_moves[w]) continue;
         if (index[w] < 0) {
           index[w] = lowlink[w] = counter++;
           stack.push_back(static_cast<int>(w)), on_stack[w] = 1;
@@ -136,11 +137,15 @@ AssemblyOrder topological_order(const std::vector<std::pair<int, int>>& before, 
     }
     out.unplaced_steps.push_back(std::move(step));
   }
-  if (!out.unplaced.empty()) {
-    std::string list;
-    for (int i : out.unplaced) list += fmt::format(" {}", i);
-    out.problems.push_back(fmt::format("{} piece(s) block each other in a cycle or have no direction (piece indices:{})", out.unplaced.size(), list));
+  std::string blocked, still;
+  int n_blocked = 0, n_still = 0;
+  for (int i : out.unplaced) {
+    const bool m = node_moves[static_cast<std::size_t>(node[static_cast<std::size_t>(i)])];
+    (m ? blocked : still) += fmt::format(" {}", i);
+    ++(m ? n_blocked : n_still);
   }
+  if (n_blocked > 0) out.problems.push_back(fmt::format("{} piece(s) block each other in a cycle or follow such pieces (piece indices:{})", n_blocked, blocked));
+  if (n_still > 0) out.problems.push_back(fmt::format("{} piece(s) have no direction to come in along (piece indices:{})", n_still, still));
   return out;
 }
 

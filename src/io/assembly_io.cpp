@@ -185,6 +185,8 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
       if (p.connectors.direction_index >= 0)
         fmt::format_to(it, " Put it on moving {} (towards ({:.3f}, {:.3f}, {:.3f})){}.", direction_words(tips, doc.up), tips.x(), tips.y(), tips.z(),
                        placed ? ": that way it passes the frame and the pieces before it" : ": that way it passes the frame");
+      else
+        fmt::format_to(it, " No straight way in misses the frame: it goes on last, worked past the struts by hand (unchecked).");
       fmt::format_to(it, "\n\n");
       return;
     }
@@ -249,7 +251,8 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
       fmt::format_to(it, "### Step {}: {} together\n\n", step, names);
       for (int p : st) piece_block(p, pieces[static_cast<std::size_t>(p)].name, true, "####");
     }
-    // Pieces no step holds (an order from before the steps): as they are.
+    // Pieces no step holds (no direction free of the frame, or an order from before the steps):
+    // as they are.
     for (int i : ord.unplaced)
       if (!stepped[static_cast<std::size_t>(i)]) piece_block(i, pieces[static_cast<std::size_t>(i)].name, false);
   }

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <numeric>
 
+#include "pipeline/pegs_to_fit.hpp"
 #include "zomefab/assembly_io.hpp"
 #include "zomefab/connect.hpp"
 #include "zomefab/mesh_order.hpp"
@@ -446,33 +447,13 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     OrientationOptions oo = o.orientation;
     if (!p.connectors.pegs.empty()) oo.peg_up = -p.connectors.direction;
     p.print = best_print_orientation(p.assembled, o.printer, oo);
-    // A piece that fits bare could stick out of the printer with its pegs (a peg runs up to
-    // max_length_mm out of the shell; no build has met it yet, and no test makes it: suzanne's
-    // oversized piece came from the joining above). Its pegs are dropped and it is glued. The order found with them still
-    // holds (a smaller solid meets nothing the larger one did not) and the piece keeps its
-    // direction; its sweep past the frame is redone without a peg's ball left out.
-    if (!p.print.fits && !p.connectors.pegs.empty()) {
-      TriangleMesh bare = c.mesh;
-      if (labels[ui].placed) {
-        auto engraved = engrave_label(bare, labels[ui], o.label);
-        if (engraved && analyze_mesh(*engraved).components == 1)
-          bare = std::move(*engraved);
-        else
-          labels[ui].placed = false;
-      }
-      std::size_t left = 0;
-      solid_crossings[ui] += repair_crossings(bare, &left);
-      OrientationOptions ob = o.orientation;
-      PrintOrientation print = best_print_orientation(bare, o.printer, ob);
-      if (print.fits) {
-        p.connectors.problem = fmt::format("pegs dropped: with them it is {:.1f} x {:.1f} x {:.1f} mm and does not fit {}", p.print.extent_mm.x(),
-                                           p.print.extent_mm.y(), p.print.extent_mm.z(), o.printer.name);
-        p.connectors.pegs.clear();
-        p.assembled = numbered_by_triangles(std::move(bare));
-        p.volume_mm3 = analyze_mesh(p.assembled).signed_volume;
-        p.pegs_volume_mm3 = p.volume_mm3 - c.volume_mm3;
-        p.print = print;
-        oo = ob;
+    // A piece that fits bare can stick out of the printer with its pegs: printed without them,
+    // glued (pegs_to_fit.hpp); its sweep past the frame is redone without a peg's ball left out.
+    {
+      std::size_t found = 0, left = 0;
+      if (drop_pegs_to_fit(p, c.mesh, labels[ui], o.label, o.printer, oo, found, left)) {
+        oo.peg_up = Eigen::Vector3d::Zero();
+        solid_crossings[ui] += found;
         solid_crossings_left[ui] = left;
         frame_hits[ui] = sweep_frame_hits(out.frame.frame, p.assembled, p.connectors.direction, {}, o.connect.frame_clearance_mm);
       }
@@ -520,6 +501,8 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     if (!p.connectors.problem.empty()) out.connect_problems.push_back(fmt::format("{}: {}", p.name, p.connectors.problem));
     if (!frame_hits[static_cast<std::size_t>(i)].empty())
       out.connect_problems.push_back(fmt::format("{}: moving in along its pegs it touches {} frame part(s)", p.name, frame_hits[static_cast<std::size_t>(i)].size()));
+    if (p.connectors.direction.norm() < 0.5)
+      out.connect_problems.push_back(fmt::format("{}: no direction is free of the frame, so it has no checked way in and no step (assembly.md lists it last)", p.name));
   }
   for (std::size_t k = 0; k < out.order.unplaced_steps.size(); ++k) {
     const std::vector<int>& st = out.order.unplaced_steps[k];

@@ -111,6 +111,8 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
       if (seen.count(p.name)) continue;
       if (!declared.count(p.name))
         add("assembly order", fmt::format("{} has no place in the assembly order", p.name));
+      else if (a.pieces.count(p.name) && a.pieces.at(p.name).direction.norm() < 0.5)
+        warn(fmt::format("{} has no direction free of the frame: no checked way in (assembly.json says so)", p.name));
       else if (!step_size.count(p.name))
         warn(fmt::format("{} has no collision-free place in the assembly order (assembly.json says so)", p.name));
     }
@@ -121,13 +123,16 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
     // The steps after the order hold the unplaced pieces, each once.
     if (!a.unplaced_steps.empty()) {
       std::set<std::string> stepped;
+      const auto still = [&](const std::string& n) { return a.pieces.count(n) && a.pieces.at(n).direction.norm() < 0.5; };
       for (const auto& st : a.unplaced_steps)
         for (const std::string& n : st) {
           if (!declared.count(n)) add("assembly order", fmt::format("assembly.json's unplaced_steps name {}, which is not listed as unplaced", n));
+          if (still(n)) add("assembly order", fmt::format("assembly.json's unplaced_steps name {}, which has no direction to come in along", n));
           if (!stepped.insert(n).second) add("assembly order", fmt::format("assembly.json's unplaced_steps name {} twice", n));
         }
+      // A piece with no direction has no sweep to check: it is in no step.
       for (const std::string& n : a.unplaced)
-        if (!stepped.count(n)) add("assembly order", fmt::format("{} is unplaced but in none of assembly.json's unplaced_steps", n));
+        if (!stepped.count(n) && !still(n)) add("assembly order", fmt::format("{} is unplaced but in none of assembly.json's unplaced_steps", n));
     }
   }
 
