@@ -271,6 +271,22 @@ TEST(PiecesIo, SolidsIntersectFindsCrossingTouchingAndContainment) {
   EXPECT_TRUE(solids_intersect(test::make_box({0, 0, 0}, {10, 10, 10}), test::make_box({10, 0, 0}, {20, 10, 10})));  // touch
 }
 
+TEST(PiecesIo, TriangleBoxesMeetWhatSurfacesIntersectMeets) {
+  // Boxed once, tested against many: the same answers as surfaces_intersect, which has no
+  // containment test (a box inside another meets nothing).
+  const TriangleMesh a = test::make_fine_box({0, 0, 0}, {10, 10, 10}, 8);
+  const TriangleBoxes boxed(a);
+  const std::vector<TriangleMesh> others{test::make_box({10.2, 0, 0}, {20, 10, 10}), test::make_box({9, 2, 2}, {20, 8, 8}),
+                                         test::make_box({3, 3, 3}, {6, 6, 6}), test::make_box({10, 0, 0}, {20, 10, 10}),
+                                         test::make_box({-5, -5, 4}, {15, 15, 5})};
+  const std::vector<bool> expected{false, true, false, true, true};
+  for (std::size_t k = 0; k < others.size(); ++k) {
+    EXPECT_EQ(boxed.meets(others[k]), expected[k]) << k;
+    EXPECT_EQ(surfaces_intersect(others[k], a), expected[k]) << k;
+  }
+  EXPECT_FALSE(TriangleBoxes(TriangleMesh{}).meets(others[1]));
+}
+
 TEST(PiecesIo, StlInPrintOrientationLiesOnTheBed) {
   Halves h("stl");
   for (const PrintedPiece& p : h.pieces) {

@@ -81,13 +81,13 @@ struct Context {
   AllPieces all;
   SurfaceRaycaster all_rays;
   std::vector<SurfaceRaycaster> piece_rays;
-  std::vector<Eigen::AlignedBox3d> piece_boxes;
+  std::vector<TriangleBoxes> piece_triangles;  // for the pegs' test against neighbours
   CollisionIndex frame_parts;
   std::vector<std::uint64_t> used;  // per ball: holes taken by struts
   std::vector<std::vector<int>> struts_of_ball;
   Context(const Frame& f, const std::vector<TriangleMesh>& p, const ConnectOptions& opt)
       : frame(f), pieces(p), o(opt), all(concatenate(p)), all_rays(all.mesh), frame_parts(24.0, opt.frame_clearance_mm) {
-    for (const auto& m : p) piece_rays.emplace_back(m), piece_boxes.push_back(bounds(m));
+    for (const auto& m : p) piece_rays.emplace_back(m), piece_triangles.emplace_back(m);
     const int nb = static_cast<int>(f.balls.size());
     for (int i = 0; i < nb; ++i) frame_parts.insert(i, ball_shape(f, i));
     for (int s = 0; s < static_cast<int>(f.struts.size()); ++s) frame_parts.insert(nb + s, strut_shape(f, s));
@@ -185,7 +185,7 @@ std::optional<Peg> try_peg(const Context& cx, int piece, int ball, int hole_inde
   const TriangleMesh solid = peg_solid(cx.frame, peg, shape);
   const Eigen::AlignedBox3d box = bounds(solid);
   for (std::size_t q = 0; q < cx.pieces.size(); ++q)
-    if (static_cast<int>(q) != piece && cx.piece_boxes[q].intersects(box) && surfaces_intersect(solid, cx.pieces[q])) return no(kNeighbour);
+    if (static_cast<int>(q) != piece && cx.piece_triangles[q].bounds().intersects(box) && cx.piece_triangles[q].meets(solid)) return no(kNeighbour);
   return peg;
 }
 

@@ -96,8 +96,8 @@ std::vector<Box> boxes_in(const TriangleMesh& m, const Eigen::AlignedBox3d& comm
 
 struct Found {};  // thrown out of box_intersection_d at the first meeting pair
 
-bool surfaces_meet(const TriangleMesh& a, const TriangleMesh& b, const Eigen::AlignedBox3d& common) {
-  std::vector<Box> ba = boxes_in(a, common), bb = boxes_in(b, common);
+// Whether a triangle of `a` (boxed in ba) meets one of `b` (bb).
+bool boxed_meet(const TriangleMesh& a, std::vector<Box>& ba, const TriangleMesh& b, std::vector<Box>& bb) {
   if (ba.empty() || bb.empty()) return false;
   try {
     CGAL::box_intersection_d(ba.begin(), ba.end(), bb.begin(), bb.end(), [&](const Box& x, const Box& y) {
@@ -107,6 +107,11 @@ bool surfaces_meet(const TriangleMesh& a, const TriangleMesh& b, const Eigen::Al
     return true;
   }
   return false;
+}
+
+bool surfaces_meet(const TriangleMesh& a, const TriangleMesh& b, const Eigen::AlignedBox3d& common) {
+  std::vector<Box> ba = boxes_in(a, common), bb = boxes_in(b, common);
+  return boxed_meet(a, ba, b, bb);
 }
 
 bool contains(const Eigen::AlignedBox3d& outer, const Eigen::AlignedBox3d& inner) {
@@ -125,6 +130,30 @@ bool surfaces_intersect(const TriangleMesh& a, const TriangleMesh& b) {
   const Eigen::AlignedBox3d box_a = bounds(a), box_b = bounds(b);
   if (box_a.isEmpty() || box_b.isEmpty() || !box_a.intersects(box_b)) return false;
   return surfaces_meet(a, b, box_a.intersection(box_b));
+}
+
+TriangleBoxes::TriangleBoxes(const TriangleMesh& mesh) : mesh_(&mesh) {
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const auto& t = mesh.triangles[i];
+    if (!valid(mesh, t)) continue;
+    Eigen::AlignedBox3d b;
+    for (int v : t) b.extend(mesh.vertices[static_cast<std::size_t>(v)]);
+    boxes_.push_back(b), index_.push_back(i), bounds_.extend(b);
+  }
+}
+
+bool TriangleBoxes::meets(const TriangleMesh& other) const {
+  const Eigen::AlignedBox3d box_o = zomefab::bounds(other);
+  if (bounds_.isEmpty() || box_o.isEmpty() || !bounds_.intersects(box_o)) return false;
+  const Eigen::AlignedBox3d common = bounds_.intersection(box_o);
+  std::vector<Box> bo = boxes_in(other, common), bm;
+  if (bo.empty()) return false;
+  for (std::size_t k = 0; k < boxes_.size(); ++k) {
+    const Eigen::AlignedBox3d& b = boxes_[k];
+    if (!b.intersects(common)) continue;
+    bm.emplace_back(CGAL::Bbox_3(b.min().x(), b.min().y(), b.min().z(), b.max().x(), b.max().y(), b.max().z()), index_[k]);
+  }
+  return boxed_meet(other, bo, *mesh_, bm);
 }
 
 bool solids_intersect(const TriangleMesh& a, const TriangleMesh& b) {
