@@ -2,9 +2,9 @@
 // "Generated models") as OBJ files into DIR. They stand in for the models users bring that the
 // shared set lacks: limbs pressed against a body and a tail along the back a few shell
 // thicknesses away (the squirrel of issue 10), handles (genus 2 and 3), thin fins and ears, flat
-// bases and sharp-edged CAD parts with holes. Organic shapes are signed-distance functions meshed
+// bases and sharp-edged CAD parts with holes; and creatures drawn from a seed, which nobody chose. Organic shapes are signed-distance functions meshed
 // by OpenVDB (closed, manifold, bumpy like a scan); CAD parts are unions of grid cells
-// (tests/shapes.hpp), with exact flat faces and sharp edges. Deterministic: no randomness.
+// (tests/shapes.hpp), with exact flat faces and sharp edges. Deterministic: the creatures' randomness is seeded.
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/LevelSetUtil.h>
 #include <openvdb/tools/SignedFloodFill.h>
@@ -17,6 +17,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <random>
 #include <string>
 
 #include "shapes.hpp"
@@ -211,6 +212,50 @@ TriangleMesh housing() {
   return zomefab::test::make_cells(axes, 2.5, solid);
 }
 
+// A creature drawn at random from `seed` (the same seed, the same model on every machine: only
+// mt19937's own output is used, no std distribution): a body, a head on a neck, and three to
+// six limbs from points of the body outwards, a few crossing each other or lying along the body,
+// some blended in and some joined with a hard crease, each 8-30 mm thick; bumpy like a scan.
+// The cases nobody chose: what a build must survive beyond the models picked to test it.
+TriangleMesh creature(unsigned seed) {
+  std::mt19937 rng(seed);
+  const auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * (static_cast<double>(rng()) / 4294967296.0); };
+  const V body(uniform(50, 80), uniform(40, 70), uniform(60, 100));
+  const double head_r = uniform(28, 48);
+  const V head(uniform(-20, 20), uniform(-30, 0), 110 + body.z() + uniform(0, 30));
+  struct Limb {
+    V a, b;
+    double ra, rb, blend;
+  };
+  std::vector<Limb> limbs;
+  const int count = 3 + static_cast<int>(rng() % 4);
+  for (int k = 0; k < count; ++k) {
+    const double phi = uniform(0, 2 * M_PI), z = uniform(-0.9, 0.9);
+    const V dir(std::sqrt(1 - z * z) * std::cos(phi), std::sqrt(1 - z * z) * std::sin(phi), z);
+    const V a = V(0, 0, 110) + 0.7 * dir.cwiseProduct(body);
+    // Out and turned down or sideways: some run along the body a few mm off it.
+    const V out = (dir + V(uniform(-0.8, 0.8), uniform(-0.8, 0.8), uniform(-1.2, 0.4))).normalized();
+    limbs.push_back({a, a + uniform(50, 150) * out, uniform(10, 30), uniform(8, 22), uniform(0, 1) < 0.3 ? 0.0 : uniform(4, 16)});
+  }
+  const auto sdf = [=](const V& p) {
+    double d = ellipsoid(p, V(0, 0, 110), body);
+    d = smin(d, capsule(p, V(0, 0, 110 + 0.6 * body.z()), head, 0.5 * head_r, 0.6 * head_r), 10);  // neck
+    d = smin(d, sphere(p, head, head_r), 12);
+    for (const Limb& l : limbs) {
+      const double c = capsule(p, l.a, l.b, l.ra, l.rb);
+      d = l.blend > 0 ? smin(d, c, l.blend) : std::min(d, c);
+    }
+    return d + bumps(p, 1.0, 17);
+  };
+  V lo(-body.x(), -body.y(), 110 - body.z()), hi(body.x(), body.y(), 110 + body.z());
+  lo = lo.cwiseMin(head - V::Constant(head_r)), hi = hi.cwiseMax(head + V::Constant(head_r));
+  for (const Limb& l : limbs) {
+    const double r = std::max(l.ra, l.rb);
+    lo = lo.cwiseMin(l.a.cwiseMin(l.b) - V::Constant(r)), hi = hi.cwiseMax(l.a.cwiseMax(l.b) + V::Constant(r));
+  }
+  return mesh_implicit(sdf, lo - V::Constant(4), hi + V::Constant(4), 2.5);
+}
+
 // Primitives as CAD programs export them: few, long triangles (a cube of 12; a cylinder of 64
 // strips 300 mm long with fanned caps; poles of slivers on a UV sphere), which the partition and
 // its seams meet on nothing else here.
@@ -313,6 +358,10 @@ int main(int argc, char** argv) {
       {"cylinder", "a 64-sided cylinder lying down, fanned caps", cylinder},
       {"sphere", "a UV sphere, slivers at the poles", uv_sphere},
       {"ring", "a torus standing up (genus 1), 96 x 48 quads", ring},
+      {"creature1", "a creature drawn at random, seed 1", [] { return creature(1); }},
+      {"creature2", "a creature drawn at random, seed 2", [] { return creature(2); }},
+      {"creature3", "a creature drawn at random, seed 3", [] { return creature(3); }},
+      {"creature4", "a creature drawn at random, seed 4", [] { return creature(4); }},
   };
   int failed = 0;
   for (const auto& s : shapes) {

@@ -10,7 +10,8 @@ Usage: scripts/corpus.py OUT [--heights 300,400,600] [--printers ultimaker3,prus
 --generated runs the models bench/corpus_shapes.cpp makes (a squirrel with its arms and tail 2 mm
 off the body, a genus-2 pretzel on a base, a fish with thin fins, a hare with long ears, an
 L-bracket and a hollow housing: the cases the shared set lacks; and a cube, a cylinder, a UV sphere and
-a torus of few long triangles, as CAD programs export primitives) instead of the shared ones:
+a torus of few long triangles, as CAD programs export primitives; and four creatures drawn
+from seeds 1-4, a body, head and limbs at random, which nobody chose) instead of the shared ones:
 `build/bench/zomefab_shapes OUT/shapes` writes them first (--shapes-bin to use another).
 Models are looked up in ../shared/meshes unless the name holds a "/"; records name the file.
 
@@ -51,7 +52,7 @@ COMMIT = checkout_commit()
 
 
 GENERATED = ["squirrel.obj", "pretzel.obj", "fish.obj", "hare.obj", "bracket.obj", "housing.obj", "cube.obj", "cylinder.obj", "sphere.obj",
-             "ring.obj"]
+             "ring.obj", "creature1.obj", "creature2.obj", "creature3.obj", "creature4.obj"]
 
 
 def run_one(binary, path, height, printer, extra, out, keep):
