@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "mesh/cgal_cleanup.hpp"
+#include "mesh/enclosed_parts.hpp"
 #include "shapes.hpp"
 #include "zomefab/mesh.hpp"
 
@@ -216,6 +217,47 @@ TEST_F(RepairFiles, PrepareModelRepairsByDefaultAndRefusesWithNone) {
   EXPECT_GT(pm->input_report.self_intersecting_pairs, 0u);
   EXPECT_EQ(pm->repair.parts_joined, 1u);
   EXPECT_EQ(analyze_mesh(pm->mesh).components, 1u);
+}
+
+TEST_F(RepairFiles, PartsInsideOthersAreRemovedAndPartsApartKept) {
+  // A 40 mm box holding a cavity (an inward box: hollowed as for resin printing), a solid within
+  // that cavity and an "eye" within the wall; a box apart from it all stays.
+  TriangleMesh m = make_box({0, 0, 0}, {40, 40, 40});
+  TriangleMesh cavity = make_box({5, 5, 5}, {35, 35, 35});
+  for (auto& t : cavity.triangles) std::swap(t[1], t[2]);
+  append_mesh(m, cavity);
+  append_mesh(m, make_box({15, 15, 15}, {25, 25, 25}));   // inside the cavity
+  append_mesh(m, make_box({1, 1, 1}, {3, 3, 3}));         // inside the wall
+  append_mesh(m, make_box({60, 0, 0}, {70, 10, 10}));     // apart
+  const MeshReport in = analyze_mesh(m);
+  ASSERT_TRUE(check_usable(in).ok());
+  ASSERT_EQ(in.components, 5u);
+  TriangleMesh direct = m;
+  EXPECT_EQ(remove_enclosed_parts(direct), 3u);
+  EXPECT_EQ(analyze_mesh(direct).components, 2u);
+  EXPECT_NEAR(analyze_mesh(direct).signed_volume, 64000.0 + 1000.0, 1e-6);
+
+  ScaleRequest req;
+  req.height_mm = 40;  // scale 1
+  Result<PreparedModel> pm = prepare_model(write_obj("nested.obj", m), req);
+  ASSERT_TRUE(pm.ok()) << pm.error().message;
+  EXPECT_TRUE(pm->repair.changed);
+  EXPECT_EQ(pm->repair.parts, 2u);
+  ASSERT_EQ(pm->repair.steps.size(), 1u);
+  EXPECT_NE(pm->repair.steps[0].find("removed 3 parts inside another"), std::string::npos) << pm->repair.steps[0];
+  EXPECT_NEAR(analyze_mesh(pm->mesh).signed_volume, 65000.0, 1e-6);
+  // --repair none takes the mesh as it is.
+  RepairOptions none;
+  none.mode = RepairMode::kNone;
+  pm = prepare_model(write_obj("nested.obj", m), req, none);
+  ASSERT_TRUE(pm.ok()) << pm.error().message;
+  EXPECT_FALSE(pm->repair.changed);
+  EXPECT_EQ(analyze_mesh(pm->mesh).components, 5u);
+  // Nothing inside anything: untouched.
+  TriangleMesh apart = make_box({0, 0, 0}, {10, 10, 10});
+  append_mesh(apart, make_box({20, 0, 0}, {30, 10, 10}));
+  EXPECT_EQ(remove_enclosed_parts(apart), 0u);
+  EXPECT_EQ(apart.triangles.size(), 24u);
 }
 
 }  // namespace

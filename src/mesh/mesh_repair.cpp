@@ -2,6 +2,7 @@
 // small repairs and wrap, and the report of what was done.
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <string>
 #include <utility>
@@ -11,9 +12,11 @@
 
 #include "mesh/cgal_repair.hpp"
 #include "mesh/cgal_self_intersect.hpp"
+#include "mesh/enclosed_parts.hpp"
 #include "zomefab/mesh_order.hpp"
 #include "zomefab/boolean.hpp"
 #include "zomefab/mesh.hpp"
+#include "zomefab/surface_query.hpp"
 
 namespace zomefab {
 namespace {
@@ -208,6 +211,33 @@ Result<TriangleMesh> wrap_mesh(const TriangleMesh& mesh, const RepairOptions& o,
   TriangleMesh out = in_canonical_order(oriented_outward(std::move(*w), r));
   measure_deviation(mesh, out, report);
   return out;
+}
+
+std::size_t remove_enclosed_parts(TriangleMesh& mesh) {
+  std::vector<TriangleMesh> parts = split_parts(mesh);
+  if (parts.size() < 2) return 0;
+  std::vector<Eigen::AlignedBox3d> box(parts.size());
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    for (const auto& v : parts[i].vertices) box[i].extend(v);
+  const auto holds = [](const Eigen::AlignedBox3d& outer, const Eigen::AlignedBox3d& inner) {
+    return (inner.min().array() >= outer.min().array()).all() && (inner.max().array() <= outer.max().array()).all();
+  };
+  // A part can hold another only if its box holds the other's: a tree is built only for such a
+  // part, and as the parts are closed and do not cross, one vertex decides.
+  std::vector<std::unique_ptr<SurfaceDistance>> tree(parts.size());
+  std::vector<char> enclosed(parts.size(), 0);
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    for (std::size_t j = 0; j < parts.size() && !enclosed[i]; ++j) {
+      if (j == i || !holds(box[j], box[i])) continue;
+      if (!tree[j]) tree[j] = std::make_unique<SurfaceDistance>(parts[j]);
+      enclosed[i] = tree[j]->inside(parts[i].vertices.front());
+    }
+  std::vector<TriangleMesh> kept;
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    if (!enclosed[i]) kept.push_back(std::move(parts[i]));
+  const std::size_t removed = parts.size() - kept.size();
+  if (removed) mesh = joined(kept);
+  return removed;
 }
 
 Result<TriangleMesh> repair_mesh(const TriangleMesh& mesh, const RepairOptions& o, RepairReport& report) {

@@ -8,6 +8,7 @@
 
 #include "mesh/cgal_cleanup.hpp"
 #include "mesh/cgal_self_intersect.hpp"
+#include "mesh/enclosed_parts.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/mesh_order.hpp"
 
@@ -73,11 +74,17 @@ std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left) {
   TriangleMesh fixed = mesh;
   if (!remove_self_intersections(fixed)) return *found;
   MeshReport r = analyze_mesh(fixed);
-  if (r.degenerate_triangles > 0 && remove_degenerate_triangles(fixed)) r = analyze_mesh(fixed);
+  bool flat_left = false;  // an exactly flat triangle CGAL's remove_degenerate_faces could not remove
+  if (r.degenerate_triangles > 0) {
+    flat_left = !remove_degenerate_triangles(fixed);
+    r = analyze_mesh(fixed);
+  }
   if (r.degenerate_triangles > 0 && remove_almost_degenerate_triangles(fixed)) r = analyze_mesh(fixed);
-  if (!r.closed() || !r.manifold() || !r.consistently_oriented() || r.degenerate_triangles > 0 ||
-      r.components != analyze_mesh(mesh).components)
-    return *found;
+  // Slivers that are not exactly flat but that CGAL could not collapse or flip are kept when
+  // nothing crosses: a sliver of 1e-15 mm² is harmless to a slicer and to the checks (cow at
+  // 400 mm on prusa-mk4: the repair of 7 pairs left two caps, 0.1 and 0.36 mm long, whose
+  // neighbours CGAL would not flip; refusing them failed the build with exit 3).
+  if (flat_left || !r.closed() || !r.manifold() || !r.consistently_oriented() || r.components != analyze_mesh(mesh).components) return *found;
   const std::optional<std::size_t> after = count_self_intersections(fixed, nullptr);
   if (!after || *after > 0) return *found;
   mesh = std::move(fixed);
@@ -151,6 +158,7 @@ Result<PreparedModel> prepare_model(const std::filesystem::path& path, const Sca
   model.up = request.up;
   TriangleMesh mm = scaled(without_unreferenced(std::move(*mesh)), model.scale);
   model.repair.mode = repair.mode;
+  std::size_t enclosed = 0;  // parts inside others, removed from a mesh usable as it is
   if (!usable || repair.mode == RepairMode::kWrap) {
     Result<TriangleMesh> repaired = repair_mesh(mm, repair, model.repair);
     if (!repaired) return make_error(ErrorCode::kInvalidMesh, name + ": cannot be repaired: " + repaired.error().message);
@@ -158,6 +166,17 @@ Result<PreparedModel> prepare_model(const std::filesystem::path& path, const Sca
   } else {
     model.flipped = model.input_report.signed_volume < 0;
     model.mesh = oriented_outward(std::move(mm), model.input_report);
+    // A closed, clean mesh can still hold parts inside others (a cavity, eyes within the head):
+    // the shell and the frame know only the outermost surface.
+    if (repair.mode == RepairMode::kAuto && model.input_report.components > 1) {
+      if ((enclosed = remove_enclosed_parts(model.mesh)) > 0) {
+        model.mesh = in_canonical_order(std::move(model.mesh));
+        model.repair.changed = true;
+        model.repair.parts = model.input_report.components - enclosed;
+        model.repair.steps.push_back(fmt::format("removed {} {} inside another (a cavity, or a solid within the body): the shell follows the outside",
+                                                 enclosed, enclosed == 1 ? "part" : "parts"));
+      }
+    }
   }
 
   // Self-intersections are looked for in the mesh the pipeline uses (millimetres: rounding the
@@ -177,9 +196,10 @@ Result<PreparedModel> prepare_model(const std::filesystem::path& path, const Sca
   const std::string found = name + ": self-intersections: " + self_intersection_text(current, !model.repair.changed);
   // Several closed parts crossing each other (a model exported as overlapping pieces): their
   // union is the solid the user sees, where CGAL's self-intersection repair would cut them up.
-  if (repair.mode == RepairMode::kAuto && !model.repair.changed && model.input_report.components > 1) {
+  if (repair.mode == RepairMode::kAuto && (!model.repair.changed || enclosed > 0) && model.input_report.components > 1) {
     RepairReport joined;
     Result<TriangleMesh> u = repair_mesh(model.mesh, repair, joined);
+    if (enclosed > 0) joined.steps.insert(joined.steps.begin(), model.repair.steps.begin(), model.repair.steps.end());
     if (u) {
       MeshReport c = analyze_mesh(*u);
       check_self_intersections(*u, c);
