@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "mesh/cgal_cleanup.hpp"
+#include "mesh/crossings.hpp"
 #include "mesh/cgal_self_intersect.hpp"
 #include "mesh/enclosed_parts.hpp"
 #include "zomefab/mesh.hpp"
@@ -67,7 +68,8 @@ std::string repair_summary(const RepairReport& r) {
 
 }  // namespace
 
-std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left) {
+namespace {
+std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left, bool keep_slivers) {
   const std::optional<std::size_t> found = count_self_intersections(mesh, nullptr);
   if (left) *left = found.value_or(0);
   if (!found || *found == 0) return found.value_or(0);
@@ -80,17 +82,22 @@ std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left) {
     r = analyze_mesh(fixed);
   }
   if (r.degenerate_triangles > 0 && remove_almost_degenerate_triangles(fixed)) r = analyze_mesh(fixed);
-  // Slivers that are not exactly flat but that CGAL could not collapse or flip are kept when
-  // nothing crosses: a sliver of 1e-15 mm² is harmless to a slicer and to the checks (cow at
-  // 400 mm on prusa-mk4: the repair of 7 pairs left two caps, 0.1 and 0.36 mm long, whose
-  // neighbours CGAL would not flip; refusing them failed the build with exit 3).
-  if (flat_left || !r.closed() || !r.manifold() || !r.consistently_oriented() || r.components != analyze_mesh(mesh).components) return *found;
+  // With keep_slivers, slivers that are not exactly flat but that CGAL could not collapse or
+  // flip are kept when nothing crosses (see crossings.hpp).
+  if (flat_left || (!keep_slivers && r.degenerate_triangles > 0) || !r.closed() || !r.manifold() || !r.consistently_oriented() ||
+      r.components != analyze_mesh(mesh).components)
+    return *found;
   const std::optional<std::size_t> after = count_self_intersections(fixed, nullptr);
   if (!after || *after > 0) return *found;
   mesh = std::move(fixed);
   if (left) *left = 0;
   return *found;
 }
+}  // namespace
+
+std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left) { return repair_crossings(mesh, left, false); }
+
+std::size_t repair_crossings_keeping_slivers(TriangleMesh& mesh, std::size_t* left) { return repair_crossings(mesh, left, true); }
 
 TriangleMesh scaled(TriangleMesh mesh, double factor) {
   for (auto& v : mesh.vertices) v *= factor;

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <numeric>
 
+#include "mesh/crossings.hpp"
 #include "pipeline/pegs_to_fit.hpp"
 #include "zomefab/assembly_io.hpp"
 #include "zomefab/connect.hpp"
@@ -473,7 +474,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     p.printed = rounded_for_stl(transformed(p.assembled, p.print));
     for (int pass = 0; pass < 4; ++pass) {
       std::size_t left = 0;
-      const std::size_t found = repair_crossings(p.printed, &left);
+      const std::size_t found = repair_crossings_keeping_slivers(p.printed, &left);
       written_crossings_left[ui] = left;
       if (found == 0 || left > 0) break;
       written_crossings[ui] += found;
