@@ -219,16 +219,14 @@ std::size_t remove_enclosed_parts(TriangleMesh& mesh) {
   std::vector<Eigen::AlignedBox3d> box(parts.size());
   for (std::size_t i = 0; i < parts.size(); ++i)
     for (const auto& v : parts[i].vertices) box[i].extend(v);
-  const auto holds = [](const Eigen::AlignedBox3d& outer, const Eigen::AlignedBox3d& inner) {
-    return (inner.min().array() >= outer.min().array()).all() && (inner.max().array() <= outer.max().array()).all();
-  };
   // A part can hold another only if its box holds the other's: a tree is built only for such a
-  // part, and as the parts are closed and do not cross, one vertex decides.
+  // part, and as the parts are closed and do not cross, one vertex decides. An enclosed part is
+  // no container to test: what it holds, its own container holds too.
   std::vector<std::unique_ptr<SurfaceDistance>> tree(parts.size());
   std::vector<char> enclosed(parts.size(), 0);
   for (std::size_t i = 0; i < parts.size(); ++i)
     for (std::size_t j = 0; j < parts.size() && !enclosed[i]; ++j) {
-      if (j == i || !holds(box[j], box[i])) continue;
+      if (j == i || enclosed[j] || !box[j].contains(box[i])) continue;
       if (!tree[j]) tree[j] = std::make_unique<SurfaceDistance>(parts[j]);
       enclosed[i] = tree[j]->inside(parts[i].vertices.front());
     }

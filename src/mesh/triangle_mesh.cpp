@@ -7,8 +7,8 @@
 #include <fmt/format.h>
 
 #include "mesh/cgal_cleanup.hpp"
-#include "mesh/crossings.hpp"
 #include "mesh/cgal_self_intersect.hpp"
+#include "mesh/crossings.hpp"
 #include "mesh/enclosed_parts.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/mesh_order.hpp"
