@@ -17,6 +17,7 @@ add_library(zomefab_core STATIC
   mesh/triangle_mesh.cpp
   mesh/mesh_order.cpp
   mesh/mesh_check.cpp
+  mesh/mesh_parts.cpp
   mesh/cgal_io.cpp
   mesh/cgal_distance.cpp
   mesh/cgal_raycast.cpp

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <set>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 #include "zomefab/zome.hpp"
@@ -303,13 +304,58 @@ TEST(Cli, AnInterruptedBuildLeavesTheOldFolderAndNoPartialOne) {
 TEST(Cli, AModelTooBigForTheMemoryIsRefusedBeforeAnyWork) {
   // Spot at 400 mm: about 2.2e7 band voxels of 0.5 mm (2.2 GB at 100 bytes each); with 500 MB
   // the cut cannot hold it, so build refuses at once with the voxel that fits, and no folder.
+  // That is for a voxel size given; by default (voxel 0) the cut would coarsen to fit (not run
+  // here: a whole build), unless no voxel up to half the shell fits: 100 MB.
   const fs::path d = temp_dir("memory");
-  const CliRun r = run("build " + kSpot + " --height 400 --max-memory 500 -o " + (d / "out").string());
+  const CliRun r = run("build " + kSpot + " --height 400 --voxel 0.5 --max-memory 500 -o " + (d / "out").string());
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("use --voxel"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("--max-memory"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d / "out"));
-  // With --voxel 0 the cut coarsens to fit instead (not run here: a whole build).
+  const CliRun none = run("build " + kSpot + " --height 400 --max-memory 100 -o " + (d / "out").string());
+  EXPECT_EQ(none.code, 2) << none.out;
+  EXPECT_NE(none.out.find("not even 1.25 mm voxels"), std::string::npos) << none.out;
+  EXPECT_FALSE(fs::exists(d / "out"));
+  fs::remove_all(d);
+}
+
+TEST(Cli, EachSeparatePartOfTheModelGetsItsOwnFrame) {
+  // Two spots side by side, 0.28 of a spot's width apart (two figures on one file): the paper's
+  // one connected frame filled one and left the other's pieces without a peg. Each gets a frame.
+  const fs::path d = temp_dir("two-parts");
+  std::ifstream in(kSpot);
+  std::vector<std::string> verts, faces;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("v ", 0) == 0) verts.push_back(line);
+    if (line.rfind("f ", 0) == 0) faces.push_back(line);
+  }
+  ASSERT_EQ(verts.size(), 2930u);
+  {
+    std::ofstream out(d / "two.obj");
+    for (double dx : {0.0, 1.226})  // spot is 0.943 wide
+      for (const std::string& v : verts) {
+        std::istringstream is(v.substr(2));
+        double x = 0, y = 0, z = 0;
+        is >> x >> y >> z;
+        out << "v " << x + dx << ' ' << y << ' ' << z << '\n';
+      }
+    for (std::size_t copy = 0; copy < 2; ++copy)
+      for (const std::string& f : faces) {
+        std::istringstream is(f.substr(2));
+        out << 'f';
+        for (std::string w; is >> w;) out << ' ' << std::stoi(w.substr(0, w.find('/'))) + static_cast<int>(copy * verts.size());
+        out << '\n';
+      }
+  }
+  const CliRun r = run("frame " + (d / "two.obj").string() + " --height 300 -q -o " + (d / "out").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream rep(d / "out" / "frame-report.json");
+  const auto report = nlohmann::json::parse(rep);
+  const auto& placement = report["placement"];
+  EXPECT_EQ(placement["model_parts"].get<int>(), 2) << placement.dump();
+  EXPECT_EQ(placement["frame_pieces"].get<int>(), 2) << placement.dump();
+  const CliRun v = run("validate " + (d / "out").string() + " -q");
+  EXPECT_EQ(v.code, 0) << v.out;
   fs::remove_all(d);
 }
 

@@ -1,6 +1,7 @@
 // The paper's initialization (§3.1): fill the model's free region with a lattice of Zome cubes
 // whose edges are one blue strut, keeping every cube whose balls and struts all fit, then the
-// largest connected part of them.
+// largest connected part of them in each separate part of the model (a model of two figures
+// gets a frame in each: no strut can cross the outside between them).
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -13,6 +14,7 @@
 #include "zomefab/distance_field.hpp"
 #include "zomefab/free_region.hpp"
 #include "zomefab/mesh.hpp"
+#include "zomefab/mesh_parts.hpp"
 #include "zomefab/progress.hpp"
 #include "zomefab/status.hpp"
 
@@ -40,11 +42,14 @@ struct CubeLatticeOptions {
   // A distance field of this same mesh for the fast path of the free-region tests (answers
   // are the same); nullptr: exact queries only.
   const DistanceField* field = nullptr;
+  // The model's separate parts, built once by a caller that fills many times; nullptr: built
+  // from the mesh on each call.
+  const PartLocator* parts = nullptr;
 };
 
 struct CubeLatticeResult {
   Frame frame;
-  int cubes = 0;            // cubes in the kept (largest connected) part
+  int cubes = 0;            // cubes in the kept (largest connected per model part) parts
   int cubes_discarded = 0;  // valid cubes not connected to it
   int candidates = 0;       // placements (rotation × translation) tried
   int rotation_index = 0;   // which of options.rotations was chosen

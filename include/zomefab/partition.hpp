@@ -97,7 +97,7 @@ Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::
                                            const PartitionOptions& options = {});
 
 // Landings for the separate parts of `mesh` that hold none of `landings` (by triangle): a
-// lid beside its body, a loose part the frame, one connected structure, does not reach. Each
+// part too small to hold a frame of its own (each part that holds a cube has one). Each
 // such part gets landings at triangle centroids chosen farthest-first until every triangle lies
 // within `spacing_mm` of one (at least one per part), with ball = hole = -1 and reach 0: the
 // partition cuts the part into pieces that fit the printer like any other, and they have no peg

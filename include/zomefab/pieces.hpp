@@ -16,7 +16,10 @@ namespace zomefab {
 
 struct PieceCutOptions {
   double thickness_mm = 2.5;  // the shell's; > 0
-  double voxel_mm = 0.5;      // > 0, at most thickness / 2; 0 = the finest of 0.5 mm that fits max_voxels
+  // > 0, at most thickness / 2; 0 (the default) = 0.5 mm, or the finest voxel that fits
+  // max_voxels when 0.5 mm does not (a 600 mm rocker-arm: 0.54 mm), so a usable model is not
+  // refused for its size; a size given is kept or refused.
+  double voxel_mm = 0;
   // Gap between neighbouring pieces, >= 0 and < thickness: the nominal gap at the surface;
   // below it the gap is between 1 and ~1.75 kerfs (see cut_pieces.cpp). 0.3 mm: a glue gap for
   // FDM pieces; measured on bunny at 400 mm with 0.5 mm voxels, no neighbours cross at 0.3 or

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "zomefab/frame.hpp"
+#include "zomefab/mesh_parts.hpp"
 #include "zomefab/surface_query.hpp"
 #include "zomefab/status.hpp"
 
@@ -32,11 +33,15 @@ struct ValidationReport {
 struct FrameChecks {
   bool free_region = true;  // needs a surface
   bool connected = true;
+  // The model's separate parts: each may hold one connected piece of the frame (no strut can
+  // cross the outside between two). nullptr: the frame must be one connected piece.
+  const PartLocator* parts = nullptr;
   int max_listed = 50;      // problems listed per kind before "... and N more"
 };
 
 // Parts are real, in the holes their vectors say, no hole used twice, no duplicate balls,
-// no collisions, inside the free region (if `surface` is given), one connected frame.
+// no collisions, inside the free region (if `surface` is given), one connected frame (or one per
+// separate part of the model, given `checks.parts`).
 ValidationReport validate_frame(const Frame& frame, const SurfaceDistance* surface, const FrameChecks& checks = {});
 
 // Reads DIR/frame.json, model.stl, frame.vZome, frame.vef, bom.csv, bom.json and checks the

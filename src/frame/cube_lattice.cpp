@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <numeric>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -34,10 +35,12 @@ struct Candidate {
   int discarded = 0;
 };
 
-// The lattice nodes and cubes for one translation; returns the largest connected set of cubes.
+// The lattice nodes and cubes for one translation; returns the largest connected set of cubes in
+// each separate part of the model (`parts`; nullptr: one part), since no strut joins two parts.
 // With `first_only`, stops at the first cube that fits (for the smallest-size search).
 Candidate fill(const FreeRegion& region, const CubeLatticeOptions& opt, const Eigen::Matrix3d& rot,
-               const Eigen::Vector3d& origin, double edge_mm, const Eigen::AlignedBox3d& bbox, bool first_only = false) {
+               const Eigen::Vector3d& origin, double edge_mm, const Eigen::AlignedBox3d& bbox,
+               const PartLocator* parts, bool first_only = false) {
   // Lattice range covering the model's box, in lattice coordinates.
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
   for (int c = 0; c < 8; ++c) {
@@ -105,23 +108,38 @@ Candidate fill(const FreeRegion& region, const CubeLatticeOptions& opt, const Ei
       if (r != root) parent[static_cast<std::size_t>(r)] = root;
     }
   }
-  // Balls per component, counting each used node once.
+  // Balls per component, counting each used node once, and the model part each component is in
+  // (of its first ball: a component's balls are all in one part).
   std::vector<std::uint8_t> used(box.size(), 0);
   std::vector<int> balls_in(box.size(), 0);
+  std::map<int, int> part_of_root;
   for (const auto& q : cubes)
     for (const auto& c : kCorner) {
       const std::size_t id = box.index(q[0] + c[0], q[1] + c[1], q[2] + c[2]);
       if (!used[id]) {
         used[id] = 1;
-        ++balls_in[static_cast<std::size_t>(find(static_cast<int>(id)))];
+        const int root = find(static_cast<int>(id));
+        ++balls_in[static_cast<std::size_t>(root)];
+        if (!part_of_root.count(root))
+          part_of_root[root] = parts && parts->parts() > 1 ? parts->part_of(node_mm(q[0] + c[0], q[1] + c[1], q[2] + c[2])) : 0;
       }
     }
   Candidate out;
   if (cubes.empty()) return out;
-  const auto best = static_cast<int>(std::max_element(balls_in.begin(), balls_in.end()) - balls_in.begin());
-  out.balls = balls_in[static_cast<std::size_t>(best)];
+  // Per part, the component with the most balls (ties: the lowest root, as one part always did).
+  std::map<int, int> best_of_part;  // part -> root
+  for (const auto& [root, part] : part_of_root) {
+    const auto it = best_of_part.find(part);
+    if (it == best_of_part.end() || balls_in[static_cast<std::size_t>(root)] > balls_in[static_cast<std::size_t>(it->second)])
+      best_of_part[part] = root;
+  }
+  std::vector<std::uint8_t> kept(box.size(), 0);
+  for (const auto& [part, root] : best_of_part) {
+    kept[static_cast<std::size_t>(root)] = 1;
+    out.balls += balls_in[static_cast<std::size_t>(root)];
+  }
   for (const auto& q : cubes) {
-    if (find(static_cast<int>(box.index(q[0], q[1], q[2]))) == best)
+    if (kept[static_cast<std::size_t>(find(static_cast<int>(box.index(q[0], q[1], q[2]))))])
       out.cubes.push_back(q);
     else
       ++out.discarded;
@@ -146,6 +164,9 @@ Result<CubeLatticeResult> cube_lattice_frame(const TriangleMesh& mesh, const Sur
   if (options.box) bbox = bbox.intersection(*options.box);
   if (bbox.isEmpty()) return make_error(ErrorCode::kTooSmall, "the box to fill is empty");
   const FreeRegion region(surface, options.free_region, options.field);
+  std::optional<PartLocator> own_parts;
+  const PartLocator* parts = options.parts;
+  if (!parts) parts = &own_parts.emplace(mesh);
   const double edge_mm = part->length_mm;
   const int steps = options.offset_steps;
 
@@ -171,7 +192,7 @@ Result<CubeLatticeResult> cube_lattice_frame(const TriangleMesh& mesh, const Sur
         const Eigen::Vector3d frac(n / (steps * steps), (n / steps) % steps, n % steps);
         origin = bbox.min() + rot * (edge_mm / steps * frac);
       }
-      Candidate cand = fill(region, options, rot, origin, edge_mm, bbox);
+      Candidate cand = fill(region, options, rot, origin, edge_mm, bbox, parts);
       ++tried;
       if (cand.balls > best.balls) {
         best = std::move(cand);
@@ -266,7 +287,7 @@ Result<double> smallest_scale_for_one_cube(const TriangleMesh& unit_mesh, double
         for (int b = 0; b < steps; ++b)
           for (int c = 0; c < steps; ++c) {
             const Eigen::Vector3d origin = bbox.min() + rot * (part->length_mm / steps * Eigen::Vector3d(a, b, c));
-            if (!fill(region, options, rot, origin, part->length_mm, bbox, true).cubes.empty()) return true;
+            if (!fill(region, options, rot, origin, part->length_mm, bbox, nullptr, true).cubes.empty()) return true;
           }
     return false;
   };

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
+#include <set>
 #include <unordered_map>
 
 #include "zomefab/collision.hpp"
@@ -202,7 +204,13 @@ Result<SegmentFillResult> fill_segments(const Frame& base, const TriangleMesh& m
     }
   }
 
-  // Join every piece to the piece holding the base frame, by one strut or two.
+  // Join every piece to a piece holding the base frame, by one strut or two. The base frame has
+  // one piece per separate part of the model (cube_lattice.hpp); its balls come first.
+  const auto base_roots = [&](const std::vector<int>& comp) {
+    std::set<int> roots;
+    for (std::size_t i = 0; i < base.balls.size(); ++i) roots.insert(comp[i]);
+    return roots;
+  };
   const std::vector<StrutPart> parts = catalogue(options.join_parts);
   std::vector<GVec3> step;
   for (const Hole& h : holes())
@@ -212,15 +220,15 @@ Result<SegmentFillResult> fill_segments(const Frame& base, const TriangleMesh& m
   while (progress) {
     progress = false;
     const std::vector<int> comp = components(as.frame());
-    const int main = comp[0];  // base ball 0 is in the main piece
+    const std::set<int> main = base_roots(comp);
     std::map<int, std::vector<int>> pieces;
     for (std::size_t i = 0; i < comp.size(); ++i)
-      if (comp[i] != main) pieces[comp[i]].push_back(static_cast<int>(i));
+      if (!main.count(comp[i])) pieces[comp[i]].push_back(static_cast<int>(i));
     if (pieces.empty()) break;
     std::vector<std::vector<int>> order;
     for (auto& [root, balls] : pieces) order.push_back(balls);
     std::stable_sort(order.begin(), order.end(), [](const auto& x, const auto& y) { return x.size() > y.size(); });
-    const auto in_main = [&](int b) { return comp[static_cast<std::size_t>(b)] == main; };
+    const auto in_main = [&](int b) { return main.count(comp[static_cast<std::size_t>(b)]) > 0; };
     for (const auto& piece : order) {
       bool joined = false;
       for (int b : piece) {
@@ -268,9 +276,10 @@ Result<SegmentFillResult> fill_segments(const Frame& base, const TriangleMesh& m
     }
   }
 
-  // Keep the main piece only.
+  // Keep the base frame's pieces only.
   const Frame& f = as.frame();
   const std::vector<int> comp = components(f);
+  const std::set<int> main = base_roots(comp);
   Frame kept;
   kept.transform = f.transform;
   kept.geometry = f.geometry;
@@ -278,7 +287,7 @@ Result<SegmentFillResult> fill_segments(const Frame& base, const TriangleMesh& m
   std::vector<int> id(f.balls.size(), -1);
   std::map<int, int> dropped;
   for (std::size_t i = 0; i < f.balls.size(); ++i) {
-    if (comp[i] == comp[0]) id[i] = kept.add_ball(f.balls[i].position);
+    if (main.count(comp[i])) id[i] = kept.add_ball(f.balls[i].position);
     else ++dropped[comp[i]];
   }
   for (const Strut& s : f.struts)

@@ -79,8 +79,9 @@ double build_memory_limit_mb(const BuildJobOptions& o) {
 namespace {
 // Before minutes of frame and partition work: the cut's band at the requested voxel must fit
 // the memory limit (and the cut's own voxel limit). The surface area is the input's, scaled (a
-// repair changes it by little). Returns the voxel budget for the cut.
-Result<double> cut_voxel_budget(const BuildJobOptions& o, double thickness) {
+// repair changes it by little). Returns the voxel budget for the cut; `note` says when voxel 0
+// (the default) will cut coarser than 0.5 mm to fit.
+Result<double> cut_voxel_budget(const BuildJobOptions& o, double thickness, std::string& note) {
   const double limit_mb = build_memory_limit_mb(o);
   const double budget = std::min(o.cut.max_voxels, limit_mb * 1e6 / kCutBytesPerVoxel);
   Result<TriangleMesh> mesh = read_mesh(o.frame.model);
@@ -102,7 +103,11 @@ Result<double> cut_voxel_budget(const BuildJobOptions& o, double thickness) {
   double fits = h;
   while (piece_band_voxels(area, thickness, fits) > budget && fits < thickness / 2) fits = std::min(thickness / 2, fits * 1.02);
   const bool can = piece_band_voxels(area, thickness, fits) <= budget;
-  if (o.cut.voxel_mm == 0 && can) return budget;  // voxel 0: the cut coarsens to fit
+  if (o.cut.voxel_mm == 0 && can) {  // voxel 0: the cut coarsens to fit
+    note = fmt::format("the shell's {:.2f} m² at {:.2f} mm voxels would be about {:.3g} voxels, over the limit of {:.3g}: cutting at about {:.2f} mm voxels",
+                       area / 1e6, h, voxels, budget, fits);
+    return budget;
+  }
   const std::string need = fmt::format("the shell's {:.2f} m² at {:.2f} mm voxels is about {:.3g} voxels, {:.1f} GB; the limit is {:.3g} voxels ({:.1f} GB of memory{})",
                                        area / 1e6, h, voxels, voxels * kCutBytesPerVoxel / 1e9, budget, limit_mb / 1e3,
                                        o.max_memory_mb > 0 ? ", --max-memory" : ": 85 % of this machine's");
@@ -120,8 +125,10 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   const auto t0 = Clock::now();
   BuildJobResult out;
   const double thickness = o.frame.lattice.free_region.shell_thickness_mm;
-  Result<double> voxel_budget = cut_voxel_budget(o, thickness);
+  std::string voxel_note;
+  Result<double> voxel_budget = cut_voxel_budget(o, thickness, voxel_note);
   if (!voxel_budget) return voxel_budget.error();
+  if (!voxel_note.empty()) say(voxel_note);
   FrameJobOptions fo = o.frame;
   fo.coverage.shell_thickness_mm = thickness;
   auto frame = run_frame_job(fo, progress, stage);

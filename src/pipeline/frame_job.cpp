@@ -140,6 +140,8 @@ Result<FrameJobResult> run_frame_job(const FrameJobOptions& o, const ProgressFn&
   // scoring each candidate's best lattice by the energy; plain runs keep the model's axes.
   CubeLatticeOptions lattice = o.lattice;
   lattice.field = field;
+  const PartLocator parts(mesh);  // a frame in each separate part of the model
+  lattice.parts = &parts;
   if (o.optimize && o.placement_rotations > 1) lattice.rotations = spread_rotations(o.placement_rotations);
   say(fmt::format("scaled by {:.6g} (file units to mm); filling with {} cubes in {} orientation(s)", out.model.scale,
                   lattice.cube_part, lattice.rotations.size()));
@@ -180,6 +182,7 @@ Result<FrameJobResult> run_frame_job(const FrameJobOptions& o, const ProgressFn&
     // A coarser search than the fill itself (the answer is a hint): 12 orientations.
     search.rotations = spread_rotations(12);
     search.field = nullptr;
+    search.parts = nullptr;  // of the other mesh; the one-cube search needs none
     auto min_scale = smallest_scale_for_one_cube(unit, out.model.scale, search);
     const auto& box = out.model.input_report.bbox;
     const Eigen::Vector3d ext = box.max() - box.min();
@@ -245,7 +248,9 @@ Result<FrameJobResult> run_frame_job(const FrameJobOptions& o, const ProgressFn&
   // Never write a frame the validator would refuse.
   say("checking the frame");
   const auto t3 = Clock::now();
-  const ValidationReport check = validate_frame(out.frame, &surface);
+  FrameChecks frame_checks;
+  frame_checks.parts = &parts;
+  const ValidationReport check = validate_frame(out.frame, &surface, frame_checks);
   if (!check.ok()) {
     std::string what;
     for (std::size_t i = 0; i < std::min<std::size_t>(3, check.problems.size()); ++i) what += "; " + check.problems[i];
@@ -275,7 +280,9 @@ Result<FrameJobResult> run_frame_job(const FrameJobOptions& o, const ProgressFn&
                      {"rotation", matrix(frame.transform.rotation)},
                      {"translation_mm", vec3(frame.transform.translation)},
                      {"initial_cubes", best->cubes},
-                     {"cubes_discarded", best->cubes_discarded}}},
+                     {"cubes_discarded", best->cubes_discarded},
+                     {"model_parts", parts.parts()},
+                     {"frame_pieces", frame.component_count()}}},
       {"energy", {{"mode", distance_mode_name(energy.mode)},
                   {"weights", {{"dist", energy.weights.dist}, {"reg", energy.weights.reg}, {"val", energy.weights.val}, {"sim", energy.weights.sim}}},
                   {"d_norm_mm", energy.d_norm_mm},

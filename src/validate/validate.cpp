@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <numeric>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -134,7 +135,25 @@ ValidationReport validate_frame(const Frame& f, const SurfaceDistance* surface, 
 
   if (checks.connected && nb > 0) {
     const int c = f.component_count();
-    if (c != 1) p.add("disconnected", fmt::format("the frame falls apart into {} pieces", c));
+    if (checks.parts && checks.parts->parts() > 1) {
+      // One connected piece per separate part of the model, none with two: balls in one part
+      // that no strut path joins.
+      std::vector<int> parent(f.balls.size());
+      std::iota(parent.begin(), parent.end(), 0);
+      const auto find = [&](int x) {
+        while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+        return x;
+      };
+      for (const Strut& s : f.struts) parent[static_cast<std::size_t>(find(s.ball_a))] = find(s.ball_b);
+      std::map<int, std::set<int>> pieces_in_part;
+      for (int i = 0; i < nb; ++i) pieces_in_part[checks.parts->part_of(f.ball_mm(i))].insert(find(i));
+      for (const auto& [part, roots] : pieces_in_part)
+        if (roots.size() > 1)
+          p.add("disconnected", part < 0 ? fmt::format("{} pieces of the frame are in no part of the model", roots.size())
+                                         : fmt::format("the frame falls apart into {} pieces within part {} of the model", roots.size(), part + 1));
+    } else if (c != 1) {
+      p.add("disconnected", fmt::format("the frame falls apart into {} pieces", c));
+    }
   }
   p.finish();
   return rep;
@@ -519,8 +538,11 @@ Result<ValidationReport> validate_folder(const std::filesystem::path& dir) {
   if (Status st = check_usable(mrep); !st) return make_error(st.error().code, "model.stl: " + st.error().message);
   const TriangleMesh outward = oriented_outward(*model, mrep);
   const SurfaceDistance surface(outward);
+  const PartLocator parts(outward);
+  FrameChecks frame_checks;
+  frame_checks.parts = &parts;
 
-  ValidationReport rep = validate_frame(f, &surface);
+  ValidationReport rep = validate_frame(f, &surface, frame_checks);
 
   for (const char* name : {"frame.vZome", "frame.vef"}) {
     const auto text = read_text_file(dir / name);
