@@ -139,6 +139,7 @@ TEST(Pieces, ACutLeansAlongTheMotionOfThePieceThatGoesOnLater) {
   // needs no lean.
   const TriangleMesh m = make_grid_box({-40, -30, -10}, {40, 30, 10}, 2);
   PieceCutOptions o;
+  o.voxel_mm = 0.5;  // the tolerances below are one voxel
   o.kerf_mm = 0.3;
   const auto labels = sector_labels(m, false);
   const double tilt = 30 * 3.14159265358979323846 / 180;
@@ -247,6 +248,7 @@ TEST(Pieces, ThinPlateIsThickenedToTheMinimumFeature) {
   const TriangleMesh m = make_grid_box({0, 0, 0}, {30, 30, 0.3}, 1.0);
   const std::vector<int> one(m.triangles.size(), 0);
   PieceCutOptions o;
+  o.voxel_mm = 0.5;  // the tolerance below is in voxels
   o.min_feature_mm = 0.8;
   auto cut = cut_pieces(m, one, 1, o);
   ASSERT_TRUE(cut) << cut.error().message;
@@ -358,6 +360,7 @@ TEST(Pieces, SnappingKeepsACubesCornersSharp) {
   const TriangleMesh m = make_grid_box({0.13, 0.21, 0.37}, {30.13, 30.21, 30.37}, 1.0);  // off the voxel grid
   const std::vector<int> one(m.triangles.size(), 0);
   PieceCutOptions o;
+  o.voxel_mm = 0.5;  // the bounds below are in voxels
   o.snap_to_input = false;
   auto rounded = cut_pieces(m, one, 1, o);
   o.snap_to_input = true;
