@@ -6,6 +6,6 @@ target_compile_definitions(zomefab_bench PRIVATE ZOMEFAB_SHARED_DIR="${PROJECT_S
 add_executable(zomefab_shapes corpus_shapes.cpp)
 target_include_directories(zomefab_shapes PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(zomefab_shapes PRIVATE zomefab_core OpenVDB::openvdb TBB::tbb)
-# The generated corpus models must come out closed, manifold, one part and usable (the program
+# The generated corpus models must come out closed, manifold and usable (one part each but the two-part pair and plinth) (the program
 # says which is not and exits 1): a winding slip in a primitive is caught here, not in a corpus run.
 add_test(NAME CorpusShapes.GeneratedModelsAreUsable COMMAND zomefab_shapes ${CMAKE_CURRENT_BINARY_DIR}/generated_shapes)

@@ -2,7 +2,7 @@
 // "Generated models") as OBJ files into DIR. They stand in for the models users bring that the
 // shared set lacks: limbs pressed against a body and a tail along the back a few shell
 // thicknesses away (the squirrel of issue 10), handles (genus 2 and 3), thin fins and ears, flat
-// bases and sharp-edged CAD parts with holes; and creatures drawn from a seed, which nobody chose. Organic shapes are signed-distance functions meshed
+// bases and sharp-edged CAD parts with holes; and creatures drawn from a seed, which nobody chose; and models of two separate parts (two figures, a figure on a plinth). Organic shapes are signed-distance functions meshed
 // by OpenVDB (closed, manifold, bumpy like a scan); CAD parts are unions of grid cells
 // (tests/shapes.hpp), with exact flat faces and sharp edges. Deterministic: the creatures' randomness is seeded.
 #include <openvdb/openvdb.h>
@@ -256,6 +256,35 @@ TriangleMesh creature(unsigned seed) {
   return mesh_implicit(sdf, lo - V::Constant(4), hi + V::Constant(4), 2.5);
 }
 
+// Models of separate parts, as users have them: two figures in one file, a statue on a plinth
+// it only stands on. Each part is its own closed surface; no strut can join them.
+TriangleMesh apart(TriangleMesh a, const TriangleMesh& b, const V& shift) {
+  const int base = static_cast<int>(a.vertices.size());
+  for (const V& v : b.vertices) a.vertices.push_back(v + shift);
+  for (const auto& t : b.triangles) a.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  return a;
+}
+
+Eigen::AlignedBox3d bounds(const TriangleMesh& m) {
+  Eigen::AlignedBox3d b;
+  for (const V& v : m.vertices) b.extend(v);
+  return b;
+}
+
+TriangleMesh pair() {  // creatures 1 and 4 side by side along x, 40 mm apart
+  const TriangleMesh a = creature(1), b = creature(4);
+  const double dx = bounds(a).max().x() + 40 - bounds(b).min().x();
+  return apart(a, b, V(dx, 0, 0));
+}
+
+TriangleMesh plinth() {  // creature 3 standing 1 mm above a separate 60 mm plinth
+  const TriangleMesh c = creature(3);
+  const Eigen::AlignedBox3d b = bounds(c);
+  const TriangleMesh base = zomefab::test::make_box(V(b.min().x() - 20, b.min().y() - 20, b.min().z() - 61),
+                                                    V(b.max().x() + 20, b.max().y() + 20, b.min().z() - 1));
+  return apart(c, base, V::Zero());
+}
+
 // Primitives as CAD programs export them: few, long triangles (a cube of 12; a cylinder of 64
 // strips 300 mm long with fanned caps; poles of slivers on a UV sphere), which the partition and
 // its seams meet on nothing else here.
@@ -362,6 +391,8 @@ int main(int argc, char** argv) {
       {"creature2", "a creature drawn at random, seed 2", [] { return creature(2); }},
       {"creature3", "a creature drawn at random, seed 3", [] { return creature(3); }},
       {"creature4", "a creature drawn at random, seed 4", [] { return creature(4); }},
+      {"pair", "creatures 1 and 4 side by side, 40 mm apart (two parts)", pair},
+      {"plinth", "creature 3 standing 1 mm above a separate plinth (two parts)", plinth},
   };
   int failed = 0;
   for (const auto& s : shapes) {

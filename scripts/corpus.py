@@ -11,7 +11,8 @@ Usage: scripts/corpus.py OUT [--heights 300,400,600] [--printers ultimaker3,prus
 off the body, a genus-2 pretzel on a base, a fish with thin fins, a hare with long ears, an
 L-bracket and a hollow housing: the cases the shared set lacks; and a cube, a cylinder, a UV sphere and
 a torus of few long triangles, as CAD programs export primitives; and four creatures drawn
-from seeds 1-4, a body, head and limbs at random, which nobody chose) instead of the shared ones:
+from seeds 1-4, a body, head and limbs at random, which nobody chose; and models of separate
+parts: two creatures side by side, a creature standing on a separate plinth) instead of the shared ones:
 `build/bench/zomefab_shapes OUT/shapes` writes them first (--shapes-bin to use another).
 Models are looked up in ../shared/meshes unless the name holds a "/"; records name the file.
 
@@ -52,7 +53,7 @@ COMMIT = checkout_commit()
 
 
 GENERATED = ["squirrel.obj", "pretzel.obj", "fish.obj", "hare.obj", "bracket.obj", "housing.obj", "cube.obj", "cylinder.obj", "sphere.obj",
-             "ring.obj", "creature1.obj", "creature2.obj", "creature3.obj", "creature4.obj"]
+             "ring.obj", "creature1.obj", "creature2.obj", "creature3.obj", "creature4.obj", "pair.obj", "plinth.obj"]
 
 
 def run_one(binary, path, height, printer, extra, out, keep):

@@ -61,6 +61,8 @@ struct Frame {
   std::map<std::string, int> part_counts() const;
   // Connected components of the ball/strut graph (0 for an empty frame).
   int component_count() const;
+  // Each ball's component, numbered 0, 1, ... in the order of their first ball.
+  std::vector<int> ball_components() const;
   std::vector<int> valence() const;
 };
 

@@ -1,5 +1,6 @@
 #include "zomefab/frame.hpp"
 
+#include <algorithm>
 #include <numeric>
 
 namespace zomefab {
@@ -27,22 +28,27 @@ std::map<std::string, int> Frame::part_counts() const {
   return out;
 }
 
-int Frame::component_count() const {
+std::vector<int> Frame::ball_components() const {
   std::vector<int> parent(balls.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int x) {
     while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
     return x;
   };
-  int components = static_cast<int>(balls.size());
-  for (const Strut& s : struts) {
-    const int ra = find(s.ball_a), rb = find(s.ball_b);
-    if (ra != rb) {
-      parent[static_cast<std::size_t>(ra)] = rb;
-      --components;
-    }
+  for (const Strut& s : struts) parent[static_cast<std::size_t>(find(s.ball_a))] = find(s.ball_b);
+  std::vector<int> id(balls.size(), -1), out(balls.size());
+  int next = 0;
+  for (std::size_t i = 0; i < balls.size(); ++i) {
+    int& c = id[static_cast<std::size_t>(find(static_cast<int>(i)))];
+    if (c < 0) c = next++;
+    out[i] = c;
   }
-  return components;
+  return out;
+}
+
+int Frame::component_count() const {
+  const std::vector<int> c = ball_components();
+  return c.empty() ? 0 : *std::max_element(c.begin(), c.end()) + 1;
 }
 
 std::vector<int> Frame::valence() const {

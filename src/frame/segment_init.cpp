@@ -128,19 +128,6 @@ class Assembly {
   std::vector<std::uint64_t> holes_;
 };
 
-std::vector<int> components(const Frame& f) {
-  std::vector<int> parent(f.balls.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto find = [&](int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-    return x;
-  };
-  for (const Strut& s : f.struts) parent[static_cast<std::size_t>(find(s.ball_a))] = find(s.ball_b);
-  std::vector<int> out(f.balls.size());
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = find(static_cast<int>(i));
-  return out;
-}
-
 }  // namespace
 
 Result<SegmentFillResult> fill_segments(const Frame& base, const TriangleMesh& mesh, const SurfaceDistance& surface,
@@ -219,7 +206,7 @@ Result<SegmentFillResult> fill_segments(const Frame& base, const TriangleMesh& m
   bool progress = true;
   while (progress) {
     progress = false;
-    const std::vector<int> comp = components(as.frame());
+    const std::vector<int> comp = as.frame().ball_components();
     const std::set<int> main = base_roots(comp);
     std::map<int, std::vector<int>> pieces;
     for (std::size_t i = 0; i < comp.size(); ++i)
@@ -278,7 +265,7 @@ Result<SegmentFillResult> fill_segments(const Frame& base, const TriangleMesh& m
 
   // Keep the base frame's pieces only.
   const Frame& f = as.frame();
-  const std::vector<int> comp = components(f);
+  const std::vector<int> comp = f.ball_components();
   const std::set<int> main = base_roots(comp);
   Frame kept;
   kept.transform = f.transform;

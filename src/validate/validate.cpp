@@ -10,7 +10,6 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <numeric>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -138,15 +137,9 @@ ValidationReport validate_frame(const Frame& f, const SurfaceDistance* surface, 
     if (checks.parts && checks.parts->parts() > 1) {
       // One connected piece per separate part of the model, none with two: balls in one part
       // that no strut path joins.
-      std::vector<int> parent(f.balls.size());
-      std::iota(parent.begin(), parent.end(), 0);
-      const auto find = [&](int x) {
-        while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-        return x;
-      };
-      for (const Strut& s : f.struts) parent[static_cast<std::size_t>(find(s.ball_a))] = find(s.ball_b);
+      const std::vector<int> piece = f.ball_components();
       std::map<int, std::set<int>> pieces_in_part;
-      for (int i = 0; i < nb; ++i) pieces_in_part[checks.parts->part_of(f.ball_mm(i))].insert(find(i));
+      for (int i = 0; i < nb; ++i) pieces_in_part[checks.parts->part_of(f.ball_mm(i))].insert(piece[static_cast<std::size_t>(i)]);
       for (const auto& [part, roots] : pieces_in_part)
         if (roots.size() > 1)
           p.add("disconnected", part < 0 ? fmt::format("{} pieces of the frame are in no part of the model", roots.size())
