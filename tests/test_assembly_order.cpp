@@ -1,6 +1,7 @@
 // Swept motion and the assembly order (connect.hpp): boxes whose blocking relation is known.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include "connect/sweep_grid.hpp"
 #include "shapes.hpp"
 #include "zomefab/connect.hpp"
+#include "zomefab/surface_query.hpp"
 
 namespace zomefab {
 namespace {
@@ -34,6 +36,42 @@ TEST(Sweep, TheNearestBlockingRayIsHowFarOutThePiecesFirstMeet) {
   ASSERT_GT(h.rays, 0u);
   EXPECT_NEAR(h.nearest_mm, 8.0, 1e-9);
   EXPECT_TRUE(std::isinf(sweep_blocked(b, -Eigen::Vector3d::UnitZ(), a).nearest_mm));  // nothing below
+}
+
+// Every ray from every vertex, no box or shadow to skip any: what sweep_blocked must count.
+std::size_t rays_from_every_vertex(const TriangleMesh& moving, const Eigen::Vector3d& dir, const TriangleMesh& still) {
+  const SurfaceRaycaster to_still(still), to_moving(moving);
+  std::size_t hits = 0;
+  for (const auto& v : moving.vertices) hits += to_still.first_hit(v, dir).has_value();
+  for (const auto& v : still.vertices) hits += to_moving.first_hit(v, -dir).has_value();
+  return hits;
+}
+
+TEST(Sweep, CountsTheRaysEveryVertexWouldCast) {
+  // Fine meshes (the shadow grid is built: many candidate rays) coming in along tilted
+  // directions past, onto and through an ellipsoid: the skipped rays are only those that miss.
+  const TriangleMesh ball = test::make_ellipsoid({0, 0, 0}, {12, 9, 7}, 4);
+  const TriangleMesh slab = make_fine_box({-20, -4, 9}, {20, 4, 12}, 24);
+  int blocked = 0, free = 0;
+  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, 0, 1), Eigen::Vector3d(-1, 2, 1), Eigen::Vector3d(0.3, 0.2, -1),
+                                   Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0.05)}) {
+    const Eigen::Vector3d u = d.normalized();
+    for (const auto& [moving, still] : {std::pair{&slab, &ball}, std::pair{&ball, &slab}}) {
+      const std::size_t expected = rays_from_every_vertex(*moving, u, *still);
+      const SweepHit h = sweep_blocked(*moving, u, *still);
+      EXPECT_EQ(h.rays, expected) << u.transpose();
+      // The yes-or-no form agrees.
+      const SurfaceRaycaster mr(*moving), sr(*still);
+      Eigen::AlignedBox3d mb, sb;
+      for (const auto& v : moving->vertices) mb.extend(v);
+      for (const auto& v : still->vertices) sb.extend(v);
+      EXPECT_EQ(sweep_blocked(*moving, mb, mr, u, *still, sb, sr, 1, true).rays > 0, expected > 0);
+      (expected > 0 ? blocked : free) += 1;
+    }
+  }
+  // Both kinds of case were tested.
+  EXPECT_GT(blocked, 2);
+  EXPECT_GT(free, 2);
 }
 
 TEST(AssemblyOrder, APieceThatStandsInAnothersWayGoesOnAfterIt) {

@@ -7,11 +7,13 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <map>
 #include <memory>
 #include <set>
 #include <tuple>
+#include <unordered_map>
 
 #include "connect/sweep_grid.hpp"
 #include "zomefab/boolean.hpp"
@@ -64,81 +66,88 @@ Result<TriangleMesh> fuse_whole(const Frame& frame, const PegPlanner& planner, i
   return fuse(frame, piece, pc, shape);
 }
 
-// A mesh with what the sweep tests need of it.
+// A mesh with what the sweep tests need of it, named by its content: the same triangles give
+// the same name, so a test is run once however often a piece goes back to a solid it had.
 struct Swept {
-  const TriangleMesh* mesh = nullptr;
+  TriangleMesh mesh;
   Eigen::AlignedBox3d box;
   std::unique_ptr<SurfaceRaycaster> rays;
   int stride = 1;  // for sampled tests
-  void set(const TriangleMesh& m, int samples) {
-    mesh = &m;
-    box.setEmpty();
+  std::uint64_t name = 0;
+  Swept(const TriangleMesh& m, int samples) : mesh(m), rays(std::make_unique<SurfaceRaycaster>(m)) {
     for (const auto& v : m.vertices) box.extend(v);
-    rays = std::make_unique<SurfaceRaycaster>(m);
     stride = std::max<int>(1, static_cast<int>(m.vertices.size()) / std::max(1, samples));
+    name = content_name(m);
+  }
+  // FNV-1a over the vertices' bits and the triangles.
+  static std::uint64_t content_name(const TriangleMesh& m) {
+    std::uint64_t h = 1469598103934665603ull;
+    const auto mix = [&h](const void* data, std::size_t bytes) {
+      const auto* c = static_cast<const unsigned char*>(data);
+      for (std::size_t i = 0; i < bytes; ++i) h = (h ^ c[i]) * 1099511628211ull;
+    };
+    for (const auto& v : m.vertices) mix(v.data(), 3 * sizeof(double));
+    for (const auto& t : m.triangles) mix(t.data(), 3 * sizeof(int));
+    const std::size_t sizes[2] = {m.vertices.size(), m.triangles.size()};
+    mix(sizes, sizeof sizes);
+    return h;
   }
 };
 
 // The blocking relation of the order, kept as pieces change: a test is (moving piece, its
 // direction hole, still piece), exact (the piece with its pegs, every vertex) or sampled (the
-// bare piece, about `samples` vertices: a screen for directions not yet chosen); results are
-// cached and a piece's entries dropped when its solid changes.
+// bare piece, about `samples` vertices: a screen for directions not yet chosen). Results are
+// cached by the two solids' contents, so a change undone (or a piece glued bare, whose solid
+// is the bare piece's) finds its tests done; a change costs a new ray tree only for a solid not
+// seen as a piece's current one.
 class Blocking {
  public:
   Blocking(const std::vector<TriangleMesh>& bare, const std::vector<TriangleMesh>& solids, const Frame& frame, int samples)
       : frame_(frame), samples_(samples), bare_(bare.size()), solid_(solids.size()) {
     tbb::parallel_for(std::size_t{0}, bare.size(), [&](std::size_t i) {
-      bare_[i].set(bare[i], samples);
-      solid_[i].set(solids[i], samples);
+      bare_[i] = std::make_shared<const Swept>(bare[i], samples);
+      solid_[i] = bare_[i]->name == Swept::content_name(solids[i]) ? bare_[i] : std::make_shared<const Swept>(solids[i], samples);
     });
   }
-  // The tests a piece's solid was in, set aside when it changes (put back if the change is undone).
+  // What solid_changed replaced, for restore.
   struct Entries {
-    std::map<std::tuple<int, int, int>, char> exact, sampled;
+    std::shared_ptr<const Swept> old;
   };
   Entries solid_changed(int p, const TriangleMesh& m) {
-    solid_[static_cast<std::size_t>(p)].set(m, samples_);
-    Entries out;
-    for (auto it = exact_.begin(); it != exact_.end();)
-      if (std::get<0>(it->first) == p || std::get<2>(it->first) == p)
-        out.exact.insert(*it), it = exact_.erase(it);
-      else
-        ++it;
-    for (auto it = sampled_.begin(); it != sampled_.end();)
-      if (std::get<2>(it->first) == p)
-        out.sampled.insert(*it), it = sampled_.erase(it);
-      else
-        ++it;
+    const auto up = static_cast<std::size_t>(p);
+    Entries out{solid_[up]};
+    const std::uint64_t name = Swept::content_name(m);
+    if (name == solid_[up]->name) return out;
+    solid_[up] = name == bare_[up]->name ? bare_[up] : std::make_shared<const Swept>(m, samples_);
     return out;
   }
-  // Undoes solid_changed(p, ...): p's old solid and its tests back.
-  void restore(int p, const TriangleMesh& m, Entries kept) {
-    solid_changed(p, m);
-    exact_.merge(kept.exact);
-    sampled_.merge(kept.sampled);
-  }
+  // Undoes solid_changed(p, ...): p's old solid back.
+  void restore(int p, Entries kept) { solid_[static_cast<std::size_t>(p)] = std::move(kept.old); }
   Eigen::Vector3d dir(int d) const { return push_direction(frame_, d); }
   // Whether i's box (bare, or with its pegs) swept along hole d meets j's (with its pegs).
   bool meet(int i, int d, int j, bool exact = false) const {
-    return swept_boxes_meet((exact ? solid_ : bare_)[static_cast<std::size_t>(i)].box, dir(d), solid_[static_cast<std::size_t>(j)].box);
+    return swept_boxes_meet((exact ? solid_ : bare_)[static_cast<std::size_t>(i)]->box, dir(d), solid_[static_cast<std::size_t>(j)]->box);
   }
   // Runs the uncached tests among `tests` (i, d, j) in parallel.
   void run(const std::vector<std::tuple<int, int, int>>& tests, bool exact) {
-    auto& cache = exact ? exact_ : sampled_;
-    std::vector<std::tuple<int, int, int>> todo;
-    for (const auto& t : tests)
-      if (!cache.count(t)) todo.push_back(t);
+    std::vector<Key> todo;
+    std::vector<std::pair<const Swept*, const Swept*>> meshes;
+    for (const auto& t : tests) {
+      const Key k = key(t, exact);
+      if (cache_.count(k)) continue;
+      todo.push_back(k);
+      meshes.emplace_back(mover(std::get<0>(t), exact), solid_[static_cast<std::size_t>(std::get<2>(t))].get());
+    }
     std::vector<char> hit(todo.size(), 0);
     tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t k) {
-      const auto [i, d, j] = todo[k];
-      const Swept& m = exact ? solid_[static_cast<std::size_t>(i)] : bare_[static_cast<std::size_t>(i)];
-      const Swept& s = solid_[static_cast<std::size_t>(j)];
-      hit[k] = sweep_blocked(*m.mesh, m.box, *m.rays, dir(d), *s.mesh, s.box, *s.rays, exact ? 1 : std::max(m.stride, s.stride)).rays > 0;
+      const Swept& m = *meshes[k].first;
+      const Swept& s = *meshes[k].second;
+      hit[k] = sweep_blocked(m.mesh, m.box, *m.rays, dir(todo[k].dir), s.mesh, s.box, *s.rays, exact ? 1 : std::max(m.stride, s.stride), true).rays > 0;
     });
-    for (std::size_t k = 0; k < todo.size(); ++k) cache[todo[k]] = hit[k];
+    for (std::size_t k = 0; k < todo.size(); ++k) cache_[todo[k]] = hit[k];
     tests_ += todo.size();
   }
-  bool blocked(int i, int d, int j, bool exact) const { return (exact ? exact_ : sampled_).at({i, d, j}); }
+  bool blocked(int i, int d, int j, bool exact) const { return cache_.at(key({i, d, j}, exact)); }
   // The exact relation for the directions in `pcs` and its order (the subassemblies' pieces
   // going on together).
   // `rank` (when given) orders the pieces free to go instead of their height along `up`.
@@ -150,14 +159,14 @@ class Blocking {
     for (int i = 0; i < n; ++i) {
       moves[static_cast<std::size_t>(i)] = pcs[static_cast<std::size_t>(i)].direction_index >= 0;
       height[static_cast<std::size_t>(i)] = static_cast<std::size_t>(i) < rank.size() ? rank[static_cast<std::size_t>(i)]
-                                                                                      : solid_[static_cast<std::size_t>(i)].box.center().dot(up);
+                                                                                      : solid_[static_cast<std::size_t>(i)]->box.center().dot(up);
     }
     std::vector<std::tuple<int, int, int>> tests;
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
         if (i == j || !moves[static_cast<std::size_t>(i)] || !moves[static_cast<std::size_t>(j)]) continue;
         const int d = pcs[static_cast<std::size_t>(i)].direction_index;
-        if (swept_boxes_meet(solid_[static_cast<std::size_t>(i)].box, dir(d), solid_[static_cast<std::size_t>(j)].box)) tests.emplace_back(i, d, j);
+        if (swept_boxes_meet(solid_[static_cast<std::size_t>(i)]->box, dir(d), solid_[static_cast<std::size_t>(j)]->box)) tests.emplace_back(i, d, j);
       }
     run(tests, true);
     std::vector<std::pair<int, int>> before;
@@ -168,10 +177,28 @@ class Blocking {
   std::size_t tests() const { return tests_; }
 
  private:
+  // A test by what it sweeps: the moving solid's content (the bare piece's, when sampled), the
+  // direction, the still solid's content, and whether every vertex casts a ray.
+  struct Key {
+    std::uint64_t moving, still;
+    int dir;
+    bool exact;
+    bool operator==(const Key& o) const { return moving == o.moving && still == o.still && dir == o.dir && exact == o.exact; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      return static_cast<std::size_t>(k.moving * 0x9E3779B97F4A7C15ull ^ (k.still + 0x632BE59BD9B4E019ull + (k.moving << 6)) ^
+                                      (static_cast<std::uint64_t>(k.dir) << 1 | static_cast<std::uint64_t>(k.exact)));
+    }
+  };
+  const Swept* mover(int i, bool exact) const { return (exact ? solid_ : bare_)[static_cast<std::size_t>(i)].get(); }
+  Key key(const std::tuple<int, int, int>& t, bool exact) const {
+    return {mover(std::get<0>(t), exact)->name, solid_[static_cast<std::size_t>(std::get<2>(t))]->name, std::get<1>(t), exact};
+  }
   const Frame& frame_;
   int samples_;
-  std::vector<Swept> bare_, solid_;
-  std::map<std::tuple<int, int, int>, char> exact_, sampled_;
+  std::vector<std::shared_ptr<const Swept>> bare_, solid_;
+  std::unordered_map<Key, char, KeyHash> cache_;
   std::size_t tests_ = 0;
 };
 
@@ -373,7 +400,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         for (std::size_t k = change.size(); k-- > 0;) {  // in reverse (solid_changed's entries nest)
           const auto up_ = static_cast<std::size_t>(change[k].first);
           std::swap(plan.solids[up_], solid[k]);
-          blocking.restore(change[k].first, plan.solids[up_], std::move(old[k]));
+          blocking.restore(change[k].first, std::move(old[k]));
         }
       };
       std::vector<Subassembly> subs = plan.order.subassemblies;
@@ -536,7 +563,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         return true;
       }
       std::swap(plan.solids[up_], solid);
-      blocking.restore(p, plan.solids[up_], std::move(old));
+      blocking.restore(p, std::move(old));
       return false;
     };
     // Each piece's directions free of the frame when glued (PegPlanner::glue_only sweeps all 62),
@@ -639,7 +666,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
             break;
           }
           std::swap(plan.solids[up_], solid);
-          blocking.restore(p, plan.solids[up_], std::move(old));
+          blocking.restore(p, std::move(old));
         }
       }
       // Stuck: a piece one neighbour stands in the way of along every direction free of the

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "connect/sweep_grid.hpp"
 #include "zomefab/collision.hpp"
@@ -24,10 +26,59 @@ Eigen::AlignedBox3d box_of(const TriangleMesh& m) {
   return b;
 }
 
+// The highest point of `to` (along the basis's direction) over each cell of a grid across it:
+// a ray from p along the direction can only hit `to` where the cell under p holds a triangle
+// that reaches at least as high as p. Each triangle marks the cells of its flat bounding box
+// (padded a little), so the test is conservative: the rays it skips would have missed.
+class ShadowGrid {
+ public:
+  ShadowGrid(const TriangleMesh& to, const SweepBasis& basis, const Eigen::AlignedBox2d& flat) : basis_(basis), lo_(flat.min()) {
+    const Eigen::Vector2d size = flat.sizes();
+    const double side = std::max({size.x(), size.y(), 1e-9});
+    // About two triangles a cell: finer than the triangles only adds cells each one marks.
+    const double cells = std::clamp(std::sqrt(static_cast<double>(to.triangles.size()) / 2.0), 8.0, 1024.0);
+    cell_ = side / cells;
+    nx_ = static_cast<int>(std::floor(size.x() / cell_)) + 1;
+    ny_ = static_cast<int>(std::floor(size.y() / cell_)) + 1;
+    top_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), -std::numeric_limits<double>::infinity());
+    constexpr double kPad = 1e-6;  // mm: rounding between the projections and the ray's hit
+    for (const auto& t : to.triangles) {
+      Eigen::AlignedBox2d b;
+      double high = -std::numeric_limits<double>::infinity();
+      for (int k : t) {
+        const Eigen::Vector3d& v = to.vertices[static_cast<std::size_t>(k)];
+        b.extend(basis_.flat(v));
+        high = std::max(high, v.dot(basis_.dir));
+      }
+      const int i0 = ix(b.min().x() - kPad), i1 = ix(b.max().x() + kPad), j0 = iy(b.min().y() - kPad), j1 = iy(b.max().y() + kPad);
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) {
+          double& c = top_[static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i)];
+          c = std::max(c, high + kPad);
+        }
+    }
+  }
+  bool may_hit(const Eigen::Vector3d& p) const {
+    const Eigen::Vector2d f = basis_.flat(p);
+    return p.dot(basis_.dir) <= top_[static_cast<std::size_t>(iy(f.y())) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ix(f.x()))];
+  }
+
+ private:
+  int ix(double x) const { return std::clamp(static_cast<int>(std::floor((x - lo_.x()) / cell_)), 0, nx_ - 1); }
+  int iy(double y) const { return std::clamp(static_cast<int>(std::floor((y - lo_.y()) / cell_)), 0, ny_ - 1); }
+  const SweepBasis& basis_;
+  Eigen::Vector2d lo_;
+  double cell_ = 1;
+  int nx_ = 1, ny_ = 1;
+  std::vector<double> top_;
+};
+
 // Rays from the vertices of `from` along `dir` that hit `to`; vertices whose ray cannot reach
-// `to`'s box are skipped without a query.
-void count_hits(const TriangleMesh& from, const Eigen::Vector3d& dir, const Eigen::AlignedBox3d& tb, const SurfaceRaycaster& rays,
-                std::size_t stride, SweepHit& out) {
+// `to` (outside its box seen along dir, or off its shadow grid) are skipped without a query.
+// With `first_only`, stops at the first hit (rays counts at least one, `at` and `nearest_mm`
+// are then whichever ray came first).
+void count_hits(const TriangleMesh& from, const Eigen::Vector3d& dir, const TriangleMesh& to, const Eigen::AlignedBox3d& tb,
+                const SurfaceRaycaster& rays, std::size_t stride, bool first_only, SweepHit& out) {
   if (tb.isEmpty()) return;
   const SweepBasis basis(dir);
   // The target's box seen along dir: a 2D box and the largest height.
@@ -44,11 +95,19 @@ void count_hits(const TriangleMesh& from, const Eigen::Vector3d& dir, const Eige
     if (p.dot(dir) > top || !flat.contains(basis.flat(p))) continue;
     candidates.push_back(i);
   }
+  // Worth a grid when the rays it may save outnumber the triangles it costs (a ray through the
+  // AABB tree costs some ten times a triangle's marking).
+  if (candidates.size() * 10 > to.triangles.size()) {
+    const ShadowGrid shadow(to, basis, flat);
+    candidates.erase(std::remove_if(candidates.begin(), candidates.end(), [&](std::size_t i) { return !shadow.may_hit(from.vertices[i]); }),
+                     candidates.end());
+  }
   if (candidates.empty()) return;
   std::atomic<std::size_t> hits{0};
   std::atomic<std::size_t> first{std::numeric_limits<std::size_t>::max()};
   std::atomic<double> nearest{out.nearest_mm};
   tbb::parallel_for(std::size_t{0}, candidates.size(), [&](std::size_t k) {
+    if (first_only && hits.load(std::memory_order_relaxed) > 0) return;
     const std::size_t i = candidates[k];
     if (const auto h = rays.first_hit(from.vertices[i], dir)) {
       ++hits;
@@ -80,11 +139,12 @@ SweepHit sweep_blocked(const TriangleMesh& moving, const Eigen::Vector3d& dir, c
 
 SweepHit sweep_blocked(const TriangleMesh& moving, const Eigen::AlignedBox3d& moving_box, const SurfaceRaycaster& moving_rays,
                        const Eigen::Vector3d& dir, const TriangleMesh& still, const Eigen::AlignedBox3d& still_box,
-                       const SurfaceRaycaster& still_rays, int stride) {
+                       const SurfaceRaycaster& still_rays, int stride, bool first_only) {
   SweepHit out;
   const auto step = static_cast<std::size_t>(std::max(1, stride));
-  count_hits(moving, dir, still_box, still_rays, step, out);
-  count_hits(still, -dir, moving_box, moving_rays, step, out);
+  count_hits(moving, dir, still, still_box, still_rays, step, first_only, out);
+  if (first_only && out.rays > 0) return out;
+  count_hits(still, -dir, moving, moving_box, moving_rays, step, first_only, out);
   return out;
 }
 

@@ -27,10 +27,11 @@ struct SweepBasis {
 
 // sweep_blocked with the boxes and ray trees already built (the order search tests many pairs).
 // `stride` > 1 casts rays from every stride-th vertex only (a screening test: a contact a few
-// rays wide can slip through).
+// rays wide can slip through). `first_only` stops at the first blocking ray (for a yes or no:
+// `rays` is then at least 1, `at` and `nearest_mm` those of the rays cast).
 SweepHit sweep_blocked(const TriangleMesh& moving, const Eigen::AlignedBox3d& moving_box, const SurfaceRaycaster& moving_rays,
                        const Eigen::Vector3d& dir, const TriangleMesh& still, const Eigen::AlignedBox3d& still_box,
-                       const SurfaceRaycaster& still_rays, int stride = 1);
+                       const SurfaceRaycaster& still_rays, int stride = 1, bool first_only = false);
 
 // Whether `moving`'s box, stretched far along +dir, meets `still`'s: the pairs worth a sweep test.
 bool swept_boxes_meet(const Eigen::AlignedBox3d& moving, const Eigen::Vector3d& dir, const Eigen::AlignedBox3d& still);
