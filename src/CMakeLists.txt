@@ -62,6 +62,7 @@ add_library(zomefab_core STATIC
   connect/push_direction.cpp
   connect/assembly_order.cpp
   connect/assembly_plan.cpp
+  connect/fuse_cache.cpp
   connect/piece_label.cpp
   partition/seams.cpp
 )

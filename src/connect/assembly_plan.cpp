@@ -15,6 +15,7 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "connect/fuse_cache.hpp"
 #include "connect/sweep_grid.hpp"
 #include "zomefab/boolean.hpp"
 #include "zomefab/connect.hpp"
@@ -27,19 +28,29 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-Result<TriangleMesh> fuse(const Frame& frame, const TriangleMesh& piece, const PieceConnectors& pc, const PegShapeOptions& shape) {
+// A piece and its pegs as one solid. The piece is named by its content (mesh_content_name):
+// the union is looked up in `cache` first.
+struct FuseInput {
+  const Frame& frame;
+  const PegShapeOptions& shape;
+  FuseCache& cache;
+};
+Result<TriangleMesh> fuse(const FuseInput& in, const TriangleMesh& piece, std::uint64_t name, const PieceConnectors& pc) {
+  if (pc.pegs.empty()) return piece;
+  if (auto hit = in.cache.find(name, pc.pegs)) return std::move(*hit);
   std::vector<TriangleMesh> parts{piece};
-  for (TriangleMesh& m : peg_solids(frame, pc, shape)) parts.push_back(std::move(m));
-  if (parts.size() == 1) return piece;
-  return mesh_union(parts);
+  for (TriangleMesh& m : peg_solids(in.frame, pc, in.shape)) parts.push_back(std::move(m));
+  auto fused = mesh_union(parts);
+  in.cache.store(name, pc.pegs, fused);
+  return fused;
 }
 
 // Fused, and one solid: a peg whose boss missed the shell (the rays that placed it run along the
 // corners' lines; the shell can curve away between them) is dropped from the piece. A piece left
 // with none is glued (PegPlanner::glue_only).
-Result<TriangleMesh> fuse_whole(const Frame& frame, const PegPlanner& planner, int index, const TriangleMesh& piece, PieceConnectors& pc,
-                                const PegShapeOptions& shape) {
-  auto f = fuse(frame, piece, pc, shape);
+Result<TriangleMesh> fuse_whole(const FuseInput& in, const PegPlanner& planner, int index, const TriangleMesh& piece, std::uint64_t name,
+                                PieceConnectors& pc) {
+  auto f = fuse(in, piece, name, pc);
   if (f && analyze_mesh(*f).components == 1) return f;
   // One peg at a time: those that join the piece, and whose union CGAL can make (it refuses
   // where the piece's own triangles cross, which adaptive meshing leaves; cut_pieces.hpp).
@@ -47,7 +58,7 @@ Result<TriangleMesh> fuse_whole(const Frame& frame, const PegPlanner& planner, i
   for (const Peg& g : pc.pegs) {
     PieceConnectors one = pc;
     one.pegs = {g};
-    auto t = fuse(frame, piece, one, shape);
+    auto t = fuse(in, piece, name, one);
     if (t && analyze_mesh(*t).components == 1) kept.push_back(g);
   }
   pc.pegs = kept;
@@ -58,12 +69,12 @@ Result<TriangleMesh> fuse_whole(const Frame& frame, const PegPlanner& planner, i
     return piece;
   }
   if (pc.pegs.size() < 2 && pc.problem.empty()) pc.problem = "one peg only: the others " + why;
-  auto again = fuse(frame, piece, pc, shape);
+  auto again = fuse(in, piece, name, pc);
   if (again) return again;
   // Each peg alone fused, all together not: keep the first.
   pc.pegs.resize(1);
   pc.problem = "one peg only: the others " + why;
-  return fuse(frame, piece, pc, shape);
+  return fuse(in, piece, name, pc);
 }
 
 // A mesh with what the sweep tests need of it, named by its content: the same triangles give
@@ -77,20 +88,7 @@ struct Swept {
   Swept(const TriangleMesh& m, int samples) : mesh(m), rays(std::make_unique<SurfaceRaycaster>(m)) {
     for (const auto& v : m.vertices) box.extend(v);
     stride = std::max<int>(1, static_cast<int>(m.vertices.size()) / std::max(1, samples));
-    name = content_name(m);
-  }
-  // FNV-1a over the vertices' bits and the triangles.
-  static std::uint64_t content_name(const TriangleMesh& m) {
-    std::uint64_t h = 1469598103934665603ull;
-    const auto mix = [&h](const void* data, std::size_t bytes) {
-      const auto* c = static_cast<const unsigned char*>(data);
-      for (std::size_t i = 0; i < bytes; ++i) h = (h ^ c[i]) * 1099511628211ull;
-    };
-    for (const auto& v : m.vertices) mix(v.data(), 3 * sizeof(double));
-    for (const auto& t : m.triangles) mix(t.data(), 3 * sizeof(int));
-    const std::size_t sizes[2] = {m.vertices.size(), m.triangles.size()};
-    mix(sizes, sizeof sizes);
-    return h;
+    name = mesh_content_name(m);
   }
 };
 
@@ -106,7 +104,7 @@ class Blocking {
       : frame_(frame), samples_(samples), bare_(bare.size()), solid_(solids.size()) {
     tbb::parallel_for(std::size_t{0}, bare.size(), [&](std::size_t i) {
       bare_[i] = std::make_shared<const Swept>(bare[i], samples);
-      solid_[i] = bare_[i]->name == Swept::content_name(solids[i]) ? bare_[i] : std::make_shared<const Swept>(solids[i], samples);
+      solid_[i] = bare_[i]->name == mesh_content_name(solids[i]) ? bare_[i] : std::make_shared<const Swept>(solids[i], samples);
     });
   }
   // What solid_changed replaced, for restore.
@@ -116,7 +114,7 @@ class Blocking {
   Entries solid_changed(int p, const TriangleMesh& m) {
     const auto up = static_cast<std::size_t>(p);
     Entries out{solid_[up]};
-    const std::uint64_t name = Swept::content_name(m);
+    const std::uint64_t name = mesh_content_name(m);
     if (name == solid_[up]->name) return out;
     solid_[up] = name == bare_[up]->name ? bare_[up] : std::make_shared<const Swept>(m, samples_);
     return out;
@@ -256,6 +254,14 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
                                    const ConnectOptions& o, int max_direction_changes,
                                    const std::function<void(std::string_view, double)>& progress,
                                    const std::vector<int>& preferred_direction, const std::vector<int>& rank) {
+  FuseCache cache;
+  return plan_assembly(frame, pieces, up, o, max_direction_changes, progress, preferred_direction, rank, cache);
+}
+
+Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<TriangleMesh>& pieces, const Eigen::Vector3d& up,
+                                   const ConnectOptions& o, int max_direction_changes,
+                                   const std::function<void(std::string_view, double)>& progress,
+                                   const std::vector<int>& preferred_direction, const std::vector<int>& rank, FuseCache& cache) {
   if (o.max_pegs_per_piece < 1) return make_error(ErrorCode::kInvalidArgument, "at least one peg per piece is needed");
   if (!(o.max_length_mm > 0)) return make_error(ErrorCode::kInvalidArgument, "the longest peg must be a positive length");
   AssemblyPlan plan;
@@ -271,6 +277,9 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
   plan.seconds_place = since(t);
 
   t = Clock::now();
+  const FuseInput fusing{frame, o.shape, cache};
+  std::vector<std::uint64_t> names(pieces.size());
+  tbb::parallel_for(std::size_t{0}, pieces.size(), [&](std::size_t i) { names[i] = mesh_content_name(pieces[i]); });
   plan.solids.resize(pieces.size());
   std::vector<std::optional<Error>> errors(pieces.size());
   std::vector<double> seconds(pieces.size(), 0);
@@ -278,7 +287,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
   tbb::parallel_for(0, n, [&](int i) {
     const auto ui = static_cast<std::size_t>(i);
     const auto start = Clock::now();
-    auto f = fuse_whole(frame, planner, i, pieces[ui], plan.connectors[ui], o.shape);
+    auto f = fuse_whole(fusing, planner, i, pieces[ui], names[ui], plan.connectors[ui]);
     if (f)
       plan.solids[ui] = std::move(*f);
     else
@@ -384,7 +393,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
           auto picked = planner.repick(p, d, next);
           if (!picked) return -1;
           pc = std::move(*picked);
-          auto f = fuse_whole(frame, planner, p, pieces[up_], pc, o.shape);
+          auto f = fuse_whole(fusing, planner, p, pieces[up_], names[up_], pc);
           if (!f || pc.direction_index != d) return -1;
           solid[k] = std::move(*f);
         }
@@ -609,7 +618,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
           auto picked = planner.repick(p, d, plan.connectors);
           if (!picked) continue;
           PieceConnectors pc = std::move(*picked);
-          auto f = fuse_whole(frame, planner, p, pieces[up_], pc, o.shape);
+          auto f = fuse_whole(fusing, planner, p, pieces[up_], names[up_], pc);
           if (!f || pc.direction_index != d) continue;
           ++plan.direction_trials;
           if (change_to(p, std::move(pc), std::move(*f))) {

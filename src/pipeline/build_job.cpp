@@ -15,6 +15,7 @@
 #include <fstream>
 #include <numeric>
 
+#include "connect/fuse_cache.hpp"
 #include "mesh/crossings.hpp"
 #include "pipeline/pegs_to_fit.hpp"
 #include "zomefab/assembly_io.hpp"
@@ -230,7 +231,10 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   // lean_cuts is on, the shell is cut again with every cut leaning along the motion of the piece
   // that goes on later (PieceCutOptions::label_direction), and the pegs placed anew in the same
   // directions; the second cut is kept when it places more pieces.
-  auto plan = plan_assembly(out.frame.frame, solids, up, o.connect, o.max_direction_changes, progress_fn);
+  // The unions of pieces and pegs, kept for the second cut's and the joinings' plans (most of
+  // their pieces are cut as before).
+  FuseCache fuse_cache;
+  auto plan = plan_assembly(out.frame.frame, solids, up, o.connect, o.max_direction_changes, progress_fn, {}, {}, fuse_cache);
   double earlier_place = 0, earlier_fuse = 0, earlier_order = 0;
   if (!plan) return plan.error();
   if (!plan->order.complete() && o.lean_cuts) {
@@ -272,7 +276,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       std::vector<TriangleMesh> again;
       for (const CutPiece& c : recut->pieces) again.push_back(c.mesh);
       // The directions the cut leaned for, kept: a change would undo the lean.
-      auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, 0, progress_fn, preferred, rank);
+      auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, 0, progress_fn, preferred, rank, fuse_cache);
       if (!plan2) return plan2.error();
       if (plan2->order.order.size() > plan->order.order.size()) {
         out.cut = std::move(*recut);
@@ -367,7 +371,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
         const int k = root(l) == l ? piece_of_label[static_cast<std::size_t>(renumber[static_cast<std::size_t>(l)])] : -1;
         if (k >= 0) preferred[static_cast<std::size_t>(k)] = plan->connectors[static_cast<std::size_t>(i)].direction_index;
       }
-      auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, o.max_direction_changes, progress_fn, preferred);
+      auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, o.max_direction_changes, progress_fn, preferred, {}, fuse_cache);
       if (!plan2) return plan2.error();
       if (plan2->order.unplaced.size() < plan->order.unplaced.size()) {
         if (auto seams = measure_seam_tortuosity(out.partition_mesh, merged.triangle_label, o.seams.measure)) {
