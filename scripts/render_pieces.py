@@ -75,7 +75,10 @@ def main():
     pieces = [(v, t) for _, v, t in pieces]
     # View: the model's up axis on screen up, turned by yaw about it and tilted by pitch.
     up = {"x": 0, "y": 1, "z": 2}[a.up]
-    perm = [(up + 1) % 3, up, (up + 2) % 3]  # (screen x, screen up, depth) before turning
+    # (screen x, screen up, depth) before turning: an even permutation, so that the view is not
+    # mirrored and the faces kept below are those facing the viewer (an odd one, as this script
+    # had until 2026-12-21, drew every piece inside out: the inner faces, seen through the outer).
+    perm = [(up + 2) % 3, up, (up + 1) % 3]
     yaw, pitch = math.radians(a.yaw), math.radians(a.pitch)
     ry = np.array([[math.cos(yaw), 0, math.sin(yaw)], [0, 1, 0], [-math.sin(yaw), 0, math.cos(yaw)]])
     rx = np.array([[1, 0, 0], [0, math.cos(pitch), -math.sin(pitch)], [0, math.sin(pitch), math.cos(pitch)]])
