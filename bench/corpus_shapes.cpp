@@ -391,6 +391,10 @@ int main(int argc, char** argv) {
       {"creature2", "a creature drawn at random, seed 2", [] { return creature(2); }},
       {"creature3", "a creature drawn at random, seed 3", [] { return creature(3); }},
       {"creature4", "a creature drawn at random, seed 4", [] { return creature(4); }},
+      {"creature5", "a creature drawn at random, seed 5", [] { return creature(5); }},
+      {"creature6", "a creature drawn at random, seed 6", [] { return creature(6); }},
+      {"creature7", "a creature drawn at random, seed 7", [] { return creature(7); }},
+      {"creature8", "a creature drawn at random, seed 8", [] { return creature(8); }},
       {"pair", "creatures 1 and 4 side by side, 40 mm apart (two parts)", pair},
       {"plinth", "creature 3 standing 1 mm above a separate plinth (two parts)", plinth},
   };

@@ -10,8 +10,8 @@ Usage: scripts/corpus.py OUT [--heights 300,400,600] [--printers ultimaker3,prus
 --generated runs the models bench/corpus_shapes.cpp makes (a squirrel with its arms and tail 2 mm
 off the body, a genus-2 pretzel on a base, a fish with thin fins, a hare with long ears, an
 L-bracket and a hollow housing: the cases the shared set lacks; and a cube, a cylinder, a UV sphere and
-a torus of few long triangles, as CAD programs export primitives; and four creatures drawn
-from seeds 1-4, a body, head and limbs at random, which nobody chose; and models of separate
+a torus of few long triangles, as CAD programs export primitives; and eight creatures drawn
+from seeds 1-8, a body, head and limbs at random, which nobody chose; and models of separate
 parts: two creatures side by side, a creature standing on a separate plinth) instead of the shared ones:
 `build/bench/zomefab_shapes OUT/shapes` writes them first (--shapes-bin to use another).
 Models are looked up in ../shared/meshes unless the name holds a "/"; records name the file.
@@ -53,7 +53,8 @@ COMMIT = checkout_commit()
 
 
 GENERATED = ["squirrel.obj", "pretzel.obj", "fish.obj", "hare.obj", "bracket.obj", "housing.obj", "cube.obj", "cylinder.obj", "sphere.obj",
-             "ring.obj", "creature1.obj", "creature2.obj", "creature3.obj", "creature4.obj", "pair.obj", "plinth.obj"]
+             "ring.obj", "creature1.obj", "creature2.obj", "creature3.obj", "creature4.obj", "creature5.obj", "creature6.obj", "creature7.obj",
+             "creature8.obj", "pair.obj", "plinth.obj"]
 
 
 def run_one(binary, path, height, printer, extra, out, keep):
