@@ -406,7 +406,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
         old[k] = blocking.solid_changed(change[k].first, plan.solids[up_]);
       }
       const auto undo = [&] {
-        for (std::size_t k = change.size(); k-- > 0;) {  // in reverse (solid_changed's entries nest)
+        for (std::size_t k = change.size(); k-- > 0;) {  // each puts back the solid it replaced
           const auto up_ = static_cast<std::size_t>(change[k].first);
           std::swap(plan.solids[up_], solid[k]);
           blocking.restore(change[k].first, std::move(old[k]));
