@@ -35,8 +35,14 @@ class FuseCache {
   // The union of the piece named `piece` with `pegs`, if it was made.
   std::optional<Result<TriangleMesh>> find(std::uint64_t piece, const std::vector<Peg>& pegs) const;
   void store(std::uint64_t piece, const std::vector<Peg>& pegs, const Result<TriangleMesh>& fused);
-  std::size_t hits() const { return hits_; }
-  std::size_t misses() const { return misses_; }
+  std::size_t hits() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return hits_;
+  }
+  std::size_t misses() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return misses_;
+  }
 
  private:
   static std::string key(std::uint64_t piece, const std::vector<Peg>& pegs);

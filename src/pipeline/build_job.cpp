@@ -232,8 +232,9 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   // that goes on later (PieceCutOptions::label_direction), and the pegs placed anew in the same
   // directions; the second cut is kept when it places more pieces.
   // The unions of pieces and pegs, kept for the second cut's and the joinings' plans (most of
-  // their pieces are cut as before).
-  FuseCache fuse_cache;
+  // their pieces are cut as before): up to 512 MB, and an eighth of the build's memory limit,
+  // which the cut was sized to (its band is gone by now).
+  FuseCache fuse_cache(static_cast<std::size_t>(std::min(512.0, build_memory_limit_mb(o) / 8) * 1e6));
   auto plan = plan_assembly(out.frame.frame, solids, up, o.connect, o.max_direction_changes, progress_fn, {}, {}, fuse_cache);
   double earlier_place = 0, earlier_fuse = 0, earlier_order = 0;
   if (!plan) return plan.error();
