@@ -99,6 +99,20 @@ void BM_CubeLattice(benchmark::State& state, const char* name) {
 BENCHMARK_CAPTURE(BM_CubeLattice, spot, "spot.obj")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_CubeLattice, nefertiti, "nefertiti.obj")->Unit(benchmark::kMillisecond);
 
+// The mesh check every cut piece and every fused piece goes through (mesh_check.cpp): the
+// horse's 96,966 triangles, about a 400 mm piece's size.
+void BM_AnalyzeMesh(benchmark::State& state) {
+  const PreparedModel& m = model("horse.ply");
+  std::size_t edges = 0;
+  for (auto _ : state) {
+    const MeshReport r = analyze_mesh(m.mesh);
+    edges += r.open_edges + r.components;
+    benchmark::DoNotOptimize(edges);
+  }
+  state.counters["triangles"] = static_cast<double>(m.mesh.triangles.size());
+}
+BENCHMARK(BM_AnalyzeMesh)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

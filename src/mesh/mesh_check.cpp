@@ -6,7 +6,6 @@
 #include <numeric>
 #include <sstream>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include <fmt/format.h>
@@ -36,18 +35,6 @@ struct UnionFind {
     if (a != b) parent[std::max(a, b)] = std::min(a, b);
   }
 };
-
-struct EdgeUse {
-  int count = 0;     // triangles using the edge
-  int forward = 0;   // of which traverse it from the smaller to the larger vertex index
-  int first_tri = -1;
-};
-
-std::uint64_t edge_key(int a, int b) {
-  const auto lo = static_cast<std::uint32_t>(std::min(a, b));
-  const auto hi = static_cast<std::uint32_t>(std::max(a, b));
-  return (static_cast<std::uint64_t>(lo) << 32) | hi;
-}
 
 bool finite(const Eigen::Vector3d& p) { return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()); }
 
@@ -127,49 +114,9 @@ MeshReport analyze_mesh(const TriangleMesh& mesh) {
     }
   }
 
-  // Edge uses.
-  std::unordered_map<std::uint64_t, EdgeUse> edges;
-  edges.reserve(mesh.triangles.size() * 2);
-  UnionFind comps(mesh.triangles.size());
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    if (!valid_tri[t]) continue;
-    const auto& tri = mesh.triangles[t];
-    for (int k = 0; k < 3; ++k) {
-      const int a = tri[k], b = tri[(k + 1) % 3];
-      EdgeUse& e = edges[edge_key(a, b)];
-      ++e.count;
-      if (a < b) ++e.forward;
-      if (e.first_tri < 0)
-        e.first_tri = static_cast<int>(t);
-      else
-        comps.unite(e.first_tri, static_cast<int>(t));
-    }
-  }
-  // Deterministic example order: sort the faulty edges.
-  std::vector<std::array<int, 2>> open, nonmanifold;
-  for (const auto& [key, e] : edges) {
-    const std::array<int, 2> ab{static_cast<int>(key >> 32), static_cast<int>(key & 0xffffffffu)};
-    if (e.count == 1) {
-      open.push_back(ab);
-    } else if (e.count >= 3) {
-      nonmanifold.push_back(ab);
-    } else if (e.forward != 1) {
-      ++r.misoriented_edges;
-    }
-  }
-  std::sort(open.begin(), open.end());
-  std::sort(nonmanifold.begin(), nonmanifold.end());
-  r.open_edges = open.size();
-  r.nonmanifold_edges = nonmanifold.size();
-  open.resize(std::min(open.size(), kMaxExamples));
-  nonmanifold.resize(std::min(nonmanifold.size(), kMaxExamples));
-  r.open_edge_examples = std::move(open);
-  r.nonmanifold_edge_examples = std::move(nonmanifold);
-
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-    if (valid_tri[t] && comps.find(static_cast<int>(t)) == static_cast<int>(t)) ++r.components;
-
-  // Fans around each vertex: triangles at v that share an edge (v, w) are in the same fan.
+  // Triangles around each vertex (compressed rows). Every edge (v, w), v < w, is counted among
+  // v's spokes: one hash-map entry per edge took 13 % of a 400 mm build's samples (the cut and
+  // the fuse check every piece with it); sorting a vertex's few spokes is cheap.
   std::vector<int> offset(V.size() + 1, 0);
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     if (valid_tri[t])
@@ -182,19 +129,51 @@ MeshReport analyze_mesh(const TriangleMesh& mesh) {
       if (valid_tri[t])
         for (int v : mesh.triangles[t]) incident[fill[v]++] = static_cast<int>(t);
   }
-  std::vector<std::pair<int, int>> spokes;  // (other vertex, local triangle index)
+  // Examples come out sorted (v ascending, then w): deterministic.
+  std::vector<std::array<int, 2>> open, nonmanifold;
+  UnionFind comps(mesh.triangles.size());
+  struct Spoke {
+    int w;        // the other vertex
+    int local;    // the triangle, as an index among v's
+    bool v_to_w;  // the triangle runs v -> w
+    bool operator<(const Spoke& o) const { return w != o.w ? w < o.w : local < o.local; }
+  };
+  std::vector<Spoke> spokes;
   std::vector<int> local_parent;
   for (int v = 0; v < nv; ++v) {
     const int begin = offset[v], end = offset[v + 1];
     const int n = end - begin;
-    if (n <= 1) continue;
+    if (n == 0) continue;
     spokes.clear();
     for (int i = 0; i < n; ++i) {
-      const auto& tri = mesh.triangles[incident[begin + i]];
-      for (int w : tri)
-        if (w != v) spokes.emplace_back(w, i);
+      const auto& tri = mesh.triangles[static_cast<std::size_t>(incident[begin + i])];
+      const int at = tri[0] == v ? 0 : tri[1] == v ? 1 : 2;
+      spokes.push_back({tri[(at + 1) % 3], i, true});
+      spokes.push_back({tri[(at + 2) % 3], i, false});
     }
     std::sort(spokes.begin(), spokes.end());
+    // Edge uses of (v, w), w > v: a run of spokes with the same w.
+    for (std::size_t i = 0; i < spokes.size();) {
+      std::size_t j = i + 1;
+      while (j < spokes.size() && spokes[j].w == spokes[i].w) ++j;
+      if (spokes[i].w > v) {
+        const std::size_t count = j - i;
+        int forward = 0;
+        for (std::size_t k = i; k < j; ++k) {
+          forward += spokes[k].v_to_w;
+          if (k > i) comps.unite(incident[begin + spokes[i].local], incident[begin + spokes[k].local]);
+        }
+        if (count == 1)
+          open.push_back({v, spokes[i].w});
+        else if (count >= 3)
+          nonmanifold.push_back({v, spokes[i].w});
+        else if (forward != 1)
+          ++r.misoriented_edges;
+      }
+      i = j;
+    }
+    // Fans: triangles at v that share an edge (v, w) are in the same fan.
+    if (n <= 1) continue;
     local_parent.resize(n);
     std::iota(local_parent.begin(), local_parent.end(), 0);
     auto find = [&](int x) {
@@ -203,8 +182,8 @@ MeshReport analyze_mesh(const TriangleMesh& mesh) {
     };
     int fans = n;
     for (std::size_t i = 1; i < spokes.size(); ++i) {
-      if (spokes[i].first != spokes[i - 1].first) continue;
-      const int a = find(spokes[i].second), b = find(spokes[i - 1].second);
+      if (spokes[i].w != spokes[i - 1].w) continue;
+      const int a = find(spokes[i].local), b = find(spokes[i - 1].local);
       if (a != b) {
         local_parent[std::max(a, b)] = std::min(a, b);
         --fans;
@@ -215,6 +194,15 @@ MeshReport analyze_mesh(const TriangleMesh& mesh) {
       if (r.nonmanifold_vertex_examples.size() < kMaxExamples) r.nonmanifold_vertex_examples.push_back(v);
     }
   }
+  r.open_edges = open.size();
+  r.nonmanifold_edges = nonmanifold.size();
+  open.resize(std::min(open.size(), kMaxExamples));
+  nonmanifold.resize(std::min(nonmanifold.size(), kMaxExamples));
+  r.open_edge_examples = std::move(open);
+  r.nonmanifold_edge_examples = std::move(nonmanifold);
+
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    if (valid_tri[t] && comps.find(static_cast<int>(t)) == static_cast<int>(t)) ++r.components;
   return r;
 }
 
