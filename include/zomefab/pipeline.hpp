@@ -108,6 +108,16 @@ struct BuildJobResult {
   std::vector<std::string> joined_pieces;
   double join_seconds = 0;
   std::string join_failure;       // why the last joining was not kept (empty: kept or not tried)
+  // Each round of joining, for where its time goes (report.json "joining_rounds").
+  struct JoiningRound {
+    int pairs = 0;              // pairs joined this round
+    int pieces = 0;             // pieces the joined cut gave (0: it failed)
+    int pieces_as_before = 0;   // of which the same solid as before, vertex for vertex
+    double cut_seconds = 0, plan_seconds = 0;
+    int unplaced_before = 0, unplaced_after = -1;  // -1: no plan (the cut failed)
+    bool kept = false;
+  };
+  std::vector<JoiningRound> join_rounds;
   // What the connectors could not do (pieces with one peg or none, a sweep that touches the
   // frame, pieces left out of the order), one line each; written to report.json.
   std::vector<std::string> connect_problems;

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <fstream>
 #include <numeric>
+#include <set>
 
 #include "connect/fuse_cache.hpp"
 #include "mesh/crossings.hpp"
@@ -78,6 +79,14 @@ double build_memory_limit_mb(const BuildJobOptions& o) {
 }
 
 namespace {
+nlohmann::json joining_rounds_json(const std::vector<BuildJobResult::JoiningRound>& rounds) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& r : rounds)
+    a.push_back({{"pairs", r.pairs}, {"pieces", r.pieces}, {"pieces_as_before", r.pieces_as_before}, {"cut_seconds", r.cut_seconds},
+                 {"plan_seconds", r.plan_seconds}, {"unplaced_before", r.unplaced_before}, {"unplaced_after", r.unplaced_after}, {"kept", r.kept}});
+  return a;
+}
+
 // Before minutes of frame and partition work: the cut's band at the requested voxel must fit
 // the memory limit (and the cut's own voxel limit). The surface area is the input's, scaled (a
 // repair changes it by little). Returns the voxel budget for the cut; `note` says when voxel 0
@@ -340,7 +349,18 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     PieceCutOptions jo = co;
     jo.label_direction.clear();
     jo.label_rank.clear();
+    BuildJobResult::JoiningRound jr;
+    jr.pairs = static_cast<int>(joined.size());
+    jr.unplaced_before = static_cast<int>(plan->order.unplaced.size());
+    const auto t_joined_cut = Clock::now();
     auto recut = cut_pieces(out.partition_mesh, merged.triangle_label, merged.pieces, jo);
+    jr.cut_seconds = since(t_joined_cut);
+    if (recut) {
+      std::set<std::uint64_t> before;
+      for (const CutPiece& c : out.cut.pieces) before.insert(mesh_content_name(c.mesh));
+      jr.pieces = static_cast<int>(recut->pieces.size());
+      for (const CutPiece& c : recut->pieces) jr.pieces_as_before += before.count(mesh_content_name(c.mesh)) > 0;
+    }
     std::string failed;
     if (!recut)
       failed = recut.error().message;
@@ -372,9 +392,13 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
         const int k = root(l) == l ? piece_of_label[static_cast<std::size_t>(renumber[static_cast<std::size_t>(l)])] : -1;
         if (k >= 0) preferred[static_cast<std::size_t>(k)] = plan->connectors[static_cast<std::size_t>(i)].direction_index;
       }
+      const auto t_joined_plan = Clock::now();
       auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, o.max_direction_changes, progress_fn, preferred, {}, fuse_cache);
+      jr.plan_seconds = since(t_joined_plan);
       if (!plan2) return plan2.error();
-      if (plan2->order.unplaced.size() < plan->order.unplaced.size()) {
+      jr.unplaced_after = static_cast<int>(plan2->order.unplaced.size());
+      jr.kept = plan2->order.unplaced.size() < plan->order.unplaced.size();
+      if (jr.kept) {
         if (auto seams = measure_seam_tortuosity(out.partition_mesh, merged.triangle_label, o.seams.measure)) {
           merged.seam_length_mm = seams->total_length_mm;
           out.seam_tortuosity = std::move(*seams);
@@ -390,6 +414,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       }
     }
     out.join_seconds += since(t_join);
+    out.join_rounds.push_back(jr);
     if (!failed.empty()) {
       out.join_failure = failed;
       break;
@@ -689,6 +714,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
         {"interlocked", interlocked},
         {"interlocked_pieces_joined", out.joined_pieces},
         {"joining_seconds", out.join_seconds},
+        {"joining_rounds", joining_rounds_json(out.join_rounds)},
         {"joining_refused", out.join_failure},
         {"fuse_seconds_max_piece", fuse_max}}},
       {"timing_s", {{"frame", t_frame}, {"partition", t_partition}, {"cut", t_cut}, {"pegs", t_pegs}, {"fuse", t_fuse}, {"order", t_order},
