@@ -7,6 +7,7 @@
 
 #include "shapes.hpp"
 #include "validate/assembly_checks.hpp"
+#include "zomefab/assembly_io.hpp"
 
 namespace zomefab {
 namespace {
@@ -105,6 +106,31 @@ TEST(AssemblyChecks, AStepIsSweptAgainstTheOrderBeforeIt) {
   t.listed.pieces["c"].direction = Eigen::Vector3d::UnitY();  // c itself slides in sideways, clear of a
   t.listed.unplaced_steps = {{"a", "b"}};
   EXPECT_TRUE(mentions(t.problems(), "b runs into c (placed before it)"));
+}
+
+TEST(AssemblyChecks, APieceWithoutPegsIsToldWhatToGlueItTo) {
+  Blocked t;
+  t.listed.unplaced_steps = {{"a", "b"}};
+  // A folder from before the neighbours were listed: the words of then.
+  EXPECT_TRUE(t.problems().empty());
+  EXPECT_TRUE(mentions(t.warnings, "a has no peg (no peg fits: glued): glue it to its neighbours"));
+  t.listed.pieces["a"].neighbours = std::vector<std::string>{"b", "c"};
+  t.listed.pieces["b"].neighbours = std::vector<std::string>{"a"};
+  t.listed.pieces["c"].neighbours = std::vector<std::string>{};
+  EXPECT_TRUE(t.problems().empty());
+  EXPECT_TRUE(mentions(t.warnings, "a has no peg (no peg fits: glued): glue it to its neighbours (b and c)"));
+  EXPECT_TRUE(mentions(t.warnings, "b has no peg (no peg fits: glued): glue it to its neighbours (a)"));
+  EXPECT_TRUE(mentions(t.warnings, "c has no peg (no peg fits: glued): it is a separate part of the model, whole in this piece"));
+  // Names that are not pieces, or the piece itself, are the file's fault.
+  t.listed.pieces["c"].neighbours = std::vector<std::string>{"zz", "c"};
+  EXPECT_TRUE(mentions(t.problems(), "c names zz as a neighbour, which is not listed"));
+  EXPECT_TRUE(mentions(t.problems(), "c names c as a neighbour, itself"));
+}
+
+TEST(AssemblyText, GlueAdviceNamesTheNeighbours) {
+  EXPECT_EQ(glue_advice({"piece_03"}), "glue it to its neighbours (piece_03)");
+  EXPECT_EQ(glue_advice({"piece_03", "piece_07", "piece_11"}), "glue it to its neighbours (piece_03, piece_07 and piece_11)");
+  EXPECT_EQ(glue_advice({}).rfind("it is a separate part of the model", 0), 0u);
 }
 
 }  // namespace

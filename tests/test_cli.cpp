@@ -7,8 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 #include <unistd.h>
@@ -134,7 +135,19 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
     EXPECT_EQ(stepped, unplaced);
   }
   EXPECT_EQ(report["build"]["connectors"]["pegs"].get<int>(), pegs);
+  // Neighbours: spot is one part, so every piece has some, each other piece's, both ways.
+  {
+    std::map<std::string, std::set<std::string>> nb;
+    for (const auto& p : assembly["pieces"])
+      for (const auto& n : p["neighbours"]) nb[p["name"].get<std::string>()].insert(n.get<std::string>());
+    EXPECT_EQ(nb.size(), assembly["pieces"].size());
+    for (const auto& [name, set] : nb) {
+      EXPECT_FALSE(set.count(name)) << name;
+      for (const std::string& m : set) EXPECT_TRUE(nb[m].count(name)) << m << " does not list " << name;
+    }
+  }
   const std::string md = slurp((d / "out" / "assembly.md").string());
+  EXPECT_EQ(md.find("glue it to its neighbours."), std::string::npos) << "a glued piece's neighbours are named";
   for (const auto& p : assembly["pieces"]) {
     const std::string name = p["name"].get<std::string>();
     EXPECT_NE(md.find(name), std::string::npos);
@@ -279,6 +292,9 @@ TEST(Cli, AnInterruptedBuildLeavesTheOldFolderAndNoPartialOne) {
   if (child == 0) {
     const std::string out = (d / "out").string();
     ::freopen("/dev/null", "w", stdout);
+    // Under nohup (or a shell's background job) SIGINT is ignored and exec keeps it so; the build
+    // then rightly keeps ignoring it (output_folder.cpp) and this test would see it finish.
+    ::signal(SIGINT, SIG_DFL);
     ::execl(ZOMEFAB_BINARY, ZOMEFAB_BINARY, "build", kSpot.c_str(), "--height", "250", "--force", "-q", "-o", out.c_str(), nullptr);
     ::_exit(127);
   }

@@ -27,6 +27,10 @@ struct AssemblyDoc {
   std::string model_name;
 };
 
+// What to do with a piece without pegs, given its neighbours (PrintedPiece::neighbours; none: a
+// separate part of the model, whole in the piece): "glue it to piece_03 and piece_07".
+std::string glue_advice(const std::vector<std::string>& neighbours);
+
 nlohmann::json assembly_json(const AssemblyDoc& doc);
 std::string assembly_markdown(const AssemblyDoc& doc);
 // views/piece_NN.svg: the frame seen from where piece `index` comes in (looking along its push,

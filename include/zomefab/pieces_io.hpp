@@ -29,6 +29,9 @@ struct PrintedPiece {
   double volume_mm3 = 0;    // 0: computed from `assembled`
   double outer_area_mm2 = 0;  // of the model surface the piece carries
   PieceConnectors connectors;  // its direction and pegs (fused into `assembled`)
+  // The pieces whose patches share a seam with its own (by partition label): what a piece
+  // without pegs is glued to. Empty: a separate part of the model, whole in this piece.
+  std::vector<std::string> neighbours;
   double pegs_volume_mm3 = 0;  // what the pegs add to the cut solid's volume
   // Angle between the pegs' tips and the printer's +z (0: standing up), degrees; -1 without pegs.
   double peg_angle_deg = -1;

@@ -27,6 +27,14 @@ std::string direction_words(const Eigen::Vector3d& d, const Eigen::Vector3d& up)
 
 }  // namespace
 
+std::string glue_advice(const std::vector<std::string>& neighbours) {
+  if (neighbours.empty()) return "it is a separate part of the model, whole in this piece: set it where it sits on the model, glued there if it does not stay";
+  std::string names;
+  for (std::size_t k = 0; k < neighbours.size(); ++k)
+    names += (k == 0 ? "" : k + 1 == neighbours.size() ? " and " : ", ") + neighbours[k];
+  return "glue it to its neighbours (" + names + ")";
+}
+
 std::vector<int> frame_layers(const Frame& frame, const Eigen::Vector3d& up) {
   const int n = static_cast<int>(frame.balls.size());
   std::vector<int> layer(static_cast<std::size_t>(n), -1);
@@ -102,7 +110,8 @@ nlohmann::json assembly_json(const AssemblyDoc& doc) {
                     {"pegs", pegs},
                     {"after", before},
                     {"peg_angle_to_printer_z_deg", p.peg_angle_deg},
-                    {"problem", p.connectors.problem}});
+                    {"problem", p.connectors.problem},
+                    {"neighbours", p.neighbours}});
   }
   nlohmann::json layers = nlohmann::json::array();
   for (int b = 0; b < static_cast<int>(f.balls.size()); ++b) {
@@ -181,7 +190,7 @@ std::string assembly_markdown(const AssemblyDoc& doc) {
     fmt::format_to(it, "![{0}: the frame seen from where it comes in, its pegs' balls ringed](views/{0}.svg)\n\n", p.name);
     const Eigen::Vector3d tips = -p.connectors.direction;
     if (p.connectors.pegs.empty()) {
-      fmt::format_to(it, "No pegs{}: glue it to its neighbours.", p.connectors.problem.empty() ? "" : " (" + p.connectors.problem + ")");
+      fmt::format_to(it, "No pegs{}: {}.", p.connectors.problem.empty() ? "" : " (" + p.connectors.problem + ")", glue_advice(p.neighbours));
       if (p.connectors.direction_index >= 0)
         fmt::format_to(it, " Put it on moving {} (towards ({:.3f}, {:.3f}, {:.3f})){}.", direction_words(tips, doc.up), tips.x(), tips.y(), tips.z(),
                        placed ? ": that way it passes the frame and the pieces before it" : ": that way it passes the frame");

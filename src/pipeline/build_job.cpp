@@ -15,6 +15,7 @@
 #include <fstream>
 #include <numeric>
 #include <set>
+#include <unordered_map>
 
 #include "connect/fuse_cache.hpp"
 #include "mesh/crossings.hpp"
@@ -462,6 +463,27 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   int labelled = 0;
   for (const LabelPlacement& l : labels) labelled += l.placed;
 
+  // Each piece's neighbours: the pieces of the labels across a seam of its label's patch.
+  std::vector<std::set<int>> label_neighbours(static_cast<std::size_t>(out.partition.pieces));
+  {
+    std::unordered_map<std::uint64_t, int> edge_label;  // (lo, hi) vertex pair -> the first label seen on it
+    edge_label.reserve(out.partition_mesh.triangles.size() * 2);
+    const auto& tl = out.partition.triangle_label;
+    for (std::size_t f = 0; f < out.partition_mesh.triangles.size(); ++f) {
+      const auto& t = out.partition_mesh.triangles[f];
+      for (int k = 0; k < 3; ++k) {
+        const auto e = std::minmax(t[static_cast<std::size_t>(k)], t[static_cast<std::size_t>((k + 1) % 3)]);
+        const auto [it, fresh] = edge_label.emplace(static_cast<std::uint64_t>(e.first) << 32 | static_cast<std::uint32_t>(e.second), tl[f]);
+        if (!fresh && it->second != tl[f]) {
+          label_neighbours[static_cast<std::size_t>(it->second)].insert(tl[f]);
+          label_neighbours[static_cast<std::size_t>(tl[f])].insert(it->second);
+        }
+      }
+    }
+  }
+  std::vector<std::vector<int>> pieces_of_label(static_cast<std::size_t>(out.partition.pieces));
+  for (int i = 0; i < n; ++i) pieces_of_label[static_cast<std::size_t>(out.cut.pieces[static_cast<std::size_t>(i)].label)].push_back(i);
+
   const auto t3 = Clock::now();
   say("placing the pieces on the printer");
   std::atomic<int> oriented{0};
@@ -475,6 +497,9 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     p.label = c.label;
     p.landing = out.partition.labels[static_cast<std::size_t>(c.label)];
     p.connectors = (*connectors)[ui];
+    for (int l : label_neighbours[static_cast<std::size_t>(c.label)])
+      for (int k : pieces_of_label[static_cast<std::size_t>(l)]) p.neighbours.push_back(piece_name(k, n));
+    std::sort(p.neighbours.begin(), p.neighbours.end());
     // The booleans give the same triangles in the same order from run to run but not always the
     // same vertex numbering (spot at 250 mm: two builds' assembled.3mf and one view differed,
     // their STLs not); the 3MF and the views list vertices, so they follow this numbering.

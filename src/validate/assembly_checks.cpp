@@ -17,6 +17,7 @@
 
 #include "connect/sweep_grid.hpp"
 #include "validate/assembly_checks.hpp"
+#include "zomefab/assembly_io.hpp"
 #include "zomefab/connect.hpp"
 #include "zomefab/frame.hpp"
 #include "zomefab/surface_query.hpp"
@@ -63,6 +64,10 @@ Result<ListedAssembly> read_assembly(const std::filesystem::path& dir) {
       p.name = jp.at("name").get<std::string>();
       p.direction = vec3(jp.at("direction"));
       p.problem = jp.value("problem", std::string());
+      if (jp.contains("neighbours")) {
+        p.neighbours.emplace();
+        for (const auto& n : jp.at("neighbours")) p.neighbours->push_back(n.get<std::string>());
+      }
       for (const auto& g : jp.at("pegs"))
         p.pegs.push_back({g.at("ball").get<int>(), g.at("hole").get<int>(), g.at("color").get<std::string>(), g.at("length_mm").get<double>(),
                           g.at("root_mm").get<double>()});
@@ -145,11 +150,14 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
   };
   std::vector<NubTask> nubs;
   for (const auto& [name, p] : a.pieces) {
+    if (p.neighbours)
+      for (const std::string& m : *p.neighbours)
+        if (m == name || !a.pieces.count(m)) add("pegs", fmt::format("{} names {} as a neighbour, {}", name, m, m == name ? "itself" : "which is not listed"));
     if (p.pegs.empty()) {
       if (p.problem.empty())
         add("pegs", fmt::format("{} has no peg: nothing holds it on the frame", name));
       else
-        warn(fmt::format("{} has no peg ({}): glue it to its neighbours", name, p.problem));
+        warn(fmt::format("{} has no peg ({}): {}", name, p.problem, p.neighbours ? glue_advice(*p.neighbours) : "glue it to its neighbours"));
     }
     if (p.direction.norm() > 0 && !(std::abs(p.direction.norm() - 1) < 1e-6)) add("pegs", fmt::format("{}: its direction is not a unit vector", name));
     if (p.pegs.empty()) continue;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,9 @@ struct ListedPiece {
   std::string problem;  // what the builder said it could not do for this piece
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();
   std::vector<ListedPeg> pegs;
+  // assembly.json "neighbours" (what a piece without pegs is glued to); absent in folders of
+  // before 2026-12-21: nullopt.
+  std::optional<std::vector<std::string>> neighbours;
 };
 
 // Pieces glued together before they go on (assembly.json "subassemblies"): pieces[k] (k >= 1)
