@@ -115,8 +115,8 @@ MeshReport analyze_mesh(const TriangleMesh& mesh) {
   }
 
   // Triangles around each vertex (compressed rows). Every edge (v, w), v < w, is counted among
-  // v's spokes: one hash-map entry per edge took 13 % of a 400 mm build's samples (the cut and
-  // the fuse check every piece with it); sorting a vertex's few spokes is cheap.
+  // v's spokes: with a hash-map entry per edge this function was 12.7 % of a 400 mm build's
+  // samples (the cut and the fuse check every piece with it), 2.9x what it is now.
   std::vector<int> offset(V.size() + 1, 0);
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     if (valid_tri[t])
