@@ -14,6 +14,7 @@
 
 #include "zomefab/coupon.hpp"
 #include "zomefab/cube_lattice.hpp"
+#include "zomefab/fabrication.hpp"
 #include "zomefab/pipeline.hpp"
 #include "zomefab/free_region.hpp"
 #include "zomefab/io.hpp"
@@ -255,10 +256,49 @@ void add_frame_options(CLI::App* cmd, FrameArgs& fa) {
   cmd->add_flag("-q,--quiet", fa.quiet, "No progress or summary");
 }
 
+// Options of the fabrication stage (plates and print estimates), shared by `build` and `estimate`.
+struct FabArgs {
+  FabricationOptions job;
+  double infill_pct = 20;
+  bool no_supports = false, no_estimate = false;
+  std::string slicer = "prusa-slicer";
+  std::optional<std::string> zome_prices;
+  void add(CLI::App* cmd) {
+    cmd->add_flag("--no-estimate", no_estimate, "Do not slice: plates only, no estimates.json");
+    cmd->add_option("--slicer", slicer, "PrusaSlicer to estimate with (a name on PATH or a path)")->capture_default_str();
+    cmd->add_option("--layer", job.settings.layer_mm, "Layer height for the estimates and plates, mm")->check(CLI::Range(0.05, 0.6))->capture_default_str();
+    cmd->add_option("--infill", infill_pct, "Infill of the pieces, % (the baselines are printed solid and at 20 %)")->check(CLI::Range(0.0, 100.0))->capture_default_str();
+    cmd->add_flag("--no-supports", no_supports, "Slice the pieces without support material (a piece with no first layer on the bed then gets it)");
+    cmd->add_option("--perimeters", job.settings.perimeters, "Perimeters (walls) of every print")->check(CLI::Range(1, 20))->capture_default_str();
+    cmd->add_option("--filament-density", job.settings.filament_density, "Filament density, g/cm³ (PLA 1.24)")->check(CLI::Range(0.5, 3.0))->capture_default_str();
+    cmd->add_option("--filament-price", job.settings.filament_price_per_kg, "Filament price, USD per kg")->check(CLI::Range(0.0, 1000.0))->capture_default_str();
+    cmd->add_option("--filament-diameter", job.settings.filament_diameter_mm, "Filament diameter, mm (0: the printer's; Ultimaker 3 2.85, others 1.75)")
+        ->check(CLI::Range(0.0, 3.5))->capture_default_str();
+    cmd->add_option("--slice-jobs", job.jobs, "Slicer processes at once (0: one per hardware thread)")->check(CLI::Range(0, 64))->capture_default_str();
+    cmd->add_option("--zome-prices", zome_prices, "Zome part prices, USD each: CSV part,usd (part * = every other) or JSON; default $0.38 a part (the paper's Moai)");
+  }
+  Status prepare() {
+    job.settings.infill = infill_pct / 100.0;
+    job.settings.supports = !no_supports;
+    job.estimate = !no_estimate;
+    job.slicer.executable = slicer;
+    if (zome_prices) {
+      auto prices = read_zome_prices(*zome_prices);
+      if (!prices) return prices.error();
+      job.prices = *prices;
+    }
+    // A slicer asked for by path that is not there is a mistake in the options, said up front.
+    if (job.estimate && slicer != "prusa-slicer")
+      if (auto found = find_slicer(job.slicer); !found) return found.error();
+    return {};
+  }
+};
+
 struct BuildArgs {
   FrameArgs frame;
   BuildJobOptions job;
   std::string printer = "ultimaker3";
+  FabArgs fab;
 };
 
 int run_build(BuildArgs& b) {
@@ -274,13 +314,23 @@ int run_build(BuildArgs& b) {
   b.job.printer = *printer;
   b.job.frame = a.job;
   b.job.seams.remove_teeth = b.job.seams.smoothing.rounds > 0;  // --seam-smoothing 0: seams as partitioned
+  if (Status st = b.fab.prepare(); !st) return fail(st.error());
   auto result = run_build_job(b.job, progress.fn(), [&](std::string_view s) { progress.stage(s); });
   progress.done();
   if (!result) return fail(result.error());
 
-  auto written = write_folder(a.out, a.force, result->files, true, [&](std::string_view s) { progress.stage(s); });
+  std::optional<FabricationResult> fab;
+  const auto fabricate = [&](const fs::path& staging) -> Result<std::vector<std::pair<std::string, std::string>>> {
+    auto r = run_fabrication_job(staging, b.fab.job, progress.fn(), [&](std::string_view s) { progress.stage(s); });
+    progress.done();
+    if (!r) return r.error();
+    fab = std::move(*r);
+    return fab->files;
+  };
+  auto written = write_folder(a.out, a.force, result->files, true, [&](std::string_view s) { progress.stage(s); }, fabricate);
   progress.done();
   if (!written) return fail(written.error());
+  if (fab && !fab->estimate_skipped.empty()) fmt::print(stderr, "zomefab: warning: no print estimates: {}\n", fab->estimate_skipped);
   const ValidationReport& check = **written;
   for (const auto& w : result->frame.model.read_warnings) fmt::print(stderr, "zomefab: warning: {}\n", w);
   for (const auto& w : check.warnings) fmt::print(stderr, "zomefab: warning: {}\n", w);
@@ -288,9 +338,40 @@ int run_build(BuildArgs& b) {
   if (!a.quiet) {
     print_frame_summary(a, result->frame);
     fmt::print("{}", build_summary(*result, b.job));
+    if (fab) fmt::print("{}", fabrication_summary(*fab));
     fmt::print("valid: {} balls, {} struts, {} pieces, {} pegs\n", check.balls, check.struts, check.pieces, check.pegs);
     fmt::print("wrote {} in {:.1f} s (peak memory {:.0f} MB)\n", a.out, result->report["build"]["timing_s"]["total"].get<double>(), peak_memory_mb());
   }
+  return 0;
+}
+
+struct EstimateArgs {
+  std::string dir;
+  FabArgs fab;
+  bool quiet = false;
+};
+
+// `zomefab estimate DIR`: the fabrication stage again on a built folder, with other settings; the
+// folder is rewritten whole (staged, validated, moved into place) or left as it was.
+int run_estimate(EstimateArgs& e) {
+  Progress progress(e.quiet);
+  if (Status st = e.fab.prepare(); !st) return fail(st.error());
+  auto files = read_folder_for_fabrication(e.dir);
+  if (!files) return fail(files.error());
+  std::optional<FabricationResult> fab;
+  const auto fabricate = [&](const fs::path& staging) -> Result<std::vector<std::pair<std::string, std::string>>> {
+    auto r = run_fabrication_job(staging, e.fab.job, progress.fn(), [&](std::string_view s) { progress.stage(s); });
+    progress.done();
+    if (!r) return r.error();
+    fab = std::move(*r);
+    return fab->files;
+  };
+  auto written = write_folder(e.dir, true, *files, true, [&](std::string_view s) { progress.stage(s); }, fabricate);
+  progress.done();
+  if (!written) return fail(written.error());
+  if (fab && !fab->estimate_skipped.empty()) fmt::print(stderr, "zomefab: warning: no print estimates: {}\n", fab->estimate_skipped);
+  for (const auto& w : (*written)->warnings) fmt::print(stderr, "zomefab: warning: {}\n", w);
+  if (!e.quiet && fab) fmt::print("{}wrote {} in {:.1f} s\n", fabrication_summary(*fab), e.dir, fab->seconds);
   return 0;
 }
 
@@ -395,7 +476,14 @@ int main(int argc, char** argv) {
     build->add_option("--seam-smoothing", ba.job.seams.smoothing.rounds,
                       "Rounds of seam smoothing: one-triangle teeth are relabelled, then seam vertices slide along the surface (staying within 0.05 mm of it) to straighten the seams; 0 = off (seams as partitioned)")
         ->capture_default_str();
+    ba.fab.add(build);
 
+    EstimateArgs ea;
+    auto* estimate = app.add_subcommand(
+        "estimate", "Plates and print estimates again on a built folder, with other settings (slices every piece, the baselines and the plates with PrusaSlicer)");
+    estimate->add_option("DIR", ea.dir, "Output folder of zomefab build")->required();
+    ea.fab.add(estimate);
+    estimate->add_flag("-q,--quiet", ea.quiet, "No progress or summary");
 
     CouponArgs ca;
     auto* coupon = app.add_subcommand(
@@ -423,6 +511,7 @@ int main(int argc, char** argv) {
     if (*frame) return run_frame(fa);
     if (*build) return run_build(ba);
     if (*validate) return run_validate(vdir, vquiet);
+    if (*estimate) return run_estimate(ea);
     if (*coupon) return run_coupon(ca);
     return kExitBadInput;
   } catch (const std::bad_alloc&) {

@@ -54,6 +54,12 @@ add_library(zomefab_core STATIC
   pipeline/coupon_job.cpp
   pipeline/write_folder.cpp
   fab/print_orientation.cpp
+  fab/slicer.cpp
+  fab/baseline_cut.cpp
+  fab/costs.cpp
+  fab/plates.cpp
+  io/plate_3mf.cpp
+  pipeline/fabrication_job.cpp
   partition/alpha_expansion.cpp
   partition/surface_partition.cpp
   partition/loose_parts.cpp

@@ -17,4 +17,8 @@ Result<TriangleMesh> mesh_union(const std::vector<TriangleMesh>& meshes);
 // `solid` minus `tool` (for engraving): both closed, outward, 2-manifold.
 Result<TriangleMesh> mesh_difference(const TriangleMesh& solid, const TriangleMesh& tool);
 
+// What `solid` and `tool` share (the baseline's plane cuts: the model within one box); both
+// closed, outward, 2-manifold. Empty when they do not overlap.
+Result<TriangleMesh> mesh_intersection(const TriangleMesh& solid, const TriangleMesh& tool);
+
 }  // namespace zomefab

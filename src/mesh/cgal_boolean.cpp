@@ -36,7 +36,7 @@ Status check_solid(const TriangleMesh& m, const char* what) {
   return {};
 }
 
-enum class Op { kUnion, kDifference };
+enum class Op { kUnion, kDifference, kIntersection };
 
 Result<TriangleMesh> corefine(const TriangleMesh& a, const TriangleMesh& b, Op op) {
   cgal::SurfaceMesh sa, sb, out;
@@ -45,8 +45,9 @@ Result<TriangleMesh> corefine(const TriangleMesh& a, const TriangleMesh& b, Op o
   bool ok = false;
   try {
     const auto np = CGAL::parameters::throw_on_self_intersection(true);
-    ok = op == Op::kUnion ? PMP::corefine_and_compute_union(sa, sb, out, np, np)
-                          : PMP::corefine_and_compute_difference(sa, sb, out, np, np);
+    ok = op == Op::kUnion          ? PMP::corefine_and_compute_union(sa, sb, out, np, np)
+         : op == Op::kDifference ? PMP::corefine_and_compute_difference(sa, sb, out, np, np)
+                                 : PMP::corefine_and_compute_intersection(sa, sb, out, np, np);
   } catch (const PMP::Corefinement::Self_intersection_exception&) {
     return make_error(ErrorCode::kInvalidMesh, "boolean: an operand intersects itself where the two meet");
   } catch (const std::exception& e) {
@@ -55,6 +56,7 @@ Result<TriangleMesh> corefine(const TriangleMesh& a, const TriangleMesh& b, Op o
   if (!ok) return make_error(ErrorCode::kInvalidMesh, "boolean: CGAL could not make a closed result (non-manifold output)");
   TriangleMesh m;
   if (!cgal::from_surface_mesh(out, m)) return make_error(ErrorCode::kInvalidMesh, "boolean: a face of the result is not a triangle");
+  if (op == Op::kIntersection && m.triangles.empty()) return m;  // the operands do not overlap
   if (Status s = check_solid(m, "boolean result"); !s) return s.error();
   return m;
 }
@@ -92,6 +94,12 @@ Result<TriangleMesh> mesh_difference(const TriangleMesh& solid, const TriangleMe
   if (Status s = check_solid(solid, "difference operand"); !s) return s.error();
   if (Status s = check_solid(tool, "difference tool"); !s) return s.error();
   return corefine(solid, tool, Op::kDifference);
+}
+
+Result<TriangleMesh> mesh_intersection(const TriangleMesh& solid, const TriangleMesh& tool) {
+  if (Status s = check_solid(solid, "intersection operand"); !s) return s.error();
+  if (Status s = check_solid(tool, "intersection tool"); !s) return s.error();
+  return corefine(solid, tool, Op::kIntersection);
 }
 
 }  // namespace zomefab

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "zomefab/fabrication.hpp"
 #include "zomefab/output_folder.hpp"
 #include "zomefab/pipeline.hpp"
 
@@ -14,6 +15,12 @@ namespace zomefab {
 Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path& dir, bool replace,
                                                      const std::vector<std::pair<std::string, std::string>>& files, bool validate,
                                                      const std::function<void(std::string_view)>& stage) {
+  return write_folder(dir, replace, files, validate, stage, {});
+}
+
+Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path& dir, bool replace,
+                                                     const std::vector<std::pair<std::string, std::string>>& files, bool validate,
+                                                     const std::function<void(std::string_view)>& stage, const StagedStep& before_commit) {
   const auto say = [&](const std::string& s) {
     if (stage) stage(s);
   };
@@ -22,6 +29,12 @@ Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path
   if (!out) return out.error();
   for (const auto& [name, text] : files)
     if (Status st = out->write(name, text); !st) return st.error();
+  if (before_commit) {
+    auto more = before_commit(out->staging());
+    if (!more) return more.error();
+    for (const auto& [name, text] : *more)
+      if (Status st = out->write(name, text); !st) return st.error();
+  }
   std::optional<ValidationReport> check;
   if (validate) {
     // The folder is checked as a whole before it appears: frame and pieces.
