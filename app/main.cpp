@@ -287,8 +287,9 @@ struct FabArgs {
       if (!prices) return prices.error();
       job.prices = *prices;
     }
-    // A slicer asked for by path that is not there is a mistake in the options, said up front.
-    if (job.estimate && slicer != "prusa-slicer")
+    // A slicer asked for by path that is not there is a mistake in the options, said up front;
+    // a name not on PATH is a warning when the stage runs (the build still writes the rest).
+    if (job.estimate && fs::path(slicer).has_parent_path())
       if (auto found = find_slicer(job.slicer); !found) return found.error();
     return {};
   }
@@ -321,7 +322,7 @@ int run_build(BuildArgs& b) {
 
   std::optional<FabricationResult> fab;
   const auto fabricate = [&](const fs::path& staging) -> Result<std::vector<std::pair<std::string, std::string>>> {
-    auto r = run_fabrication_job(staging, b.fab.job, progress.fn(), [&](std::string_view s) { progress.stage(s); });
+    auto r = run_fabrication_stage(staging, b.fab.job, progress.fn(), [&](std::string_view s) { progress.stage(s); });
     progress.done();
     if (!r) return r.error();
     fab = std::move(*r);
@@ -360,7 +361,7 @@ int run_estimate(EstimateArgs& e) {
   if (!files) return fail(files.error());
   std::optional<FabricationResult> fab;
   const auto fabricate = [&](const fs::path& staging) -> Result<std::vector<std::pair<std::string, std::string>>> {
-    auto r = run_fabrication_job(staging, e.fab.job, progress.fn(), [&](std::string_view s) { progress.stage(s); });
+    auto r = run_fabrication_stage(staging, e.fab.job, progress.fn(), [&](std::string_view s) { progress.stage(s); });
     progress.done();
     if (!r) return r.error();
     fab = std::move(*r);

@@ -48,6 +48,7 @@ add_library(zomefab_core STATIC
   io/assembly_view.cpp
   validate/validate.cpp
   validate/assembly_checks.cpp
+  validate/plate_checks.cpp
   pipeline/frame_job.cpp
   pipeline/build_job.cpp
   pipeline/pegs_to_fit.cpp
@@ -60,6 +61,9 @@ add_library(zomefab_core STATIC
   fab/plates.cpp
   io/plate_3mf.cpp
   pipeline/fabrication_job.cpp
+  report/picture.cpp
+  report/report_html.cpp
+  mesh/cgal_simplify.cpp
   partition/alpha_expansion.cpp
   partition/surface_partition.cpp
   partition/loose_parts.cpp
@@ -77,5 +81,5 @@ target_include_directories(zomefab_core
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb OpenVDB::openvdb PkgConfig::MAXFLOW PkgConfig::LIB3MF)
+  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb OpenVDB::openvdb PkgConfig::MAXFLOW PkgConfig::LIB3MF ZLIB::ZLIB)
 target_compile_options(zomefab_core PRIVATE -Wall -Wextra)

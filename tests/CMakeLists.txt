@@ -34,6 +34,10 @@ add_executable(zomefab_tests
   test_seams.cpp
   test_piece_cleanup.cpp
   test_pegs_to_fit.cpp
+  test_slicer.cpp
+  test_baseline_cut.cpp
+  test_costs.cpp
+  test_plates.cpp
 )
 target_include_directories(zomefab_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_tests PRIVATE zomefab_core GTest::gtest_main pugixml::pugixml PkgConfig::LIBZIP)
@@ -43,3 +47,9 @@ target_compile_definitions(zomefab_tests PRIVATE
   ZOMEFAB_BINARY="$<TARGET_FILE:zomefab>")
 add_dependencies(zomefab_tests zomefab)
 gtest_discover_tests(zomefab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The report in a real browser (Debian's chromium, headless, puppeteer-core from npm; both
+# installed by scripts/setup.sh).
+add_test(NAME Browser.ReportOpensOfflineAndDraws
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh $<TARGET_FILE:zomefab> ${CMAKE_CURRENT_BINARY_DIR}/browser-report)
+set_tests_properties(Browser.ReportOpensOfflineAndDraws PROPERTIES TIMEOUT 900)

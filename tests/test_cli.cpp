@@ -1,5 +1,7 @@
 // End-to-end: the zomefab binary on real and broken input, as a user runs it.
 #include <gtest/gtest.h>
+
+#include <functional>
 #include <sys/wait.h>
 
 #include <array>
@@ -135,6 +137,27 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
     EXPECT_EQ(stepped, unplaced);
   }
   EXPECT_EQ(report["build"]["connectors"]["pegs"].get<int>(), pegs);
+  // Fabrication: plates holding every piece once (validate checked them) and estimates from the
+  // real PrusaSlicer for the pieces, the solid print and the 20 % one, every slice done.
+  {
+    const auto estimates = nlohmann::json::parse(slurp((d / "out" / "estimates.json").string()));
+    EXPECT_TRUE(estimates["complete"].get<bool>()) << estimates["errors"].dump();
+    EXPECT_EQ(estimates["zomefab"]["pieces"].size(), assembly["pieces"].size());
+    const double ours = estimates["zomefab"]["filament_g"].get<double>(), solid = estimates["solid"]["filament_g"].get<double>(),
+                 sparse = estimates["infill20"]["filament_g"].get<double>();
+    EXPECT_GT(ours, 0);
+    EXPECT_LT(ours, solid);
+    EXPECT_LT(sparse, solid);
+    EXPECT_GT(estimates["solid"]["hours"].get<double>(), estimates["infill20"]["hours"].get<double>());
+    // The baseline's parts are the whole model: their volumes sum to model.stl's.
+    const auto& cut = estimates["solid"]["cut"];
+    EXPECT_NEAR(cut["parts_volume_mm3"].get<double>(), cut["model_volume_mm3"].get<double>(), 1e-6 * cut["model_volume_mm3"].get<double>());
+    const auto plates = nlohmann::json::parse(slurp((d / "out" / "plates.json").string()));
+    ASSERT_GE(plates["plates"].size(), 1u);
+    EXPECT_EQ(estimates["plates"].size(), plates["plates"].size());
+    for (const auto& p : estimates["plates"]) EXPECT_GT(p["hours"].get<double>(), 0) << p.dump();
+    EXPECT_NE(r.out.find("saved against solid"), std::string::npos) << r.out;
+  }
   // Neighbours: spot is one part, so every piece has some, each other piece's, both ways.
   {
     std::map<std::string, std::set<std::string>> nb;
@@ -179,17 +202,58 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
     ASSERT_EQ(again.code, 0) << again.out;
     int compared = 0;
     const auto timed = [](const fs::path& p) { return p.filename() == "report.json" || p.filename() == "frame-report.json"; };
+    // PrusaSlicer's own figures repeat only to about 1e-5 (its support generation is
+    // multi-threaded): the files holding them are compared number by number, and the page that
+    // prints them only for being there.
+    const auto sliced = [](const fs::path& p) { return p.filename() == "estimates.json" || p.filename() == "plates.json"; };
+    std::function<void(const nlohmann::json&, const nlohmann::json&, const std::string&)> close;
+    close = [&](const nlohmann::json& a, const nlohmann::json& b, const std::string& where) {
+      if (a.is_number() && b.is_number()) {
+        EXPECT_NEAR(a.get<double>(), b.get<double>(), 1e-4 * std::max(1.0, std::abs(a.get<double>()))) << where;
+      } else if (a.is_structured() && b.is_structured() && a.size() == b.size() && a.type() == b.type()) {
+        if (a.is_object()) {
+          for (auto it = a.begin(); it != a.end(); ++it) close(it.value(), b.contains(it.key()) ? b[it.key()] : nlohmann::json(), where + "." + it.key());
+        } else {
+          for (std::size_t i = 0; i < a.size(); ++i) close(a[i], b[i], where + "[" + std::to_string(i) + "]");
+        }
+      } else {
+        EXPECT_EQ(a, b) << where;
+      }
+    };
     for (const auto& e : fs::recursive_directory_iterator(d / "out")) {
       if (!e.is_regular_file() || timed(e.path())) continue;
       const fs::path rel = fs::relative(e.path(), d / "out");
       ASSERT_TRUE(fs::is_regular_file(d / "again" / rel)) << rel;
-      EXPECT_TRUE(slurp(e.path()) == slurp(d / "again" / rel)) << rel << " differs between two identical builds";
+      if (sliced(rel)) close(nlohmann::json::parse(slurp(e.path())), nlohmann::json::parse(slurp(d / "again" / rel)), rel.string());
+      else if (rel != "report.html")
+        EXPECT_TRUE(slurp(e.path()) == slurp(d / "again" / rel)) << rel << " differs between two identical builds";
       ++compared;
     }
     int files = 0;
     for (const auto& e : fs::recursive_directory_iterator(d / "again")) files += e.is_regular_file() && !timed(e.path());
     EXPECT_EQ(files, compared);
     EXPECT_GT(compared, 10);
+  }
+  // The estimates again with other settings: less infill, less filament; the folder still valid.
+  {
+    const auto before_e = nlohmann::json::parse(slurp((d / "again" / "estimates.json").string()));
+    const CliRun e = run("estimate " + (d / "again").string() + " --infill 5 -q");
+    ASSERT_EQ(e.code, 0) << e.out;
+    const auto after_e = nlohmann::json::parse(slurp((d / "again" / "estimates.json").string()));
+    EXPECT_DOUBLE_EQ(after_e["zomefab"]["infill"].get<double>(), 0.05);
+    EXPECT_LT(after_e["zomefab"]["filament_g"].get<double>(), before_e["zomefab"]["filament_g"].get<double>());
+    EXPECT_DOUBLE_EQ(after_e["solid"]["filament_g"].get<double>(), before_e["solid"]["filament_g"].get<double>());
+    EXPECT_EQ(run("validate -q " + (d / "again").string()).code, 0);
+    // No slicer: a warning, and everything else written.
+    const CliRun none = run("estimate " + (d / "again").string() + " --slicer zomefab-no-such-slicer");
+    EXPECT_EQ(none.code, 0) << none.out;
+    EXPECT_NE(none.out.find("was not found"), std::string::npos) << none.out;
+    EXPECT_FALSE(fs::exists(d / "again" / "estimates.json"));
+    EXPECT_TRUE(fs::exists(d / "again" / "plates.json"));
+    EXPECT_TRUE(fs::exists(d / "again" / "pieces.json"));
+    // A slicer path that is not there: refused before any work.
+    EXPECT_EQ(run("estimate " + (d / "again").string() + " --slicer /nonexistent/prusa-slicer").code, 2);
+    EXPECT_EQ(run("estimate " + (d / "nothing-here").string()).code, 2);
   }
   // A printer nothing fits: a clear message, no folder.
   const CliRun small = run("build " + kSpot + " --height 250 --printer custom:8x8x8 -q -o " + (d / "small").string());

@@ -62,6 +62,13 @@ Result<FabricationResult> run_fabrication_job(const std::filesystem::path& dir, 
                                               const ProgressFn& progress = {},
                                               const std::function<void(std::string_view)>& stage = {});
 
+// The stage as `build` and `estimate` run it on a staged folder: run_fabrication_job, its files
+// written into `staging`, then the report (report.hpp) made from the folder as it now is;
+// `files` then holds both, for write_folder to write again (the same bytes).
+Result<FabricationResult> run_fabrication_stage(const std::filesystem::path& staging, const FabricationOptions& options,
+                                                const ProgressFn& progress = {},
+                                                const std::function<void(std::string_view)>& stage = {});
+
 // The lines `zomefab build` and `zomefab estimate` print: plates, and the summary table.
 std::string fabrication_summary(const FabricationResult& result);
 

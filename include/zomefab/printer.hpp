@@ -26,6 +26,10 @@ Result<Printer> parse_printer(const std::string& spec);
 struct OrientationOptions {
   double overhang_angle_deg = 45;  // faces steeper than this from vertical, facing down, need support
   double height_weight = 0.5;      // mm² of support one mm of height is worth (time per layer)
+  // mm² of support area one mm³ of support volume is worth. A slicer fills an overhang's column
+  // down to the bed sparsely (PrusaSlicer: lines 2.5 mm apart, ~18 % of the volume) under a dense
+  // interface (~0.6 mm): 0.18 / 0.6 = 0.3. Tall columns cost more than their top's area says.
+  double support_volume_weight = 0.3;
   double margin_mm = 2.0;          // kept free at the edges of the bed and under the top
   int up_directions = 100;         // candidate "up" directions (plus the 6 axes and face normals)
   int yaw_steps = 36;              // turns about the vertical tried for the footprint
@@ -43,6 +47,7 @@ struct PrintOrientation {
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();   // ... then onto the bed at (margin, margin, 0)
   Eigen::Vector3d extent_mm = Eigen::Vector3d::Zero();     // size in the printer frame
   double support_area_mm2 = 0;  // downward-facing area steeper than the overhang angle, off the bed
+  double support_volume_mm3 = 0;  // under that area, down to the bed (support_volume)
   bool fits = false;
   Eigen::Vector3d to_printer(const Eigen::Vector3d& p) const { return rotation * p + translation; }
 };
@@ -50,6 +55,11 @@ struct PrintOrientation {
 // Downward-facing area needing support if `up` is the printer's +z (faces within 0.1 mm of the
 // lowest point lie on the bed and need none).
 double support_area(const TriangleMesh& piece, const Eigen::Vector3d& up, double overhang_angle_deg = 45);
+
+// The column under that area down to the bed: each such triangle's area projected on the bed
+// times its centroid's height above the lowest point (what support material would fill if
+// nothing of the piece were below it).
+double support_volume(const TriangleMesh& piece, const Eigen::Vector3d& up, double overhang_angle_deg = 45);
 
 // The orientation that fits the printer (if any does) with the lowest support + weight·height;
 // if none fits, the one that comes closest (fits = false).

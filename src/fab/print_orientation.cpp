@@ -84,6 +84,24 @@ double support_area(const TriangleMesh& piece, const Eigen::Vector3d& up_in, dou
   return area;
 }
 
+double support_volume(const TriangleMesh& piece, const Eigen::Vector3d& up_in, double overhang_angle_deg) {
+  const Eigen::Vector3d up = up_in.normalized();
+  double lo = std::numeric_limits<double>::infinity();
+  for (const auto& v : piece.vertices) lo = std::min(lo, v.dot(up));
+  const double limit = std::sin(overhang_angle_deg * std::numbers::pi / 180);
+  double volume = 0;
+  for (const auto& t : piece.triangles) {
+    double a = 0;
+    const Eigen::Vector3d n = tri_normal_area(piece, t, a);
+    const double down = -n.dot(up);
+    if (down <= limit) continue;
+    double h = 0;
+    for (int c : t) h += piece.vertices[static_cast<std::size_t>(c)].dot(up) - lo;
+    volume += a * down * h / 3;
+  }
+  return volume;
+}
+
 PrintOrientation best_print_orientation(const TriangleMesh& piece, const Printer& printer, const OrientationOptions& o) {
   // Candidate up directions: the axes, the largest flat faces (lying on the bed), a spread.
   std::vector<Eigen::Vector3d> ups;
@@ -123,6 +141,7 @@ PrintOrientation best_print_orientation(const TriangleMesh& piece, const Printer
     const double height = zmax - zmin;
     const auto h = detail::convex_hull_2d(std::move(flat));
     const double support = support_area(piece, up, o.overhang_angle_deg);
+    const double column = o.support_volume_weight > 0 ? support_volume(piece, up, o.overhang_angle_deg) : 0.0;
     const double tilt = pegs ? o.peg_tilt_weight * (1 - up.normalized().dot(o.peg_up.normalized())) : 0.0;
     for (int k = 0; k < o.yaw_steps; ++k) {
       const double yaw = std::numbers::pi * k / o.yaw_steps;  // 0..180°: the swap of x and y is covered
@@ -135,7 +154,7 @@ PrintOrientation best_print_orientation(const TriangleMesh& piece, const Printer
       const Eigen::Vector3d ext(x1 - x0, y1 - y0, height);
       const bool fits = ext.x() <= room.x() && ext.y() <= room.y() && ext.z() <= room.z();
       const double overflow = std::max({ext.x() / room.x(), ext.y() / room.y(), ext.z() / room.z()});
-      const double score = support + o.height_weight * height + tilt;
+      const double score = support + o.support_volume_weight * column + o.height_weight * height + tilt;
       const bool better = fits ? (!best.fits || score < best_score - 1e-9)
                                : (!best.fits && overflow < best_overflow - 1e-12);
       if (!better) continue;
@@ -146,6 +165,7 @@ PrintOrientation best_print_orientation(const TriangleMesh& piece, const Printer
       best.rotation = R_yaw * R_up;
       best.extent_mm = ext;
       best.support_area_mm2 = support;
+      best.support_volume_mm3 = column;
       best.translation = Eigen::Vector3d(o.margin_mm - x0, o.margin_mm - y0, -zmin);
     }
   }

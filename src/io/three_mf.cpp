@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "zomefab/picture.hpp"
 #include "zomefab/pieces_io.hpp"
 
 namespace zomefab {
@@ -24,26 +25,6 @@ struct Release {
 };
 template <class T>
 using Handle = std::unique_ptr<T, Release>;
-
-// Distinct, well separated colours (golden-ratio steps of hue) so neighbouring pieces differ.
-std::array<unsigned char, 3> piece_colour(int i) {
-  const double h = std::fmod(0.13 + 0.618033988749895 * i, 1.0) * 6.0;
-  const double s = 0.55, v = 0.92;
-  const int sector = static_cast<int>(h) % 6;
-  const double f = h - std::floor(h);
-  const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-  double r = v, g = t, b = p;
-  switch (sector) {
-    case 0: r = v, g = t, b = p; break;
-    case 1: r = q, g = v, b = p; break;
-    case 2: r = p, g = v, b = t; break;
-    case 3: r = p, g = q, b = v; break;
-    case 4: r = t, g = p, b = v; break;
-    default: r = v, g = p, b = q; break;
-  }
-  const auto byte = [](double x) { return static_cast<unsigned char>(std::clamp(static_cast<int>(std::lround(x * 255)), 0, 255)); };
-  return {byte(r), byte(g), byte(b)};
-}
 
 // A version-4-shaped UUID numbered by `n`: the build is 0, piece i's object 2i+1, its item 2i+2.
 std::string fixed_uuid(std::size_t n) { return fmt::format("5a0e0fab-0000-4000-8000-{:012d}", n); }

@@ -15,6 +15,7 @@
 #include "zomefab/io.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/output_folder.hpp"
+#include "zomefab/report.hpp"
 #include "zomefab/stl.hpp"
 
 namespace zomefab {
@@ -101,6 +102,22 @@ Eigen::Vector3d size_of(const TriangleMesh& m) {
   return m.vertices.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(b.sizes());
 }
 
+// report.json with the stage's timings added as "fabrication" (estimates.json holds no timings,
+// so that the same build gives the same bytes).
+void add_timings(const fs::path& dir, FabricationResult& r, int jobs) {
+  auto text = read_text_file(dir / "report.json");
+  if (!text) return;
+  auto j = nlohmann::json::parse(*text, nullptr, false);
+  if (j.is_discarded()) return;
+  j["fabrication"] = {{"plates", r.plates.size()},
+                      {"estimated", r.estimated},
+                      {"estimate_skipped", r.estimate_skipped},
+                      {"slices", r.pieces.size() + r.solid_parts.size() + r.infill20_parts.size() + r.plate_slices.size()},
+                      {"slicer_jobs", jobs},
+                      {"timing_s", {{"slicing", r.slicing_seconds}, {"total", r.seconds}}}};
+  r.files.emplace_back("report.json", j.dump(1));
+}
+
 }  // namespace
 
 Result<FabricationResult> run_fabrication_job(const fs::path& dir, const FabricationOptions& options, const ProgressFn& progress,
@@ -174,6 +191,7 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
     if (!slicer && options.estimate) r.estimate_skipped = slicer.error().message;
     r.files.emplace_back("plates.json", plates_json.dump(1) + "\n");
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    add_timings(dir, r, 0);
     return r;
   }
 
@@ -326,8 +344,6 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
   double plate_hours = 0;
   for (const auto& f : r.plate_slices) plate_hours += f.figures.hours;
   e["zomefab"]["plates_hours"] = plate_hours;
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  e["timing_s"] = {{"slicing", r.slicing_seconds}, {"total", r.seconds}, {"jobs", jobs}};
   r.estimated = true;
   for (std::size_t p = 0; p < r.plates.size(); ++p) {
     plates_json["plates"][p]["hours"] = r.plate_slices[p].figures.hours;
@@ -335,6 +351,24 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
   }
   r.files.emplace_back("plates.json", plates_json.dump(1) + "\n");
   r.files.emplace_back("estimates.json", e.dump(1) + "\n");
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  add_timings(dir, r, jobs);
+  return r;
+}
+
+Result<FabricationResult> run_fabrication_stage(const fs::path& staging, const FabricationOptions& options, const ProgressFn& progress,
+                                                const std::function<void(std::string_view)>& stage) {
+  auto r = run_fabrication_job(staging, options, progress, stage);
+  if (!r) return r;
+  for (const auto& [name, bytes] : r->files) {
+    std::error_code ec;
+    fs::create_directories((staging / name).parent_path(), ec);
+    if (Status s = write_file(staging / name, bytes); !s) return s.error();
+  }
+  if (stage) stage("report.html");
+  auto report = report_files(staging);
+  if (!report) return make_error(report.error().code, "the report: " + report.error().message);
+  for (auto& f : *report) r->files.push_back(std::move(f));
   return r;
 }
 

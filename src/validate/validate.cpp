@@ -18,6 +18,7 @@
 #include "zomefab/io.hpp"
 #include "mesh/cgal_intersect.hpp"
 #include "validate/assembly_checks.hpp"
+#include "validate/plate_checks.hpp"
 #include "zomefab/mesh.hpp"
 
 namespace zomefab {
@@ -590,7 +591,10 @@ Result<ValidationReport> validate_folder(const std::filesystem::path& dir) {
   }
   for (const char* name : {"preview.ply", "report.json"})
     if (!fs::is_regular_file(dir / name, ec)) rep.problems.push_back(fmt::format("{} is missing", name));
-  if (fs::exists(dir / "pieces.json", ec)) check_pieces(dir, f, rep);
+  if (fs::exists(dir / "pieces.json", ec)) {
+    check_pieces(dir, f, rep);
+    check_plates(dir, rep.problems, rep.warnings);
+  }
   return rep;
 }
 
