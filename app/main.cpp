@@ -341,7 +341,9 @@ int run_build(BuildArgs& b) {
     fmt::print("{}", build_summary(*result, b.job));
     if (fab) fmt::print("{}", fabrication_summary(*fab));
     fmt::print("valid: {} balls, {} struts, {} pieces, {} pegs\n", check.balls, check.struts, check.pieces, check.pegs);
-    fmt::print("wrote {} in {:.1f} s (peak memory {:.0f} MB)\n", a.out, result->report["build"]["timing_s"]["total"].get<double>(), peak_memory_mb());
+    fmt::print("wrote {} in {:.1f} s ({:.1f} s before the fabrication stage; peak memory {:.0f} MB)\n", a.out,
+               result->report["build"]["timing_s"]["total"].get<double>() + (fab ? fab->seconds : 0.0),
+               result->report["build"]["timing_s"]["total"].get<double>(), peak_memory_mb());
   }
   return 0;
 }

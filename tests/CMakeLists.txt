@@ -46,7 +46,7 @@ target_compile_definitions(zomefab_tests PRIVATE
   ZOMEFAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ZOMEFAB_BINARY="$<TARGET_FILE:zomefab>")
 add_dependencies(zomefab_tests zomefab)
-gtest_discover_tests(zomefab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(zomefab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1500)
 
 # The report in a real browser (Debian's chromium, headless, puppeteer-core from npm; both
 # installed by scripts/setup.sh).

@@ -202,14 +202,14 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
     ASSERT_EQ(again.code, 0) << again.out;
     int compared = 0;
     const auto timed = [](const fs::path& p) { return p.filename() == "report.json" || p.filename() == "frame-report.json"; };
-    // PrusaSlicer's own figures repeat only to about 1e-5 (its support generation is
-    // multi-threaded): the files holding them are compared number by number, and the page that
-    // prints them only for being there.
+    // PrusaSlicer's own figures repeat only to about 0.2 % (measured: a piece's 2.050 h against
+    // 2.046 h; its slicing is multi-threaded): the files holding them are compared number by
+    // number within 1 %, and the page that prints them only for being there.
     const auto sliced = [](const fs::path& p) { return p.filename() == "estimates.json" || p.filename() == "plates.json"; };
     std::function<void(const nlohmann::json&, const nlohmann::json&, const std::string&)> close;
     close = [&](const nlohmann::json& a, const nlohmann::json& b, const std::string& where) {
       if (a.is_number() && b.is_number()) {
-        EXPECT_NEAR(a.get<double>(), b.get<double>(), 1e-4 * std::max(1.0, std::abs(a.get<double>()))) << where;
+        EXPECT_NEAR(a.get<double>(), b.get<double>(), 1e-2 * std::max(1.0, std::abs(a.get<double>()))) << where;
       } else if (a.is_structured() && b.is_structured() && a.size() == b.size() && a.type() == b.type()) {
         if (a.is_object()) {
           for (auto it = a.begin(); it != a.end(); ++it) close(it.value(), b.contains(it.key()) ? b[it.key()] : nlohmann::json(), where + "." + it.key());

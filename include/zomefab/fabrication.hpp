@@ -46,6 +46,9 @@ struct FabricationResult {
   Printer printer;
   std::vector<Plate> plates;
   std::vector<std::string> piece_names;
+  // Lower bounds by area: the model's outer surface over half the build volume's surface (no
+  // piece can carry more), and the pieces' footprints over the bed.
+  int pieces_lower_bound = 0, plates_lower_bound = 0;
   bool estimated = false;            // estimates.json written
   std::string estimate_skipped;      // why not (slicer missing), empty when estimated or not asked
   std::vector<SlicedFile> pieces, solid_parts, infill20_parts, plate_slices;

@@ -70,9 +70,9 @@ Result<std::filesystem::path> find_slicer(const SlicerRun& slicer);
 // `gcode` + ".log". Errors carry the slicer's first error line. An empty `config`: the settings
 // inside the model (a plate's 3MF). `as_placed`: the objects stay where the file puts them
 // (--dont-arrange; PrusaSlicer's command line otherwise arranges them anew).
-// PrusaSlicer's figures repeat from run to run only to about 1e-5 (its support generation is
-// multi-threaded; measured: support grams in the 5th digit, a plate's time by seconds, also
-// with the slicer pinned to one CPU).
+// PrusaSlicer's figures repeat from run to run only to about 0.2 % (its slicing is
+// multi-threaded; measured: support grams in the 5th digit, a piece's 2.050 h against 2.046 h,
+// also with the slicer pinned to one CPU).
 Result<SliceFigures> slice_file(const std::filesystem::path& slicer, const std::filesystem::path& model,
                                 const std::filesystem::path& config, const std::filesystem::path& gcode,
                                 double filament_diameter_mm, double density, bool as_placed = false, bool keep_gcode = false);

@@ -151,6 +151,18 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
     r.piece_names.push_back(name);
   }
   r.plates = pack_plates(footprints, r.printer, options.plate_spacing_mm, options.plate_margin_mm);
+  // Pieces against a lower bound: no piece's outer surface can be larger than half the surface
+  // of the build volume (a surface inside a box, seen from one side), so the model's surface
+  // needs at least its area over that many pieces. Plates likewise: the pieces' footprints over
+  // the bed's area.
+  double outer_area = 0, footprint_area = 0;
+  for (const auto& piece : (*pieces_json)["pieces"]) outer_area += piece.value("outer_area_mm2", 0.0);
+  for (const auto& f : footprints) footprint_area += f.prod();
+  const Eigen::Vector3d& b = r.printer.build_mm;
+  const int pieces_bound = std::max(1, static_cast<int>(std::ceil(outer_area / (b.x() * b.y() + b.x() * b.z() + b.y() * b.z()) - 1e-9)));
+  const int plates_bound = std::max(1, static_cast<int>(std::ceil(footprint_area / (b.x() * b.y()) - 1e-9)));
+  r.pieces_lower_bound = pieces_bound;
+  r.plates_lower_bound = plates_bound;
   const std::string pieces_ini = slicer_config(r.printer, options.settings, options.settings.infill);
 
   ScratchDir scratch;
@@ -171,6 +183,10 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
                                 {"version", 1},
                                 {"printer", {{"name", r.printer.name}, {"build_mm", {r.printer.build_mm.x(), r.printer.build_mm.y(), r.printer.build_mm.z()}}}},
                                 {"spacing_mm", options.plate_spacing_mm},
+                                {"plates_lower_bound", plates_bound},
+                                {"pieces", printed.size()},
+                                {"pieces_lower_bound", pieces_bound},
+                                {"outer_area_mm2", outer_area},
                                 {"margin_mm", options.plate_margin_mm},
                                 {"plates", nlohmann::json::array()}};
   for (std::size_t p = 0; p < r.plates.size(); ++p) {
@@ -398,8 +414,9 @@ Result<std::vector<std::pair<std::string, std::string>>> read_folder_for_fabrica
 }
 
 std::string fabrication_summary(const FabricationResult& r) {
-  std::string s = fmt::format("plates: {} pieces on {} plates of {:.0f} x {:.0f} mm\n", r.piece_names.size(), r.plates.size(),
-                              r.printer.build_mm.x(), r.printer.build_mm.y());
+  std::string s = fmt::format("plates: {} pieces (at least {} by area) on {} plates (at least {} by area) of {:.0f} x {:.0f} mm\n",
+                              r.piece_names.size(), r.pieces_lower_bound, r.plates.size(), r.plates_lower_bound, r.printer.build_mm.x(),
+                              r.printer.build_mm.y());
   if (!r.estimated) {
     if (!r.estimate_skipped.empty()) s += "estimates: skipped: " + r.estimate_skipped + "\n";
     return s;

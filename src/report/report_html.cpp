@@ -536,7 +536,11 @@ Result<std::vector<std::pair<std::string, std::string>>> report_files(const fs::
   if (plates)
     for (std::size_t i = 0; i < (*plates)["plates"].size(); ++i)
       for (const auto& item : (*plates)["plates"][i]["pieces"]) plate_of[item.value("name", "")] = fmt::format("{}", i + 1);
-  html += "<section><h2>Pieces</h2><table><tr><th>piece</th><th>picture</th><th>size (mm, as printed)</th><th>pegs</th><th>filament</th><th>support</th><th>hours</th><th>plate</th></tr>\n";
+  html += "<section><h2>Pieces</h2>";
+  if (plates && (*plates).contains("pieces_lower_bound"))
+    html += fmt::format("<p class=\"note\">{} pieces; by area, no fewer than {} could carry this surface on this printer (the outer surface, {:.0f} cm², over half the build volume's surface).</p>",
+                        pieces.size(), (*plates).value("pieces_lower_bound", 0), (*plates).value("outer_area_mm2", 0.0) / 100);
+  html += "<table><tr><th>piece</th><th>picture</th><th>size (mm, as printed)</th><th>pegs</th><th>filament</th><th>support</th><th>hours</th><th>plate</th></tr>\n";
   for (const auto& p : pieces) {
     const json& ext = p.info.value("extent_mm", json::array({0, 0, 0}));
     const json est = piece_estimates.count(p.name) ? piece_estimates[p.name] : json::object();
