@@ -9,6 +9,7 @@
 
 #include "zomefab/frame.hpp"
 #include "zomefab/mesh.hpp"
+#include "zomefab/picture.hpp"
 
 namespace zomefab::test {
 
@@ -21,37 +22,11 @@ inline TriangleMesh make_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& h
   return m;
 }
 
-// An icosphere (icosahedron subdivided `levels` times), scaled to semi-axes (rx, ry, rz) about c.
+// An icosphere (icosahedron subdivided `levels` times, picture.hpp's sphere_mesh), scaled to
+// semi-axes (rx, ry, rz) about c.
 inline TriangleMesh make_ellipsoid(const Eigen::Vector3d& c, const Eigen::Vector3d& radii, int levels = 3) {
-  const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                                       {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-                                       {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
-  for (auto& p : v) p.normalize();
-  for (int l = 0; l < levels; ++l) {
-    std::map<std::pair<int, int>, int> mid;
-    const auto midpoint = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      v.push_back((v[static_cast<std::size_t>(a)] + v[static_cast<std::size_t>(b)]).normalized());
-      return mid[key] = static_cast<int>(v.size()) - 1;
-    };
-    std::vector<std::array<int, 3>> g;
-    for (const auto& tri : f) {
-      const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]), cc = midpoint(tri[2], tri[0]);
-      g.push_back({tri[0], a, cc});
-      g.push_back({tri[1], b, a});
-      g.push_back({tri[2], cc, b});
-      g.push_back({a, b, cc});
-    }
-    f = std::move(g);
-  }
-  TriangleMesh m;
-  for (const auto& p : v) m.vertices.push_back(c + radii.cwiseProduct(p));
-  m.triangles = f;
+  TriangleMesh m = sphere_mesh(Eigen::Vector3d::Zero(), 1.0, levels);
+  for (auto& p : m.vertices) p = c + radii.cwiseProduct(p);
   return m;
 }
 

@@ -67,39 +67,41 @@ Eigen::Vector3d tri_normal_area(const TriangleMesh& m, const std::array<int, 3>&
 
 }  // namespace
 
-double support_area(const TriangleMesh& piece, const Eigen::Vector3d& up_in, double overhang_angle_deg) {
-  const Eigen::Vector3d up = up_in.normalized();
-  double lo = std::numeric_limits<double>::infinity();
-  for (const auto& v : piece.vertices) lo = std::min(lo, v.dot(up));
-  const double limit = std::sin(overhang_angle_deg * std::numbers::pi / 180);
-  double area = 0;
-  for (const auto& t : piece.triangles) {
-    double a = 0;
-    const Eigen::Vector3d n = tri_normal_area(piece, t, a);
-    if (-n.dot(up) <= limit) continue;
-    bool on_bed = true;
-    for (int c : t) on_bed = on_bed && piece.vertices[static_cast<std::size_t>(c)].dot(up) <= lo + 0.1;
-    if (!on_bed) area += a;
-  }
-  return area;
-}
+namespace {
 
-double support_volume(const TriangleMesh& piece, const Eigen::Vector3d& up_in, double overhang_angle_deg) {
+// Support area and volume under `up` in one pass (support_area and support_volume).
+std::pair<double, double> support_figures(const TriangleMesh& piece, const Eigen::Vector3d& up_in, double overhang_angle_deg) {
   const Eigen::Vector3d up = up_in.normalized();
   double lo = std::numeric_limits<double>::infinity();
   for (const auto& v : piece.vertices) lo = std::min(lo, v.dot(up));
   const double limit = std::sin(overhang_angle_deg * std::numbers::pi / 180);
-  double volume = 0;
+  double area = 0, volume = 0;
   for (const auto& t : piece.triangles) {
     double a = 0;
     const Eigen::Vector3d n = tri_normal_area(piece, t, a);
     const double down = -n.dot(up);
     if (down <= limit) continue;
     double h = 0;
-    for (int c : t) h += piece.vertices[static_cast<std::size_t>(c)].dot(up) - lo;
+    bool on_bed = true;
+    for (int c : t) {
+      const double z = piece.vertices[static_cast<std::size_t>(c)].dot(up) - lo;
+      h += z;
+      on_bed = on_bed && z <= 0.1;
+    }
+    if (!on_bed) area += a;
     volume += a * down * h / 3;
   }
-  return volume;
+  return {area, volume};
+}
+
+}  // namespace
+
+double support_area(const TriangleMesh& piece, const Eigen::Vector3d& up, double overhang_angle_deg) {
+  return support_figures(piece, up, overhang_angle_deg).first;
+}
+
+double support_volume(const TriangleMesh& piece, const Eigen::Vector3d& up, double overhang_angle_deg) {
+  return support_figures(piece, up, overhang_angle_deg).second;
 }
 
 PrintOrientation best_print_orientation(const TriangleMesh& piece, const Printer& printer, const OrientationOptions& o) {
@@ -140,8 +142,7 @@ PrintOrientation best_print_orientation(const TriangleMesh& piece, const Printer
     }
     const double height = zmax - zmin;
     const auto h = detail::convex_hull_2d(std::move(flat));
-    const double support = support_area(piece, up, o.overhang_angle_deg);
-    const double column = o.support_volume_weight > 0 ? support_volume(piece, up, o.overhang_angle_deg) : 0.0;
+    const auto [support, column] = support_figures(piece, up, o.overhang_angle_deg);
     const double tilt = pegs ? o.peg_tilt_weight * (1 - up.normalized().dot(o.peg_up.normalized())) : 0.0;
     for (int k = 0; k < o.yaw_steps; ++k) {
       const double yaw = std::numbers::pi * k / o.yaw_steps;  // 0..180°: the swap of x and y is covered

@@ -3,7 +3,7 @@
 // projects (it takes a build item's transform as the instance's place on the bed). The slicer's
 // settings travel as the attachment Metadata/Slic3r_PE.config, the file PrusaSlicer itself puts
 // in a project and reads back (slicers.md, checked).
-#include <Model/COM/NMR_DLLInterfaces.h>
+#include "io/lib3mf_handle.hpp"
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -15,13 +15,7 @@ namespace zomefab {
 
 namespace {
 
-struct Release {
-  void operator()(NMR::PLib3MFBase* p) const {
-    if (p) NMR::lib3mf_release(p);
-  }
-};
-template <class T>
-using Handle = std::unique_ptr<T, Release>;
+using lib3mf::Handle;
 
 std::string fixed_uuid(std::size_t n) { return fmt::format("5a0e0fab-0000-4000-8001-{:012d}", n); }
 

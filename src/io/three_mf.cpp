@@ -2,7 +2,7 @@
 // object and one colour each, written by lib3mf (the 3MF Consortium's library, Debian's
 // lib3mf 1.8). lib3mf gives every object and build item a random UUID; they are set here from
 // the piece's index instead, so that the same pieces give the same bytes.
-#include <Model/COM/NMR_DLLInterfaces.h>
+#include "io/lib3mf_handle.hpp"
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -18,13 +18,7 @@ namespace zomefab {
 
 namespace {
 
-struct Release {
-  void operator()(NMR::PLib3MFBase* p) const {
-    if (p) NMR::lib3mf_release(p);
-  }
-};
-template <class T>
-using Handle = std::unique_ptr<T, Release>;
+using lib3mf::Handle;
 
 // A version-4-shaped UUID numbered by `n`: the build is 0, piece i's object 2i+1, its item 2i+2.
 std::string fixed_uuid(std::size_t n) { return fmt::format("5a0e0fab-0000-4000-8000-{:012d}", n); }
