@@ -9,6 +9,7 @@
 #include "zomefab/distance_field.hpp"
 #include "zomefab/free_region.hpp"
 #include "zomefab/mesh.hpp"
+#include "zomefab/slicer.hpp"
 #include "zomefab/zome.hpp"
 
 using namespace zomefab;
@@ -112,6 +113,24 @@ void BM_AnalyzeMesh(benchmark::State& state) {
   state.counters["triangles"] = static_cast<double>(m.mesh.triangles.size());
 }
 BENCHMARK(BM_AnalyzeMesh)->Unit(benchmark::kMillisecond);
+
+// Reading a slice's figures (slicer.hpp): G-code shaped like PrusaSlicer's, 1,000,000 moves
+// (a solid 300 mm part's G-code is ~68 MB, about 2.5 million lines), a tenth of them support.
+void BM_ReadGcodeFigures(benchmark::State& state) {
+  std::string gcode;
+  gcode.reserve(40'000'000);
+  for (int i = 0; i < 1'000'000; ++i) {
+    if (i % 1000 == 0) gcode += i % 10'000 == 0 ? ";TYPE:Support material\n" : ";TYPE:Perimeter\n";
+    gcode += "G1 X" + std::to_string(100 + i % 97) + ".123 Y" + std::to_string(50 + i % 89) + ".456 E.04321\n";
+  }
+  gcode += "; filament used [mm] = 12007.58\n; filament used [g] = 35.81\n; estimated printing time (normal mode) = 2h 57m 2s\n";
+  for (auto _ : state) {
+    auto f = read_gcode_figures(gcode, 1.75, 1.24);
+    benchmark::DoNotOptimize(f);
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(gcode.size()));
+}
+BENCHMARK(BM_ReadGcodeFigures)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
