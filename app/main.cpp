@@ -264,7 +264,7 @@ struct FabArgs {
   std::string slicer = "prusa-slicer";
   std::optional<std::string> zome_prices;
   void add(CLI::App* cmd) {
-    cmd->add_flag("--no-estimate", no_estimate, "Do not slice: plates only, no estimates.json");
+    cmd->add_flag("--no-estimate", no_estimate, "Do not slice: plates and report.html, no estimates.json");
     cmd->add_option("--slicer", slicer, "PrusaSlicer to estimate with (a name on PATH or a path)")->capture_default_str();
     cmd->add_option("--layer", job.settings.layer_mm, "Layer height for the estimates and plates, mm")->check(CLI::Range(0.05, 0.6))->capture_default_str();
     cmd->add_option("--infill", infill_pct, "Infill of the pieces, % (the baselines are printed solid and at 20 %)")->check(CLI::Range(0.0, 100.0))->capture_default_str();
@@ -483,7 +483,7 @@ int main(int argc, char** argv) {
 
     EstimateArgs ea;
     auto* estimate = app.add_subcommand(
-        "estimate", "Plates and print estimates again on a built folder, with other settings (slices every piece, the baselines and the plates with PrusaSlicer)");
+        "estimate", "Plates, print estimates and report.html again on a built folder, with other settings (slices every piece, the baselines and the plates with PrusaSlicer)");
     estimate->add_option("DIR", ea.dir, "Output folder of zomefab build")->required();
     ea.fab.add(estimate);
     estimate->add_flag("-q,--quiet", ea.quiet, "No progress or summary");
