@@ -51,7 +51,10 @@ std::string slicer_config(const Printer& printer, const PrintSettings& s, double
   line("skirts", "0");
   line("support_material", s.supports ? "1" : "0");
   line("support_material_auto", "1");
-  line("support_material_threshold", "45");
+  // 0: PrusaSlicer's own overhang detection (its default, and what its MK3S print profiles
+  // use). On the bundled model's pieces it gave 7 % less support and time than a fixed 45°
+  // (results.md), and the baselines are sliced with it too.
+  line("support_material_threshold", "0");
   line("support_material_contact_distance", "0.2");
   line("use_relative_e_distances", "1");
   line("layer_gcode", "G92 E0");  // PrusaSlicer requires it with relative E
