@@ -56,6 +56,7 @@ add_library(zomefab_core STATIC
   pipeline/write_folder.cpp
   fab/print_orientation.cpp
   fab/slicer.cpp
+  fab/vendor_profile.cpp
   fab/baseline_cut.cpp
   fab/costs.cpp
   fab/plates.cpp

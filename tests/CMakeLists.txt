@@ -35,6 +35,7 @@ add_executable(zomefab_tests
   test_piece_cleanup.cpp
   test_pegs_to_fit.cpp
   test_slicer.cpp
+  test_vendor_profile.cpp
   test_baseline_cut.cpp
   test_costs.cpp
   test_plates.cpp

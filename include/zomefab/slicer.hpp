@@ -3,6 +3,8 @@
 // read back from the G-code it writes. src/fab/slicer.cpp.
 #pragma once
 #include <filesystem>
+#include <istream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -30,14 +32,47 @@ struct PrintSettings {
 // The filament diameter the settings give on `printer`.
 double filament_diameter(const PrintSettings& settings, const Printer& printer);
 
-// A PrusaSlicer configuration (.ini, `--load`) for `printer` with `settings` at `infill` (0..1):
-// bed shape and height, nozzle, filament, layers, perimeters, infill, supports, relative E
-// distances (read_gcode_figures counts extrusion per move), speeds and accelerations of a
-// stock machine of that kind.
-std::string slicer_config(const Printer& printer, const PrintSettings& settings, double infill);
+// The configuration a printer's prints start from: PrusaSlicer's vendor profile for it (printer,
+// print and filament presets resolved into keys) where its bundles have one, else empty (the
+// project's own: speeds and limits of a stock i3 MK3S).
+struct SlicerProfile {
+  std::string name;                         // "Creality Ender-3 (0.4 mm nozzle) / ... (Creality.ini)"; empty: ours
+  std::map<std::string, std::string> keys;  // PrusaSlicer configuration keys
+  bool vendor() const { return !keys.empty(); }
+};
 
-// The settings as they are reported (estimates.json "settings").
-nlohmann::json print_settings_json(const PrintSettings& settings, const Printer& printer);
+// A PrusaSlicer configuration (.ini, `--load`) for `printer` with `settings` at `infill` (0..1).
+// Always set from the settings: bed shape and height, nozzle, filament, layers, perimeters,
+// infill (rectilinear), supports (automatic detection), no skirt, relative E distances
+// (read_gcode_figures counts extrusion per move). The rest (speeds, accelerations, retraction,
+// G-code) from `profile` when it is a vendor's, else the project's stock-machine figures.
+std::string slicer_config(const Printer& printer, const PrintSettings& settings, double infill, const SlicerProfile& profile = {});
+
+// The settings as they are reported (estimates.json "settings"), with the profile's name.
+nlohmann::json print_settings_json(const PrintSettings& settings, const Printer& printer, const SlicerProfile& profile = {});
+
+// A PrusaSlicer vendor bundle (profiles/Creality.ini): its sections ("printer:Creality Ender-3
+// (0.4 mm nozzle)", "print:*common*", ...) with their keys in file order. src/fab/vendor_profile.cpp.
+struct VendorBundle {
+  std::map<std::string, std::vector<std::pair<std::string, std::string>>> sections;
+};
+Result<VendorBundle> parse_vendor_bundle(std::istream& in);
+
+// A preset's keys with its inheritance resolved as PrusaSlicer does: each parent of "inherits =
+// a; b" (same kind, resolved first) in order, later ones overriding, then its own keys. Keys that
+// only relate presets (inherits, compatible_*, renamed_from, ...) are left out. An error for a
+// missing preset or a loop.
+Result<std::map<std::string, std::string>> resolve_preset(const VendorBundle& bundle, const std::string& section);
+
+// Where `slicer`'s vendor bundles are (<prefix>/share/PrusaSlicer/profiles, else
+// /usr/share/PrusaSlicer/profiles); empty when neither exists.
+std::filesystem::path vendor_profiles_dir(const std::filesystem::path& slicer);
+
+// `printer`'s vendor profile from the bundles in `profiles_dir`: ender3 (Creality Ender-3,
+// 0.20 mm NORMAL, Generic PLA) and prusa-mk3s (Original Prusa i3 MK3S, 0.20mm QUALITY, Generic
+// PLA). An error for a printer PrusaSlicer 2.5 has none for (ultimaker3, prusa-mk4, bambu-x1,
+// files) or when the bundle is missing.
+Result<SlicerProfile> vendor_profile(const Printer& printer, const std::filesystem::path& profiles_dir);
 
 // What one slice costs, read from the G-code.
 struct SliceFigures {

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <initializer_list>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -27,70 +29,71 @@ double filament_diameter(const PrintSettings& settings, const Printer& printer) 
   return printer.name == "ultimaker3" ? 2.85 : 1.75;
 }
 
-std::string slicer_config(const Printer& printer, const PrintSettings& s, double infill) {
+std::string slicer_config(const Printer& printer, const PrintSettings& s, double infill, const SlicerProfile& profile) {
   const double x = printer.build_mm.x(), y = printer.build_mm.y(), z = printer.build_mm.z();
-  std::string ini;
-  const auto line = [&ini](std::string_view key, const std::string& value) { ini += fmt::format("{} = {}\n", key, value); };
-  ini += fmt::format("# ZomeFab: {} ({} x {} x {} mm), for PrusaSlicer --load\n", printer.name, x, y, z);
-  line("bed_shape", fmt::format("0x0,{}x0,{}x{},0x{}", x, x, y, y));
-  line("max_print_height", fmt::format("{}", z));
-  line("nozzle_diameter", fmt::format("{}", s.nozzle_mm));
-  line("filament_diameter", fmt::format("{}", filament_diameter(s, printer)));
-  line("filament_density", fmt::format("{}", s.filament_density));
-  line("filament_cost", fmt::format("{}", s.filament_price_per_kg));
-  line("layer_height", fmt::format("{}", s.layer_mm));
-  line("first_layer_height", fmt::format("{}", s.layer_mm));
-  line("perimeters", fmt::format("{}", s.perimeters));
-  line("top_solid_layers", fmt::format("{}", s.top_layers));
-  line("bottom_solid_layers", fmt::format("{}", s.bottom_layers));
-  line("fill_density", fmt::format("{}%", std::lround(infill * 100)));
+  std::map<std::string, std::string> cfg = profile.keys;
+  const auto set = [&cfg](const std::string& key, const std::string& value) { cfg[key] = value; };
+  if (!profile.vendor()) {
+    set("gcode_flavor", "marlin2");
+    // Speeds (mm/s) and machine limits of a stock consumer printer (PrusaSlicer's 0.20 mm
+    // QUALITY profile for the i3 MK3S): the estimate counts accelerations, not only feed rates.
+    for (const auto& [key, value] : std::initializer_list<std::pair<const char*, const char*>>{
+             {"perimeter_speed", "45"}, {"small_perimeter_speed", "25"}, {"external_perimeter_speed", "25"}, {"infill_speed", "80"},
+             {"solid_infill_speed", "80"}, {"top_solid_infill_speed", "40"}, {"support_material_speed", "50"},
+             {"support_material_interface_speed", "100%"}, {"bridge_speed", "30"}, {"gap_fill_speed", "40"}, {"travel_speed", "180"},
+             {"first_layer_speed", "20"}, {"machine_limits_usage", "time_estimate_only"},
+             {"machine_max_acceleration_extruding", "1250,1250"}, {"machine_max_acceleration_retracting", "1250,1250"},
+             {"machine_max_acceleration_travel", "1250,1250"}, {"machine_max_acceleration_x", "1000,960"},
+             {"machine_max_acceleration_y", "1000,960"}, {"machine_max_acceleration_z", "200,200"}, {"machine_max_feedrate_x", "200,100"},
+             {"machine_max_feedrate_y", "200,100"}, {"machine_max_feedrate_z", "12,12"}, {"machine_max_jerk_x", "8,8"},
+             {"machine_max_jerk_y", "8,8"}, {"machine_max_jerk_z", "0.4,0.4"}})
+      set(key, value);
+  }
+  // What the settings say, over any profile: the pieces and the baselines differ in nothing else.
+  set("bed_shape", fmt::format("0x0,{}x0,{}x{},0x{}", x, x, y, y));
+  set("max_print_height", fmt::format("{}", z));
+  set("nozzle_diameter", fmt::format("{}", s.nozzle_mm));
+  set("filament_diameter", fmt::format("{}", filament_diameter(s, printer)));
+  set("filament_density", fmt::format("{}", s.filament_density));
+  set("filament_cost", fmt::format("{}", s.filament_price_per_kg));
+  set("layer_height", fmt::format("{}", s.layer_mm));
+  set("first_layer_height", fmt::format("{}", s.layer_mm));
+  set("perimeters", fmt::format("{}", s.perimeters));
+  set("top_solid_layers", fmt::format("{}", s.top_layers));
+  set("bottom_solid_layers", fmt::format("{}", s.bottom_layers));
+  set("fill_density", fmt::format("{}%", std::lround(infill * 100)));
   // Rectilinear works at every density (PrusaSlicer's default pattern refuses 100 %), so the
   // solid baseline and the sparse prints use the same pattern.
-  line("fill_pattern", "rectilinear");
+  set("fill_pattern", "rectilinear");
   // No skirt: it runs 6 mm around everything on the bed, off the edge of a full plate.
-  line("skirts", "0");
-  line("support_material", s.supports ? "1" : "0");
-  line("support_material_auto", "1");
+  set("skirts", "0");
+  set("support_material", s.supports ? "1" : "0");
+  set("support_material_auto", "1");
   // 0: PrusaSlicer's own overhang detection (its default, and what its MK3S print profiles
   // use). On the bundled model's pieces it gave 7 % less support and time than a fixed 45°
   // (results.md), and the baselines are sliced with it too.
-  line("support_material_threshold", "0");
-  line("support_material_contact_distance", "0.2");
-  line("use_relative_e_distances", "1");
-  line("layer_gcode", "G92 E0");  // PrusaSlicer requires it with relative E
-  line("gcode_flavor", "marlin2");
-  // Speeds (mm/s) and machine limits of a stock consumer printer (PrusaSlicer's 0.20 mm
-  // QUALITY profile for the i3 MK3S): the estimate counts accelerations, not only feed rates.
-  line("perimeter_speed", "45");
-  line("small_perimeter_speed", "25");
-  line("external_perimeter_speed", "25");
-  line("infill_speed", "80");
-  line("solid_infill_speed", "80");
-  line("top_solid_infill_speed", "40");
-  line("support_material_speed", "50");
-  line("support_material_interface_speed", "100%");
-  line("bridge_speed", "30");
-  line("gap_fill_speed", "40");
-  line("travel_speed", "180");
-  line("first_layer_speed", "20");
-  line("machine_limits_usage", "time_estimate_only");
-  line("machine_max_acceleration_extruding", "1250,1250");
-  line("machine_max_acceleration_retracting", "1250,1250");
-  line("machine_max_acceleration_travel", "1250,1250");
-  line("machine_max_acceleration_x", "1000,960");
-  line("machine_max_acceleration_y", "1000,960");
-  line("machine_max_acceleration_z", "200,200");
-  line("machine_max_feedrate_x", "200,100");
-  line("machine_max_feedrate_y", "200,100");
-  line("machine_max_feedrate_z", "12,12");
-  line("machine_max_jerk_x", "8,8");
-  line("machine_max_jerk_y", "8,8");
-  line("machine_max_jerk_z", "0.4,0.4");
+  set("support_material_threshold", "0");
+  if (!profile.vendor()) set("support_material_contact_distance", "0.2");
+  // Relative E: read_gcode_figures sums each move's extrusion. PrusaSlicer then demands a
+  // "G92 E0" at every layer change (both vendor profiles used have it already).
+  const auto get = [&cfg](const std::string& key) {
+    const auto it = cfg.find(key);
+    return it == cfg.end() ? std::string() : it->second;
+  };
+  if (get("use_relative_e_distances") != "1") {
+    set("use_relative_e_distances", "1");
+    if (get("layer_gcode").find("G92 E0") == std::string::npos && get("before_layer_gcode").find("G92 E0") == std::string::npos)
+      set("layer_gcode", get("layer_gcode").empty() ? "G92 E0" : get("layer_gcode") + "\\nG92 E0");
+  }
+  std::string ini = fmt::format("# ZomeFab: {} ({} x {} x {} mm), for PrusaSlicer --load; base: {}\n", printer.name, x, y, z,
+                                profile.vendor() ? profile.name : std::string("ZomeFab's stock-printer settings"));
+  for (const auto& [key, value] : cfg) ini += fmt::format("{} = {}\n", key, value);
   return ini;
 }
 
-nlohmann::json print_settings_json(const PrintSettings& s, const Printer& printer) {
+nlohmann::json print_settings_json(const PrintSettings& s, const Printer& printer, const SlicerProfile& profile) {
   return {{"slicer", "PrusaSlicer"},
+          {"profile", profile.vendor() ? profile.name : "zomefab"},
           {"printer", printer.name},
           {"layer_mm", s.layer_mm},
           {"infill", s.infill},

@@ -163,12 +163,22 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
   const int plates_bound = std::max(1, static_cast<int>(std::ceil(footprint_area / (b.x() * b.y()) - 1e-9)));
   r.pieces_lower_bound = pieces_bound;
   r.plates_lower_bound = plates_bound;
-  const std::string pieces_ini = slicer_config(r.printer, options.settings, options.settings.infill);
+  auto slicer = find_slicer(options.slicer);
+  // The printer's PrusaSlicer vendor profile where the slicer's bundles have one (ender3,
+  // prusa-mk3s), else the project's own settings.
+  SlicerProfile profile;
+  std::string profile_note;
+  if (auto p = vendor_profile(r.printer, vendor_profiles_dir(slicer ? *slicer : fs::path{}))) {
+    profile = std::move(*p);
+    say("slicing with PrusaSlicer's profile " + profile.name);
+  } else {
+    profile_note = p.error().message;
+  }
+  const std::string pieces_ini = slicer_config(r.printer, options.settings, options.settings.infill, profile);
 
   ScratchDir scratch;
   if (scratch.path().empty()) return make_error(ErrorCode::kIo, "cannot make a scratch folder for the slicer");
   const fs::path work = scratch.path();
-  auto slicer = find_slicer(options.slicer);
   // PrusaSlicer takes a 3MF's printer settings (the bed) only from a whole configuration: the
   // slicer at hand writes ours out whole (--save) for the plates. Without it, the plates carry
   // the keys set here and PrusaSlicer's defaults fill the rest when it opens them.
@@ -235,9 +245,9 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
   PrintSettings baseline = options.settings;
   baseline.supports = true;  // a baseline part always slices with supports (a user would turn them on)
   for (const auto& [path, text] : {std::pair{ini_pieces, pieces_ini},
-                                   std::pair{ini_pieces_supported, slicer_config(r.printer, supported, options.settings.infill)},
-                                   std::pair{ini_solid, slicer_config(r.printer, baseline, 1.0)},
-                                   std::pair{ini_infill20, slicer_config(r.printer, baseline, 0.2)}})
+                                   std::pair{ini_pieces_supported, slicer_config(r.printer, supported, options.settings.infill, profile)},
+                                   std::pair{ini_solid, slicer_config(r.printer, baseline, 1.0, profile)},
+                                   std::pair{ini_infill20, slicer_config(r.printer, baseline, 0.2, profile)}})
     if (Status s = write_file(path, text); !s) return s.error();
 
   struct Task {
@@ -316,7 +326,8 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
   const double price = options.settings.filament_price_per_kg;
   const ZomeCost zome = zome_cost(counts, static_cast<int>(printed.size()), options.prices, options.assembly);
   r.summary = summarize(totals(r.pieces, price), totals(r.solid_parts, price), totals(r.infill20_parts, price), zome);
-  nlohmann::json settings = print_settings_json(options.settings, r.printer);
+  nlohmann::json settings = print_settings_json(options.settings, r.printer, profile);
+  if (!profile.vendor()) settings["profile_note"] = profile_note;
   settings["slicer_path"] = slicer->string();
   auto& e = r.estimates;
   e = {{"format", "zomefab-estimates"}, {"version", 1}, {"settings", settings}};
