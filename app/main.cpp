@@ -458,6 +458,10 @@ int main(int argc, char** argv) {
     build->add_option("--adaptivity", ba.job.cut.adaptivity, "Mesh adaptivity of the pieces, 0..1 (0: every voxel face; more: fewer triangles)")
         ->capture_default_str();
     build->add_option("--min-piece-area", ba.job.partition.min_piece_area_mm2, "Smallest piece kept (outer area, mm²)")->capture_default_str();
+    build->add_option("--max-normal-spread", ba.job.partition.max_normal_spread_deg,
+                      "A piece's surface normals stay within this angle of one direction, degrees (less: smaller, flatter pieces)")
+        ->check(CLI::Range(30.0, 180.0))
+        ->capture_default_str();
     build->add_option("--peg-clearance", ba.job.connect.shape.clearance_mm,
                       "Gap between a peg's nub and the ball's hole, per side, mm (print `zomefab coupon` to find yours)")
         ->check(CLI::Range(0.0, 0.5))
