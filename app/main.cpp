@@ -458,6 +458,13 @@ int main(int argc, char** argv) {
     build->add_option("--adaptivity", ba.job.cut.adaptivity, "Mesh adaptivity of the pieces, 0..1 (0: every voxel face; more: fewer triangles)")
         ->capture_default_str();
     build->add_option("--min-piece-area", ba.job.partition.min_piece_area_mm2, "Smallest piece kept (outer area, mm²)")->capture_default_str();
+    build->add_option("--piece-spacing", ba.job.partition.start_spacing_mm,
+                      "The partition starts from pegs at least this far apart, mm (more: fewer, larger pieces, split where they do not fit)")
+        ->check(CLI::Range(0.0, 2000.0))
+        ->capture_default_str();
+    build->add_flag("--join-pieces", ba.job.partition.join_pieces,
+                    "Join neighbouring pieces while the union fits the printer and can be put on: fewer, larger pieces (they may "
+                    "interlock in the assembly order)");
     build->add_option("--max-normal-spread", ba.job.partition.max_normal_spread_deg,
                       "A piece's surface normals stay within this angle of one direction, degrees (less: smaller, flatter pieces)")
         ->check(CLI::Range(30.0, 180.0))

@@ -255,6 +255,28 @@ TEST(Partition, ModelLargerThanThePrinterYieldsPiecesThatFit) {
   }
 }
 
+// Joining neighbours (join_pieces) leaves fewer, larger pieces that still meet every constraint.
+TEST(Partition, JoiningNeighboursGivesFewerPiecesThatStillFit) {
+  const Eigen::Vector3d r(300, 200, 150);
+  const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, r, 4);
+  const auto landings = spread_landings(r, 2);
+  PartitionOptions joined, apart;
+  joined.printer = apart.printer = *parse_printer("ultimaker3");
+  joined.join_pieces = true;
+  auto a = partition_surface(m, landings, apart);
+  auto b = partition_surface(m, landings, joined);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->joins, 0);
+  EXPECT_GT(b->joins, 0);
+  EXPECT_EQ(b->pieces, a->pieces - b->joins);
+  EXPECT_LT(b->pieces, a->pieces);
+  expect_all_constraints(m, *b, joined);
+  double largest_a = 0, largest_b = 0;
+  for (const auto& p : a->piece_info) largest_a = std::max(largest_a, p.area_mm2);
+  for (const auto& p : b->piece_info) largest_b = std::max(largest_b, p.area_mm2);
+  EXPECT_GE(largest_b, largest_a);
+}
+
 TEST(Partition, APieceThatNoPushTakesPastTheFrameIsSplit) {
   // A stand-in for the frame: it lets a piece off along w only when every point of its inner
   // face lies within 40° of w as seen from the centre (a piece wrapping farther round the

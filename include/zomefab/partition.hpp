@@ -56,6 +56,11 @@ struct PartitionOptions {
   // Rounds of connectivity repair, splitting and merging; 0 = the graph cut alone (its
   // violations of the constraints listed as problems).
   int max_rounds = 40;
+  // After the rounds: join neighbouring pieces while the union meets every constraint (fewer,
+  // larger pieces; see partition_surface). Off by default: the larger pieces can block each
+  // other in the assembly order (spot at 300 mm: 19 pieces become 7, two of them interlock and
+  // are glued into one without a peg; docs/results.md).
+  bool join_pieces = false;
 };
 
 // One piece (label) of a partition.
@@ -80,6 +85,7 @@ struct SurfacePartition {
   double energy = 0, seam_length_mm = 0;
   double support_area_mm2 = 0;      // sum over the pieces' orientations (0 without a printer)
   int rounds = 0;                   // constraint rounds run
+  int joins = 0;                    // neighbouring pieces joined after the rounds
   // Pieces that could not be made to meet a constraint, each with the reason (one line each).
   std::vector<std::string> problems;
 };
@@ -91,7 +97,9 @@ struct SurfacePartition {
 // does not fit the printer is cut in two between two of the landings it holds (a two-label graph
 // cut; of the cuts tried the one whose halves fit best with the least support), or, holding one
 // landing, re-labelled with its neighbours' labels; (c) a piece below the minimum area is
-// merged into the neighbour that still fits with the least added support. Deterministic.
+// merged into the neighbour that still fits with the least added support. Then, with
+// join_pieces, (d) neighbouring pieces are joined, smallest first along the longest seam, while
+// the union still fits, slides on along one push and passes the frame. Deterministic.
 // Error if there are no landings or the shrunk printer has no room.
 Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::vector<PegLanding>& landings,
                                            const PartitionOptions& options = {});

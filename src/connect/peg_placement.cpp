@@ -353,6 +353,15 @@ std::vector<PieceConnectors> PegPlanner::place_all() const {
         free_dirs += impl_->sweep_free[static_cast<std::size_t>(p)][static_cast<std::size_t>(d)];
       }
     std::fprintf(stderr, "piece directions with pegs %d, of which sweep-free %d\n", fit_dirs, free_dirs);
+    for (int p = 0; p < impl_->n; ++p) {
+      int fit = 0, both = 0, sweep = 0;
+      for (int d = 0; d < kHoleCount; ++d) {
+        const bool f = !impl_->fits[static_cast<std::size_t>(p)][static_cast<std::size_t>(d)].empty();
+        const bool w = impl_->sweep_free[static_cast<std::size_t>(p)][static_cast<std::size_t>(d)];
+        fit += f, sweep += w, both += f && w;
+      }
+      std::fprintf(stderr, "piece %d: %d directions with pegs, %d sweep-free, %d both\n", p, fit, sweep, both);
+    }
   }
   const Impl& m = *impl_;
   const int n = m.n;

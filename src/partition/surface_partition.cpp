@@ -244,6 +244,52 @@ class Constrainer {
     }
     return normals && passes_frame(tris);
   }
+  // Whether one of the landings the patch holds gives a peg direction it slides on along: the
+  // hole's push direction that its normals (but 1 %) face and that takes it past the frame.
+  // The pegs are placed along such a direction (connect.hpp), so a join that has none would
+  // leave a piece glued on without a peg. True without a frame, and for patches whose landings
+  // have no hole (loose parts: glued anyway).
+  bool has_peg_direction(const Tris& tris) {
+    if (!s_.o.passes_frame || s_.o.frame_directions.empty() || !(s_.o.max_normal_spread_deg > 0)) return true;
+    const auto it = peg_cache_.find(tris);
+    if (it != peg_cache_.end()) return it->second;
+    std::set<int> holes;
+    bool any_landing = false;
+    for (int t : tris)
+      for (int l : s_.landings_at[static_cast<std::size_t>(t)]) {
+        any_landing = true;
+        const int h = s_.landings[static_cast<std::size_t>(l)].hole;
+        if (h >= 0 && h < static_cast<int>(s_.o.frame_directions.size())) holes.insert(h);
+      }
+    bool ok = any_landing && holes.empty();
+    double total = 0;
+    for (int t : tris) total += s_.area[static_cast<std::size_t>(t)];
+    const double limit = std::cos(s_.o.max_normal_spread_deg * 3.14159265358979323846 / 180);
+    std::vector<Eigen::Vector3d> inner;
+    for (auto h = holes.begin(); !ok && h != holes.end(); ++h) {
+      const Eigen::Vector3d& w = s_.o.frame_directions[static_cast<std::size_t>(*h)];
+      double away = 0;
+      for (int t : tris) {
+        if (s_.normal[static_cast<std::size_t>(t)].dot(w) < limit) away += s_.area[static_cast<std::size_t>(t)];
+        if (away > 0.01 * total) break;
+      }
+      if (away > 0.01 * total) continue;
+      if (inner.empty()) inner = inner_points(tris);
+      ok = s_.o.passes_frame(inner, w);
+    }
+    peg_cache_.emplace(tris, ok);
+    return ok;
+  }
+  // The inner face's points: a shell thickness below each triangle's centroid, at most ~4,000.
+  std::vector<Eigen::Vector3d> inner_points(const Tris& tris) const {
+    std::vector<Eigen::Vector3d> inner;
+    const std::size_t stride = std::max<std::size_t>(1, tris.size() / 4000);
+    for (std::size_t k = 0; k < tris.size(); k += stride) {
+      const auto t = static_cast<std::size_t>(tris[k]);
+      inner.push_back(s_.centroid[t] - s_.o.solid_growth_mm * s_.normal[t]);
+    }
+    return inner;
+  }
   // Whether some direction (of the normal test's 27 or frame_directions) takes the patch past
   // the frame (true when no frame is given).
   bool passes_frame(const Tris& tris) const {
@@ -447,6 +493,64 @@ class Constrainer {
     return changed;
   }
 
+  // (d) Once the rounds settle: joins neighbouring pieces while the union still meets every
+  // constraint (fits the printer, slides on along one push, passes the frame; connected, holds a
+  // landing, larger than either), smallest piece first, into the neighbour with the longest
+  // shared seam. The graph cut's label cost cannot do this: a piece's cost is a constant while
+  // the data term grows with the area a join moves away from its landing, so at any size the
+  // cut keeps pieces far below the build volume (spot at 300 mm: 19 pieces, the largest
+  // 26,000 mm² where the bed takes 40,000; joined: 7). The pegs are placed on the final pieces
+  // (connect.hpp), several to a large one, so a join loses no hold; but the assembly order is
+  // not tested here, and large pieces can block each other (join_pieces is off by default).
+  // Keeps the label whose landing is nearer the union's triangles (the data term). Returns the
+  // number of joins.
+  int merge_neighbours() {
+    int joins = 0;
+    auto pieces = pieces_of(label_);
+    std::set<std::pair<int, int>> refused;  // (smaller, larger) label pairs whose union failed
+    for (bool again = true; again;) {
+      again = false;
+      std::vector<std::pair<double, int>> order;
+      for (const auto& [l, tris] : pieces) order.emplace_back(s_.area_of(tris), l);
+      std::sort(order.begin(), order.end());
+      for (const auto& [a, l] : order) {
+        const Tris& here = pieces.at(l);
+        int best = -1;
+        double best_seam = 0;
+        Tris best_union;
+        for (const auto& [m, len] : seams_from(s_, here, label_)) {
+          const auto key = std::minmax(l, m);
+          if (refused.count(key)) continue;
+          const Tris& other = pieces.at(m);
+          Tris joined;
+          std::merge(here.begin(), here.end(), other.begin(), other.end(), std::back_inserter(joined));
+          if (!fits(joined) || !has_peg_direction(joined)) {
+            refused.insert(key);
+            continue;
+          }
+          if (len > best_seam) best = m, best_seam = len, best_union = std::move(joined);
+        }
+        if (best < 0) continue;
+        double cost_l = 0, cost_m = 0;
+        for (int t : best_union) {
+          cost_l += s_.data_cost(static_cast<std::size_t>(t), static_cast<std::size_t>(l));
+          cost_m += s_.data_cost(static_cast<std::size_t>(t), static_cast<std::size_t>(best));
+        }
+        const int keep = cost_l < cost_m ? l : best, gone = keep == l ? best : l;
+        for (int t : pieces.at(gone)) label_[static_cast<std::size_t>(t)] = keep;
+        pieces.erase(gone);
+        pieces[keep] = std::move(best_union);
+        // Pairs with the joined piece are tried anew: its union with a neighbour is a new patch.
+        for (auto it = refused.begin(); it != refused.end();)
+          it = (it->first == keep || it->second == keep || it->first == gone || it->second == gone) ? refused.erase(it) : std::next(it);
+        ++joins;
+        again = true;
+        break;  // the order changed: start again from the smallest
+      }
+    }
+    return joins;
+  }
+
  private:
   // Two-label cuts between the landings of `inside` that lie farthest apart along each of the
   // piece's principal axes; the cut whose halves fit best (both, one, none), then with the
@@ -512,6 +616,7 @@ class Constrainer {
   double room_diagonal_ = std::numeric_limits<double>::infinity();
   std::map<Tris, bool> fit_cache_;
   std::map<Tris, bool> cover_cache_;
+  std::map<Tris, bool> peg_cache_;
   std::map<Tris, PrintOrientation> orient_cache_;
 };
 
@@ -600,6 +705,7 @@ Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::
     }
     changed = c.merge_small() || changed;
   }
+  if (o.join_pieces && o.max_rounds > 0 && !changed) out.joins = c.merge_neighbours();
   // A no-op unless max_rounds stopped the loop; it also finds the triangles no landing reaches.
   // With max_rounds = 0 the graph cut is returned as it is, its violations listed in problems.
   if (o.max_rounds > 0) c.repair_connectivity(&stranded);

@@ -661,6 +661,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
                         {"largest_deviation_mm", seamed->smoothing.largest_deviation_mm}, {"reverted_vertices", seamed->reverted_vertices},
                         {"timing_s", {{"refine", seamed->seconds_refine}, {"partition", seamed->seconds_partition}, {"smooth", seamed->seconds_smooth}}}}},
       {"partition_rounds", out.partition.rounds},
+      {"partition_joins", out.partition.joins},
       {"peg_landings", landings.size()},
       {"volume_mm3", {{"model", out.summary.model_volume_mm3}, {"shell", out.cut.shell_volume_mm3}, {"pieces", pieces_volume}}},
       {"shell_fraction_of_model", out.cut.shell_volume_mm3 / out.summary.model_volume_mm3},
