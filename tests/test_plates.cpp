@@ -2,15 +2,20 @@
 // few plates as its area allows here; a plate's 3MF reads back with its objects where they were.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "shapes.hpp"
+#include "zomefab/mesh.hpp"
 #include "zomefab/plates.hpp"
+#include "zomefab/slicer.hpp"
 
 namespace zomefab {
 namespace {
 
 using test::make_box;
+namespace fs = std::filesystem;
 
 TEST(Plates, PackingKeepsPiecesOnTheBedAndApart) {
   const Printer um3{"ultimaker3", Eigen::Vector3d(215, 215, 200)};
@@ -84,6 +89,46 @@ TEST(Plates, ThreeMfRoundTrip) {
     EXPECT_LT((got.max() - want.max()).norm(), 1e-4);
   }
   EXPECT_FALSE(read_3mf_objects("not a zip").ok());
+}
+
+// An octahedron standing on a vertex has no first layer to print without supports: PrusaSlicer
+// refuses a plate holding it ("no extrusions in the first layer") unless that object alone has
+// supports on (Metadata/Slic3r_PE_model.config), and then slices the plate, the cube beside it
+// still without support (the settings of the plate say none).
+TEST(Plates, PerObjectSupportsLetAPlateSliceThatOnePieceNeeds) {
+  auto slicer = find_slicer({});
+  ASSERT_TRUE(slicer.ok()) << slicer.error().message;
+  TriangleMesh tip;
+  const double a = 15;
+  tip.vertices = {{80, 40, 0}, {80, 40, 2 * a}, {80 + a, 40, a}, {80 - a, 40, a}, {80, 40 + a, a}, {80, 40 - a, a}};
+  // Faces outward: the bottom vertex 0 with the four round it, then the top vertex 1.
+  tip.triangles = {{0, 5, 3}, {0, 2, 5}, {0, 4, 2}, {0, 3, 4}, {1, 3, 5}, {1, 5, 2}, {1, 2, 4}, {1, 4, 3}};
+  ASSERT_GT(analyze_mesh(tip).signed_volume, 0);
+  const std::vector<std::pair<std::string, TriangleMesh>> placed = {{"cube", make_box({5, 5, 0}, {35, 35, 20})}, {"tip", tip}};
+  std::string config;
+  for (const std::string& line : {std::string("; bed_shape = 0x0,215x0,215x215,0x215"), std::string("; support_material = 0"),
+                                  std::string("; filament_diameter = 2.85"), std::string("; filament_density = 1.24")})
+    config += line + "\n";
+  const fs::path d = fs::temp_directory_path() / "zomefab_plate_supports_test";
+  fs::create_directories(d);
+  auto without = plate_3mf(placed, config);
+  auto with = plate_3mf(placed, config, {{}, {{"support_material", "1"}}});
+  ASSERT_TRUE(without.ok() && with.ok());
+  EXPECT_NE(with->find("Metadata/Slic3r_PE_model.config"), std::string::npos);
+  auto back = read_3mf_objects(*with);
+  ASSERT_TRUE(back.ok() && back->size() == 2u);
+  EXPECT_EQ((*back)[1].second.triangles.size(), 8u);
+  std::ofstream(d / "without.3mf", std::ios::binary) << *without;
+  std::ofstream(d / "with.3mf", std::ios::binary) << *with;
+  EXPECT_FALSE(slice_file(*slicer, d / "without.3mf", {}, d / "without.gcode", 2.85, 1.24, true).ok());
+  auto sliced = slice_file(*slicer, d / "with.3mf", {}, d / "with.gcode", 2.85, 1.24, true);
+  ASSERT_TRUE(sliced.ok()) << sliced.error().message;
+  EXPECT_GT(sliced->support_g, 0.0);
+  // Both objects printed: more filament than the cube alone (18 cm³ at 20 % infill is well
+  // over 2 g, the octahedron 4.5 cm³).
+  EXPECT_GT(sliced->filament_g, 5.0);
+  fs::remove_all(d);
+  EXPECT_FALSE(plate_3mf(placed, config, {{}}).ok());  // settings for one object of two
 }
 
 }  // namespace

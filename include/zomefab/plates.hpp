@@ -40,8 +40,13 @@ std::string plate_file(int index);
 
 // One plate as a 3MF: each placed piece an object named as the piece, and PrusaSlicer's settings
 // (`prusaslicer_config`: the `; key = value` lines of Metadata/Slic3r_PE.config) inside, so that
-// PrusaSlicer slices it with them. Deterministic bytes.
-Result<std::string> plate_3mf(const std::vector<std::pair<std::string, TriangleMesh>>& placed, const std::string& prusaslicer_config);
+// PrusaSlicer slices it with them. `object_settings` (empty, or one list per placed piece):
+// settings of that object alone over the plate's (PrusaSlicer's per-object settings, in
+// Metadata/Slic3r_PE_model.config), e.g. supports for the one piece that cannot print without.
+// Deterministic bytes.
+using ObjectSettings = std::vector<std::pair<std::string, std::string>>;
+Result<std::string> plate_3mf(const std::vector<std::pair<std::string, TriangleMesh>>& placed, const std::string& prusaslicer_config,
+                              const std::vector<ObjectSettings>& object_settings = {});
 
 // The objects of a 3MF (name and mesh, build transforms applied): what validate checks a plate by.
 Result<std::vector<std::pair<std::string, TriangleMesh>>> read_3mf_objects(const std::string& bytes);

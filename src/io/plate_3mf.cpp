@@ -20,11 +20,15 @@ using lib3mf::Handle;
 std::string fixed_uuid(std::size_t n) { return fmt::format("5a0e0fab-0000-4000-8001-{:012d}", n); }
 
 constexpr const char* kConfigPath = "/Metadata/Slic3r_PE.config";
+constexpr const char* kModelConfigPath = "/Metadata/Slic3r_PE_model.config";
 constexpr const char* kConfigRelationship = "http://schemas.slic3r.org/3mf/2017/06/config";
 
 }  // namespace
 
-Result<std::string> plate_3mf(const std::vector<std::pair<std::string, TriangleMesh>>& placed, const std::string& prusaslicer_config) {
+Result<std::string> plate_3mf(const std::vector<std::pair<std::string, TriangleMesh>>& placed, const std::string& prusaslicer_config,
+                              const std::vector<ObjectSettings>& object_settings) {
+  if (!object_settings.empty() && object_settings.size() != placed.size())
+    return make_error(ErrorCode::kInvalidArgument, fmt::format("plate 3MF: {} object settings for {} objects", object_settings.size(), placed.size()));
   using namespace NMR;
   const auto failed = [](const char* step) { return make_error(ErrorCode::kInternal, fmt::format("plate 3MF: lib3mf failed to {}", step)); };
   PLib3MFModel* raw_model = nullptr;
@@ -36,6 +40,24 @@ Result<std::string> plate_3mf(const std::vector<std::pair<std::string, TriangleM
     return failed("set the model's unit and metadata");
   std::vector<MODELMESHVERTEX> vertices;
   std::vector<MODELMESHTRIANGLE> triangles;
+  // PrusaSlicer's per-object settings: each object by its resource id (lib3mf numbers the
+  // objects 1, 2, ... in the order added) with its triangles as one volume; an object listed
+  // without a volume would load empty.
+  const bool per_object = std::any_of(object_settings.begin(), object_settings.end(), [](const ObjectSettings& o) { return !o.empty(); });
+  std::string model_config = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<config>\n";
+  const auto escaped = [](const std::string& text) {
+    std::string out;
+    for (char c : text) {
+      switch (c) {
+        case '&': out += "&amp;"; break;
+        case '<': out += "&lt;"; break;
+        case '>': out += "&gt;"; break;
+        case '"': out += "&quot;"; break;
+        default: out += c;
+      }
+    }
+    return out;
+  };
   for (std::size_t i = 0; i < placed.size(); ++i) {
     const auto& [name, m] = placed[i];
     Eigen::AlignedBox3d box;
@@ -51,6 +73,14 @@ Result<std::string> plate_3mf(const std::vector<std::pair<std::string, TriangleM
     for (const auto& t : m.triangles)
       if (std::all_of(t.begin(), t.end(), [n](int v) { return v >= 0 && v < n; }) && t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
         triangles.push_back({{static_cast<DWORD>(t[0]), static_cast<DWORD>(t[1]), static_cast<DWORD>(t[2])}});
+    if (per_object) {
+      model_config += fmt::format(" <object id=\"{}\" instances_count=\"1\">\n  <metadata type=\"object\" key=\"name\" value=\"{}\"/>\n", i + 1,
+                                  escaped(name));
+      for (const auto& [key, value] : object_settings[i])
+        model_config += fmt::format("  <metadata type=\"object\" key=\"{}\" value=\"{}\"/>\n", escaped(key), escaped(value));
+      model_config += fmt::format("  <volume firstid=\"0\" lastid=\"{}\">\n   <metadata type=\"volume\" key=\"name\" value=\"{}\"/>\n  </volume>\n </object>\n",
+                                  triangles.size() - 1, escaped(name));
+    }
     PLib3MFModelMeshObject* raw_mesh = nullptr;
     if (lib3mf_model_addmeshobject(model.get(), &raw_mesh) != LIB3MF_OK) return failed("add an object");
     const Handle<PLib3MFModelMeshObject> mesh(raw_mesh);
@@ -78,6 +108,16 @@ Result<std::string> plate_3mf(const std::vector<std::pair<std::string, TriangleM
     std::string bytes = prusaslicer_config;
     if (lib3mf_attachment_readfrombuffer(attachment.get(), reinterpret_cast<BYTE*>(bytes.data()), bytes.size()) != LIB3MF_OK)
       return failed("store the settings");
+  }
+  if (per_object) {
+    model_config += "</config>\n";
+    PLib3MFModelAttachment* raw_attachment = nullptr;
+    std::string path = kModelConfigPath, relationship = kConfigRelationship;
+    if (lib3mf_model_addattachmentutf8(model.get(), path.data(), relationship.data(), &raw_attachment) != LIB3MF_OK)
+      return failed("add the objects' settings");
+    const Handle<PLib3MFModelAttachment> attachment(raw_attachment);
+    if (lib3mf_attachment_readfrombuffer(attachment.get(), reinterpret_cast<BYTE*>(model_config.data()), model_config.size()) != LIB3MF_OK)
+      return failed("store the objects' settings");
   }
   PLib3MFModelWriter* raw_writer = nullptr;
   if (lib3mf_model_querywriter(model.get(), "3mf", &raw_writer) != LIB3MF_OK) return failed("make a writer");

@@ -199,8 +199,9 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
                                 {"outer_area_mm2", outer_area},
                                 {"margin_mm", options.plate_margin_mm},
                                 {"plates", nlohmann::json::array()}};
+  std::vector<std::vector<std::pair<std::string, TriangleMesh>>> plate_pieces(r.plates.size());
   for (std::size_t p = 0; p < r.plates.size(); ++p) {
-    std::vector<std::pair<std::string, TriangleMesh>> placed;
+    auto& placed = plate_pieces[p];
     nlohmann::json items = nlohmann::json::array();
     for (const PlateItem& item : r.plates[p].items) {
       placed.emplace_back(r.piece_names[item.piece], placed_on_plate(printed[item.piece], item));
@@ -281,12 +282,10 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
     tasks.push_back({work / (r.solid_parts[i].name + ".stl"), ini_solid, &r.solid_parts[i]});
     tasks.push_back({work / (r.infill20_parts[i].name + ".stl"), ini_infill20, &r.infill20_parts[i]});
   }
-  // Each plate is sliced as written, with the settings inside it (no --load).
+  const std::size_t first_plate_task = tasks.size();
   for (std::size_t p = 0; p < r.plates.size(); ++p) {
-    const fs::path file = work / fmt::format("plate_{:02d}.3mf", p + 1);
-    if (Status s = write_file(file, r.files[p].second); !s) return s.error();
     r.plate_slices[p].name = fmt::format("plate_{:02d}", p + 1);
-    tasks.push_back({file, fs::path(), &r.plate_slices[p], true});
+    tasks.push_back({work / fmt::format("plate_{:02d}.3mf", p + 1), fs::path(), &r.plate_slices[p], true});
   }
 
   const double diameter = filament_diameter(options.settings, r.printer), density = options.settings.filament_density;
@@ -295,10 +294,11 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
                   tasks.size(), jobs, printed.size(), parts->size(), r.plates.size()));
   const auto slice_start = std::chrono::steady_clock::now();
   std::atomic<std::size_t> next{0}, done{0};
+  std::size_t end = first_plate_task;
   std::mutex lock;
   std::vector<std::string> errors;
   const auto worker = [&]() {
-    for (std::size_t t = next++; t < tasks.size(); t = next++) {
+    for (std::size_t t = next++; t < end; t = next++) {
       Task& task = tasks[t];
       const fs::path gcode = work / fmt::format("task_{:04d}.gcode", t);
       auto figures = slice_file(*slicer, task.model, task.config, gcode, diameter, density, task.as_placed);
@@ -313,9 +313,38 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
       report(progress, "slicing", static_cast<double>(++done) / static_cast<double>(tasks.size()));
     }
   };
-  std::vector<std::thread> pool;
-  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  for (auto& th : pool) th.join();
+  const auto run_pool = [&]() {
+    std::vector<std::thread> pool;
+    for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+    for (auto& th : pool) th.join();
+  };
+  run_pool();  // the pieces and the baselines
+  // Then the plates, each as written with the settings inside it (no --load). A piece that
+  // printed only with supports (settings without them, no first layer on the bed) gets them as
+  // its own object's setting on its plate, or PrusaSlicer refuses the whole plate ("There is
+  // an object with no extrusions in the first layer"; spot at 250 mm with --no-supports).
+  for (std::size_t p = 0; p < r.plates.size(); ++p) {
+    std::vector<ObjectSettings> object_settings(plate_pieces[p].size());
+    bool any = false;
+    for (std::size_t k = 0; k < r.plates[p].items.size(); ++k) {
+      const std::size_t piece = r.plates[p].items[k].piece;
+      if (r.pieces[piece].supports && !options.settings.supports) {
+        object_settings[k] = {{"support_material", "1"}, {"support_material_auto", "1"}};
+        plates_json["plates"][p]["pieces"][k]["supports"] = true;
+        any = true;
+      }
+    }
+    if (any) {
+      auto bytes = plate_3mf(plate_pieces[p], plate_config, object_settings);
+      if (!bytes) return bytes.error();
+      r.files[p].second = std::move(*bytes);
+    }
+    r.plate_slices[p].supports = options.settings.supports || any;
+    if (Status s = write_file(tasks[first_plate_task + p].model, r.files[p].second); !s) return s.error();
+  }
+  end = tasks.size();
+  next = first_plate_task;
+  run_pool();
   r.slicing_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - slice_start).count();
   std::sort(errors.begin(), errors.end());
 
