@@ -4,6 +4,7 @@
 // settings travel as the attachment Metadata/Slic3r_PE.config, the file PrusaSlicer itself puts
 // in a project and reads back (slicers.md, checked).
 #include "io/lib3mf_handle.hpp"
+#include "io/markup_escape.hpp"
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -45,19 +46,7 @@ Result<std::string> plate_3mf(const std::vector<std::pair<std::string, TriangleM
   // without a volume would load empty.
   const bool per_object = std::any_of(object_settings.begin(), object_settings.end(), [](const ObjectSettings& o) { return !o.empty(); });
   std::string model_config = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<config>\n";
-  const auto escaped = [](const std::string& text) {
-    std::string out;
-    for (char c : text) {
-      switch (c) {
-        case '&': out += "&amp;"; break;
-        case '<': out += "&lt;"; break;
-        case '>': out += "&gt;"; break;
-        case '"': out += "&quot;"; break;
-        default: out += c;
-      }
-    }
-    return out;
-  };
+  const auto escaped = markup_escaped;
   for (std::size_t i = 0; i < placed.size(); ++i) {
     const auto& [name, m] = placed[i];
     Eigen::AlignedBox3d box;

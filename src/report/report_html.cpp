@@ -13,6 +13,8 @@
 #include <map>
 #include <optional>
 #include <nlohmann/json.hpp>
+
+#include "io/markup_escape.hpp"
 #include <set>
 #include <sstream>
 
@@ -28,19 +30,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+std::string escape(const std::string& s) { return markup_escaped(s); }
 
 std::string base64(const void* data, std::size_t size) {
   static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
