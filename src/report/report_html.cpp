@@ -13,11 +13,10 @@
 #include <map>
 #include <optional>
 #include <nlohmann/json.hpp>
-
-#include "io/markup_escape.hpp"
 #include <set>
 #include <sstream>
 
+#include "io/markup_escape.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/output_folder.hpp"
 #include "zomefab/picture.hpp"
