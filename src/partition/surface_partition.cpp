@@ -228,27 +228,30 @@ class Constrainer {
           if (x || y || z) dirs.push_back(Eigen::Vector3d(x, y, z).normalized());
     return dirs;
   }
+  // Whether the patch's normals (but 1 % of its `total` area) all face within
+  // max_normal_spread_deg of `w`.
+  bool faces_along(const Tris& tris, const Eigen::Vector3d& w, double total) const {
+    const double limit = std::cos(s_.o.max_normal_spread_deg * 3.14159265358979323846 / 180);
+    double away = 0;
+    for (int t : tris) {
+      if (s_.normal[static_cast<std::size_t>(t)].dot(w) < limit) away += s_.area[static_cast<std::size_t>(t)];
+      if (away > 0.01 * total) return false;
+    }
+    return true;
+  }
   bool coverable(const Tris& tris) const {
     if (!(s_.o.max_normal_spread_deg > 0)) return true;
     double total = 0;
     const std::vector<Eigen::Vector3d> dirs = push_directions(tris, total);
-    const double limit = std::cos(s_.o.max_normal_spread_deg * 3.14159265358979323846 / 180);
-    bool normals = false;
-    for (const Eigen::Vector3d& w : dirs) {
-      double away = 0;
-      for (int t : tris) {
-        if (s_.normal[static_cast<std::size_t>(t)].dot(w) < limit) away += s_.area[static_cast<std::size_t>(t)];
-        if (away > 0.01 * total) break;
-      }
-      if ((normals = away <= 0.01 * total)) break;
-    }
+    const bool normals = std::any_of(dirs.begin(), dirs.end(), [&](const Eigen::Vector3d& w) { return faces_along(tris, w, total); });
     return normals && passes_frame(tris);
   }
   // Whether one of the landings the patch holds gives a peg direction it slides on along: the
   // hole's push direction that its normals (but 1 %) face and that takes it past the frame.
   // The pegs are placed along such a direction (connect.hpp), so a join that has none would
   // leave a piece glued on without a peg. True without a frame, and for patches whose landings
-  // have no hole (loose parts: glued anyway).
+  // have no hole (loose parts: glued anyway). frame_directions[h] is taken as hole h's push
+  // direction (build_job gives the 62 in hole order).
   bool has_peg_direction(const Tris& tris) {
     if (!s_.o.passes_frame || s_.o.frame_directions.empty() || !(s_.o.max_normal_spread_deg > 0)) return true;
     const auto it = peg_cache_.find(tris);
@@ -262,18 +265,11 @@ class Constrainer {
         if (h >= 0 && h < static_cast<int>(s_.o.frame_directions.size())) holes.insert(h);
       }
     bool ok = any_landing && holes.empty();
-    double total = 0;
-    for (int t : tris) total += s_.area[static_cast<std::size_t>(t)];
-    const double limit = std::cos(s_.o.max_normal_spread_deg * 3.14159265358979323846 / 180);
+    const double total = s_.area_of(tris);
     std::vector<Eigen::Vector3d> inner;
     for (auto h = holes.begin(); !ok && h != holes.end(); ++h) {
       const Eigen::Vector3d& w = s_.o.frame_directions[static_cast<std::size_t>(*h)];
-      double away = 0;
-      for (int t : tris) {
-        if (s_.normal[static_cast<std::size_t>(t)].dot(w) < limit) away += s_.area[static_cast<std::size_t>(t)];
-        if (away > 0.01 * total) break;
-      }
-      if (away > 0.01 * total) continue;
+      if (!faces_along(tris, w, total)) continue;
       if (inner.empty()) inner = inner_points(tris);
       ok = s_.o.passes_frame(inner, w);
     }
@@ -296,14 +292,8 @@ class Constrainer {
     if (!s_.o.passes_frame || !(s_.o.max_normal_spread_deg > 0)) return true;
     double total = 0;
     const std::vector<Eigen::Vector3d> dirs = push_directions(tris, total);
-    // The frame: the inner face's points (a shell thickness below each triangle's centroid; at
-    // most ~4,000 of them) moved out along some direction miss it.
-    std::vector<Eigen::Vector3d> inner;
-    const std::size_t stride = std::max<std::size_t>(1, tris.size() / 4000);
-    for (std::size_t k = 0; k < tris.size(); k += stride) {
-      const auto t = static_cast<std::size_t>(tris[k]);
-      inner.push_back(s_.centroid[t] - s_.o.solid_growth_mm * s_.normal[t]);
-    }
+    // The frame: the inner face's points moved out along some direction miss it.
+    const std::vector<Eigen::Vector3d> inner = inner_points(tris);
     for (const Eigen::Vector3d& w : dirs)
       if (s_.o.passes_frame(inner, w)) return true;
     for (const Eigen::Vector3d& w : s_.o.frame_directions)
