@@ -103,5 +103,33 @@ TEST(Slicer, RealSliceOfACube) {
   fs::remove_all(d);
 }
 
+// The support style reaches PrusaSlicer: a sphere resting on its bottom point needs support under
+// its lower half; grid towers (projected onto a regular grid) take more of it than snug ones
+// (following the overhang), and the same sphere without supports takes none.
+TEST(Slicer, SnugSupportsTakeLessThanGridOnes) {
+  auto slicer = find_slicer({});
+  ASSERT_TRUE(slicer.ok()) << slicer.error().message;
+  const fs::path d = fs::temp_directory_path() / "zomefab_slicer_support_style";
+  fs::create_directories(d);
+  std::ofstream(d / "ball.stl", std::ios::binary) << stl_binary(test::make_ellipsoid({0, 0, 15}, {15, 15, 15}, 4));
+  const Printer p{"prusa-mk4", Eigen::Vector3d(250, 210, 220)};
+  const auto support_g = [&](const std::string& style, bool supports) {
+    PrintSettings s;
+    s.support_style = style;
+    s.supports = supports;
+    const fs::path ini = d / (style + (supports ? "" : "-none") + ".ini");
+    std::ofstream(ini) << slicer_config(p, s, 0.2);
+    EXPECT_NE(slicer_config(p, s, 0.2).find("support_material_style = " + style + "\n"), std::string::npos);
+    auto f = slice_file(*slicer, d / "ball.stl", ini, d / "ball.gcode", 1.75, 1.24);
+    EXPECT_TRUE(f.ok()) << f.error().message;
+    return f.ok() ? f->support_g : -1.0;
+  };
+  const double grid = support_g("grid", true), snug = support_g("snug", true);
+  EXPECT_GT(snug, 0.1);
+  EXPECT_LT(snug, 0.9 * grid);
+  EXPECT_NEAR(support_g("grid", false), 0.0, 1e-9);
+  fs::remove_all(d);
+}
+
 }  // namespace
 }  // namespace zomefab

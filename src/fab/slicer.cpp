@@ -73,6 +73,7 @@ std::string slicer_config(const Printer& printer, const PrintSettings& s, double
   // use). On the bundled model's pieces it gave 7 % less support and time than a fixed 45°
   // (results.md), and the baselines are sliced with it too.
   set("support_material_threshold", "0");
+  set("support_material_style", s.support_style);
   if (!profile.vendor()) set("support_material_contact_distance", "0.2");
   // Relative E: read_gcode_figures sums each move's extrusion. PrusaSlicer then demands a
   // "G92 E0" at every layer change (both vendor profiles used have it already).
@@ -98,6 +99,7 @@ nlohmann::json print_settings_json(const PrintSettings& s, const Printer& printe
           {"layer_mm", s.layer_mm},
           {"infill", s.infill},
           {"supports", s.supports},
+          {"support_style", s.support_style},
           {"perimeters", s.perimeters},
           {"top_layers", s.top_layers},
           {"bottom_layers", s.bottom_layers},
