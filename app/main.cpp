@@ -270,8 +270,8 @@ struct FabArgs {
     cmd->add_option("--infill", infill_pct, "Infill of the pieces, % (the baselines are printed solid and at 20 %)")->check(CLI::Range(0.0, 100.0))->capture_default_str();
     cmd->add_flag("--no-supports", no_supports, "Slice the pieces without support material (a piece with no first layer on the bed then gets it)");
     cmd->add_option("--support-style", job.settings.support_style,
-                    "Support towers: grid (PrusaSlicer's default, projected onto a regular grid) or snug (follow the overhang)")
-        ->check(CLI::IsMember({"grid", "snug"}))->capture_default_str();
+                    "Support towers: snug (follow the overhang: less support and time on shell pieces) or grid (PrusaSlicer's default, projected onto a regular grid)")
+        ->check(CLI::IsMember({"snug", "grid"}))->capture_default_str();
     cmd->add_option("--perimeters", job.settings.perimeters, "Perimeters (walls) of every print")->check(CLI::Range(1, 20))->capture_default_str();
     cmd->add_option("--filament-density", job.settings.filament_density, "Filament density, g/cm³ (PLA 1.24)")->check(CLI::Range(0.5, 3.0))->capture_default_str();
     cmd->add_option("--filament-price", job.settings.filament_price_per_kg, "Filament price, USD per kg")->check(CLI::Range(0.0, 1000.0))->capture_default_str();

@@ -21,7 +21,7 @@ struct PrintSettings {
   double layer_mm = 0.2;
   double infill = 0.20;                // 0..1, the pieces' sparse infill
   bool supports = true;                // support material where the slicer finds overhangs
-  std::string support_style = "grid";  // PrusaSlicer's support_material_style: grid or snug
+  std::string support_style = "snug";  // PrusaSlicer's support_material_style: snug or grid (its default)
   int perimeters = 2;
   int top_layers = 4, bottom_layers = 3;
   double nozzle_mm = 0.4;
