@@ -473,9 +473,11 @@ Result<std::vector<std::pair<std::string, std::string>>> report_files(const fs::
   if (estimates) {
     const json& e = *estimates;
     const json& s = e["settings"];
+    const std::string supports =
+        s.value("supports", true) ? fmt::format("on ({} towers)", escape(s.value("support_style", std::string("grid")))) : std::string("off");
     html += fmt::format("<p class=\"note\">PrusaSlicer estimates, {} mm layers, {:.0f} % infill in the pieces, supports {}, {} perimeters, filament {} mm at {} g/cm³ and {} USD/kg. "
                         "Solid and 20 % infill: the whole model cut by planes into {} parts that fit the printer, sliced with the same settings.{}</p>\n",
-                        s.value("layer_mm", 0.2), 100 * s.value("infill", 0.2), s.value("supports", true) ? "on" : "off", s.value("perimeters", 2),
+                        s.value("layer_mm", 0.2), 100 * s.value("infill", 0.2), supports, s.value("perimeters", 2),
                         s.value("filament_diameter_mm", 1.75), s.value("filament_density_g_cm3", 1.24), s.value("filament_price_per_kg", 25.0),
                         e["solid"].value("parts", 0), e.value("complete", false) ? "" : " <b>Some slices failed: the figures are incomplete (estimates.json \"errors\").</b>");
     html += "<table><tr><th></th><th>filament</th><th>of which support</th><th>print hours</th><th>cost</th><th>files</th></tr>\n";
