@@ -157,6 +157,9 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
     EXPECT_EQ(estimates["plates"].size(), plates["plates"].size());
     for (const auto& p : estimates["plates"]) EXPECT_GT(p["hours"].get<double>(), 0) << p.dump();
     EXPECT_NE(r.out.find("saved against solid"), std::string::npos) << r.out;
+    // Where the stage's time went: every kind of slice ran and took time.
+    const auto fab = nlohmann::json::parse(slurp((d / "out" / "report.json").string()))["fabrication"];
+    for (const char* kind : {"pieces", "solid", "infill20", "plates"}) EXPECT_GT(fab["slice_task_s"][kind].get<double>(), 0) << kind;
   }
   // Neighbours: spot is one part, so every piece has some, each other piece's, both ways.
   {

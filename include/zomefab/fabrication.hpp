@@ -4,6 +4,7 @@
 // for the usual ways of printing the model, with the Zome parts' cost (estimates.json).
 // src/pipeline/fabrication_job.cpp.
 #pragma once
+#include <array>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -57,6 +58,7 @@ struct FabricationResult {
   SavingsSummary summary;
   nlohmann::json estimates;          // estimates.json
   double seconds = 0, slicing_seconds = 0;
+  std::array<double, 4> slice_task_seconds{};  // pieces, solid, infill20, plates: their slices' wall times summed
   std::vector<std::pair<std::string, std::string>> files;  // plates/*.3mf, plates.json, estimates.json
 };
 

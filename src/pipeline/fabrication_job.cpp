@@ -114,7 +114,11 @@ void add_timings(const fs::path& dir, FabricationResult& r, int jobs) {
                       {"estimate_skipped", r.estimate_skipped},
                       {"slices", r.pieces.size() + r.solid_parts.size() + r.infill20_parts.size() + r.plate_slices.size()},
                       {"slicer_jobs", jobs},
-                      {"timing_s", {{"slicing", r.slicing_seconds}, {"total", r.seconds}}}};
+                      {"timing_s", {{"slicing", r.slicing_seconds}, {"total", r.seconds}}},
+                      // Each kind's slices' wall times added up (they run `slicer_jobs` at once).
+                      {"slice_task_s",
+                       {{"pieces", r.slice_task_seconds[0]}, {"solid", r.slice_task_seconds[1]},
+                        {"infill20", r.slice_task_seconds[2]}, {"plates", r.slice_task_seconds[3]}}}};
   r.files.emplace_back("report.json", j.dump(1));
 }
 
@@ -255,7 +259,9 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
     fs::path model, config;
     SlicedFile* out;
     bool as_placed = false;  // a plate: sliced where its pieces are (--dont-arrange)
+    int group = 0;           // kPieces, kSolid, kInfill20 or kPlates, for the time per kind
   };
+  enum { kPieces, kSolid, kInfill20, kPlates };
   std::vector<Task> tasks;
   r.pieces.resize(printed.size());
   for (std::size_t i = 0; i < printed.size(); ++i) {
@@ -279,13 +285,13 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
   for (std::size_t i = 0; i < printed.size(); ++i)
     tasks.push_back({dir / (*pieces_json)["pieces"][i].value("file", ""), ini_pieces, &r.pieces[i]});
   for (std::size_t i = 0; i < parts->size(); ++i) {
-    tasks.push_back({work / (r.solid_parts[i].name + ".stl"), ini_solid, &r.solid_parts[i]});
-    tasks.push_back({work / (r.infill20_parts[i].name + ".stl"), ini_infill20, &r.infill20_parts[i]});
+    tasks.push_back({work / (r.solid_parts[i].name + ".stl"), ini_solid, &r.solid_parts[i], false, kSolid});
+    tasks.push_back({work / (r.infill20_parts[i].name + ".stl"), ini_infill20, &r.infill20_parts[i], false, kInfill20});
   }
   const std::size_t first_plate_task = tasks.size();
   for (std::size_t p = 0; p < r.plates.size(); ++p) {
     r.plate_slices[p].name = fmt::format("plate_{:02d}", p + 1);
-    tasks.push_back({work / fmt::format("plate_{:02d}.3mf", p + 1), fs::path(), &r.plate_slices[p], true});
+    tasks.push_back({work / fmt::format("plate_{:02d}.3mf", p + 1), fs::path(), &r.plate_slices[p], true, kPlates});
   }
 
   const double diameter = filament_diameter(options.settings, r.printer), density = options.settings.filament_density;
@@ -300,6 +306,7 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
   const auto worker = [&]() {
     for (std::size_t t = next++; t < end; t = next++) {
       Task& task = tasks[t];
+      const auto task_start = std::chrono::steady_clock::now();
       const fs::path gcode = work / fmt::format("task_{:04d}.gcode", t);
       auto figures = slice_file(*slicer, task.model, task.config, gcode, diameter, density, task.as_placed);
       // A piece sliced without supports that has no first layer on the bed is sliced with them.
@@ -308,6 +315,7 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
         figures = slice_file(*slicer, task.model, ini_pieces_supported, gcode, diameter, density, false);
       }
       std::lock_guard<std::mutex> hold(lock);
+      r.slice_task_seconds[task.group] += std::chrono::duration<double>(std::chrono::steady_clock::now() - task_start).count();
       if (figures) task.out->figures = *figures;
       else errors.push_back(figures.error().message);
       report(progress, "slicing", static_cast<double>(++done) / static_cast<double>(tasks.size()));
