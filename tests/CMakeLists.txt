@@ -47,10 +47,13 @@ target_compile_definitions(zomefab_tests PRIVATE
   ZOMEFAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ZOMEFAB_BINARY="$<TARGET_FILE:zomefab>")
 add_dependencies(zomefab_tests zomefab)
-gtest_discover_tests(zomefab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1500)
+# Timeouts are hang guards, not speed targets: the whole builds with PrusaSlicer's slices
+# (Cli.BuildWritesPiecesThatValidate, the browser test) took over 1500 s and 806 s on a 2-core
+# machine that was also running a 400 mm build.
+gtest_discover_tests(zomefab_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 2400)
 
 # The report in a real browser (Debian's chromium, headless, puppeteer-core from npm; both
 # installed by scripts/setup.sh).
 add_test(NAME Browser.ReportOpensOfflineAndDraws
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.sh $<TARGET_FILE:zomefab> ${CMAKE_CURRENT_BINARY_DIR}/browser-report)
-set_tests_properties(Browser.ReportOpensOfflineAndDraws PROPERTIES TIMEOUT 900)
+set_tests_properties(Browser.ReportOpensOfflineAndDraws PROPERTIES TIMEOUT 1800)
