@@ -1,13 +1,19 @@
 // Peg directions and pegs (connect.hpp, place_pegs) on frames and plates whose answer is known.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <optional>
 #include <set>
 
 #include "mesh/cgal_intersect.hpp"
 #include "shapes.hpp"
 #include "zomefab/boolean.hpp"
+#include "zomefab/collision.hpp"
 #include "zomefab/connect.hpp"
+#include "zomefab/peg.hpp"
+#include "zomefab/zome.hpp"
 
 namespace zomefab {
 namespace {
@@ -193,6 +199,74 @@ TEST(PegPlacement, APegWhoseBossWouldReachIntoANeighbourAcrossASeamIsNotUsed) {
   bool reaches = false;
   for (const TriangleMesh& peg : peg_solids(t.frame, alone->front(), ConnectOptions{}.shape)) reaches = reaches || surfaces_intersect(peg, island);
   EXPECT_TRUE(reaches);
+}
+
+// On a steep landing the boss runs on past its nearest corner's height (each corner to where its
+// own line meets the shell): a ball beside that far part, clear of the shaft and of the boss up
+// to root_mm, must keep the peg from being used (beast at 440 mm: a boss passed through a ball).
+TEST(PegPlacement, ABallBesideTheFarSideOfATiltedBossKeepsThePegOut) {
+  // A 2.5 mm plate tilted 58° about y, over ball 0 at 30 mm up its axis; the far side is +x.
+  const double tilt = 58 * std::numbers::pi / 180;
+  TriangleMesh plate = make_box({-80, -60, 30}, {80, 60, 32.5});
+  for (Eigen::Vector3d& v : plate.vertices) {
+    const Eigen::Vector3d d = v - Eigen::Vector3d(0, 0, 30);
+    v = Eigen::Vector3d(0, 0, 30) + Eigen::Vector3d(d.x() * std::cos(tilt) - d.z() * std::sin(tilt), d.y(), d.x() * std::sin(tilt) + d.z() * std::cos(tilt));
+  }
+  const int up = hole_towards(Eigen::Vector3d::UnitZ());
+  const std::vector<TriangleMesh> pieces{plate};
+  const auto up_peg = [&](const Frame& f) -> std::optional<Peg> {  // ball 0's peg straight up, if it fits
+    const PegPlanner planner(f, pieces);
+    const auto c = planner.repick(0, up, planner.place_all());
+    if (c)
+      for (const Peg& g : c->pegs)
+        if (g.ball == 0 && g.hole == up) return g;
+    return std::nullopt;
+  };
+  Frame alone;
+  alone.add_ball(GVec3{});
+  const auto g = up_peg(alone);
+  ASSERT_TRUE(g.has_value());
+  const double far = *std::max_element(g->boss_top_mm.begin(), g->boss_top_mm.end());
+  ASSERT_GT(far - g->root_mm, 8.0);  // the boss's far corner runs well past root_mm
+  // A ball on the far side, at the height of the boss's far part, as near the peg's axis as a
+  // ball can be without touching the shaft or the boss up to root_mm (ball + boss radius + the
+  // clearance, from the axis segment ending at root_mm).
+  const PegShapeOptions shape;
+  const double clear = ball_shape(alone, 0).radius + peg_boss_radius(g->color, shape) + ConnectOptions{}.frame_clearance_mm;
+  const Eigen::Vector3d root_end(0, 0, g->root_mm);
+  // The Zome position two struts from ball 0 nearest to the far corner's line past root_mm
+  // (beside the far corner), among those that far from the axis up to root_mm.
+  std::optional<GVec3> best;
+  double best_d = 1e9;
+  Frame probe;
+  probe.add_ball(GVec3{});
+  // The boss's far corner as printed: the peg solid's highest vertex.
+  PieceConnectors one;
+  one.pegs = {*g};
+  Eigen::Vector3d top(0, 0, -1e9);
+  for (const TriangleMesh& m : peg_solids(alone, one, shape))
+    for (const Eigen::Vector3d& v : m.vertices)
+      if (v.z() > top.z()) top = v;
+  ASSERT_NEAR(top.z(), far, 1e-6);
+  const Eigen::Vector3d far_a(top.x(), top.y(), g->root_mm), far_b = top;
+  for (const StrutPart& p1 : all_parts())
+    for (const StrutPart& p2 : all_parts())
+      for (const Hole& h1 : holes())
+        for (const Hole& h2 : holes()) {
+          const GVec3 p = strut_vector(h1.index, p1) + strut_vector(h2.index, p2);
+          const Eigen::Vector3d x = probe.transform.to_mm(p);
+          if (point_segment_distance(x, Eigen::Vector3d::Zero(), root_end) < clear + 0.5) continue;
+          const double d = point_segment_distance(x, far_a, far_b);
+          if (d < best_d) best_d = d, best = p;
+        }
+  ASSERT_TRUE(best.has_value());
+  Frame beside = alone;
+  beside.add_ball(*best);
+  const Eigen::Vector3d b = beside.ball_mm(1);
+  ASSERT_LT(point_segment_distance(b, far_a, far_b), ball_shape(beside, 1).radius - 1)
+      << "the ball at " << b.transpose() << " is not beside the boss's far part";
+  // The peg as first found passes through it; with the ball there it is not used.
+  EXPECT_FALSE(up_peg(beside).has_value());
 }
 
 TEST(PegPlacement, PegsFuseIntoOneSolidWithThePiece) {

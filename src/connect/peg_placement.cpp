@@ -63,14 +63,20 @@ AllPieces concatenate(const std::vector<TriangleMesh>& pieces) {
 }
 
 // A peg as two capsules for collision tests: the shaft and the boss. The second ball id is a
-// unique negative number, so two pegs are never taken to share a ball through it.
+// unique negative number, so two pegs are never taken to share a ball through it. The boss
+// reaches to its farthest corner: on a tilted landing each corner of its last ring runs on to
+// where its own line meets the shell (boss_top_mm), up to tens of mm past root_mm, the nearest
+// (beast at 440 mm: a boss from 22 to about 56 mm passed through a ball that a capsule ending at
+// root_mm, 26 mm, missed; the build's own validation caught it).
 std::array<PartShape, 2> peg_capsules(const Frame& frame, const Peg& peg, int unique, const PegShapeOptions& shape) {
   const Eigen::Vector3d c = frame.ball_mm(peg.ball);
   const Eigen::Vector3d u = frame.transform.direction_to_mm(hole(peg.hole).unit);
   const double start = hole_section(peg.color).mouth_mm + shape.ball_gap_mm;
   const double boss_start = std::max(start, peg.root_mm - shape.boss_length_mm);
+  double boss_end = peg.root_mm;
+  for (double t : peg.boss_top_mm) boss_end = std::max(boss_end, t);
   PartShape shaft{c + start * u, c + boss_start * u, peg_shaft_radius(peg.color, shape), peg.ball, -(10 + 2 * unique)};
-  PartShape boss{c + boss_start * u, c + peg.root_mm * u, peg_boss_radius(peg.color, shape), peg.ball, -(11 + 2 * unique)};
+  PartShape boss{c + boss_start * u, c + boss_end * u, peg_boss_radius(peg.color, shape), peg.ball, -(11 + 2 * unique)};
   return {shaft, boss};
 }
 
