@@ -46,7 +46,6 @@ Result<std::string> plate_3mf(const std::vector<std::pair<std::string, TriangleM
   // without a volume would load empty.
   const bool per_object = std::any_of(object_settings.begin(), object_settings.end(), [](const ObjectSettings& o) { return !o.empty(); });
   std::string model_config = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<config>\n";
-  const auto escaped = markup_escaped;
   for (std::size_t i = 0; i < placed.size(); ++i) {
     const auto& [name, m] = placed[i];
     Eigen::AlignedBox3d box;
@@ -64,11 +63,11 @@ Result<std::string> plate_3mf(const std::vector<std::pair<std::string, TriangleM
         triangles.push_back({{static_cast<DWORD>(t[0]), static_cast<DWORD>(t[1]), static_cast<DWORD>(t[2])}});
     if (per_object) {
       model_config += fmt::format(" <object id=\"{}\" instances_count=\"1\">\n  <metadata type=\"object\" key=\"name\" value=\"{}\"/>\n", i + 1,
-                                  escaped(name));
+                                  markup_escaped(name));
       for (const auto& [key, value] : object_settings[i])
-        model_config += fmt::format("  <metadata type=\"object\" key=\"{}\" value=\"{}\"/>\n", escaped(key), escaped(value));
+        model_config += fmt::format("  <metadata type=\"object\" key=\"{}\" value=\"{}\"/>\n", markup_escaped(key), markup_escaped(value));
       model_config += fmt::format("  <volume firstid=\"0\" lastid=\"{}\">\n   <metadata type=\"volume\" key=\"name\" value=\"{}\"/>\n  </volume>\n </object>\n",
-                                  triangles.size() - 1, escaped(name));
+                                  triangles.size() - 1, markup_escaped(name));
     }
     PLib3MFModelMeshObject* raw_mesh = nullptr;
     if (lib3mf_model_addmeshobject(model.get(), &raw_mesh) != LIB3MF_OK) return failed("add an object");

@@ -102,6 +102,9 @@ Eigen::Vector3d size_of(const TriangleMesh& m) {
   return m.vertices.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(b.sizes());
 }
 
+// The kinds of slice, for the time each takes (FabricationResult::slice_task_seconds).
+enum SliceKind { kPieces, kSolid, kInfill20, kPlates };
+
 // report.json with the stage's timings added as "fabrication" (estimates.json holds no timings,
 // so that the same build gives the same bytes).
 void add_timings(const fs::path& dir, FabricationResult& r, int jobs) {
@@ -117,8 +120,8 @@ void add_timings(const fs::path& dir, FabricationResult& r, int jobs) {
                       {"timing_s", {{"slicing", r.slicing_seconds}, {"total", r.seconds}}},
                       // Each kind's slices' wall times added up (they run `slicer_jobs` at once).
                       {"slice_task_s",
-                       {{"pieces", r.slice_task_seconds[0]}, {"solid", r.slice_task_seconds[1]},
-                        {"infill20", r.slice_task_seconds[2]}, {"plates", r.slice_task_seconds[3]}}}};
+                       {{"pieces", r.slice_task_seconds[kPieces]}, {"solid", r.slice_task_seconds[kSolid]},
+                        {"infill20", r.slice_task_seconds[kInfill20]}, {"plates", r.slice_task_seconds[kPlates]}}}};
   r.files.emplace_back("report.json", j.dump(1));
 }
 
@@ -259,9 +262,8 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
     fs::path model, config;
     SlicedFile* out;
     bool as_placed = false;  // a plate: sliced where its pieces are (--dont-arrange)
-    int group = 0;           // kPieces, kSolid, kInfill20 or kPlates, for the time per kind
+    SliceKind kind = kPieces;
   };
-  enum { kPieces, kSolid, kInfill20, kPlates };
   std::vector<Task> tasks;
   r.pieces.resize(printed.size());
   for (std::size_t i = 0; i < printed.size(); ++i) {
@@ -315,7 +317,7 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
         figures = slice_file(*slicer, task.model, ini_pieces_supported, gcode, diameter, density, false);
       }
       std::lock_guard<std::mutex> hold(lock);
-      r.slice_task_seconds[task.group] += std::chrono::duration<double>(std::chrono::steady_clock::now() - task_start).count();
+      r.slice_task_seconds[task.kind] += std::chrono::duration<double>(std::chrono::steady_clock::now() - task_start).count();
       if (figures) task.out->figures = *figures;
       else errors.push_back(figures.error().message);
       report(progress, "slicing", static_cast<double>(++done) / static_cast<double>(tasks.size()));
