@@ -354,6 +354,88 @@ TEST(GraphCutLabelCost, SmallProblemsNeverWorseThanStart) {
   EXPECT_GT(optimal, 100);
 }
 
+TEST(GraphCutLabelCost, UnusedLabelTakenOnlyWhenItPaysItsCost) {
+  // A chain of 6: nodes 0-2 allow {0, 2, 3}, nodes 3-5 allow {1, 2, 3}; 0 and 1 are free where
+  // allowed, 2 costs 0.3 and 3 costs 0.35 per node; a Potts weight of 2. The start (0,0,0,1,1,1)
+  // pays one boundary: 2 + h0 + h1 = 3. Labels 2 and 3 are unused at the start: all-2 costs
+  // 1.8 + h2, all-3 2.1 + h3 = 2.6; the expansion on 2 must take it when h2 = 0.2 and leave it
+  // when h2 = 1.5 (then 3 wins).
+  LabelingProblem pb;
+  pb.nodes = 6;
+  pb.labels = 4;
+  for (int p = 0; p < 6; ++p) pb.data.push_back({{p < 3 ? 0 : 1, 0.0}, {2, 0.3}, {3, 0.35}});
+  for (int p = 0; p + 1 < 6; ++p) pb.edges.push_back({p, p + 1}), pb.edge_weight.push_back(2.0);
+  for (double h2 : {0.2, 1.5}) {
+    pb.label_cost = {0.5, 0.5, h2, 0.5};
+    auto r = alpha_expansion(pb);
+    ASSERT_TRUE(r) << r.error().message;
+    expect_consistent(pb, *r);
+    const int want = h2 < 1 ? 2 : 3;
+    EXPECT_EQ(r->label, std::vector<int>(6, want)) << "h2 " << h2;
+    EXPECT_NEAR(r->energy, h2 < 1 ? 1.8 + h2 : 2.6, 1e-12);
+    EXPECT_NEAR(r->energy, brute_force(pb).energy, 1e-12);
+    EXPECT_NEAR(r->cycle_energy.front(), 3.0, 1e-12);
+  }
+}
+
+TEST(GraphCutLabelCost, KeptMovesOnlyReexpandNearbyLabels) {
+  // A 40 x 40 grid, 100 labels at random points, each allowed within 6 cells of its point, label
+  // cost 3. From the converged labeling with one node changed, the first cycle expands every
+  // label and puts the labeling back; the second cycle must only expand the labels the fix may
+  // have changed (the labels near the node), not all of them again.
+  const int W = 40, K = 100;
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> cx(K), cy(K);
+  for (int l = 0; l < K; ++l) cx[l] = u(rng) * W, cy[l] = u(rng) * W;
+  LabelingProblem pb;
+  pb.nodes = W * W;
+  pb.labels = K;
+  pb.data.resize(pb.nodes);
+  for (int y = 0; y < W; ++y)
+    for (int x = 0; x < W; ++x) {
+      for (int l = 0; l < K; ++l) {
+        const double d = std::hypot(x - cx[l], y - cy[l]);
+        if (d < 6) pb.data[y * W + x].push_back({l, std::log1p(d) + 0.5 * u(rng)});
+      }
+      if (pb.data[y * W + x].empty()) pb.data[y * W + x].push_back({0, 10.0});
+    }
+  for (int y = 0; y < W; ++y)
+    for (int x = 0; x < W; ++x) {
+      if (x + 1 < W) pb.edges.push_back({y * W + x, y * W + x + 1}), pb.edge_weight.push_back(0.5);
+      if (y + 1 < W) pb.edges.push_back({y * W + x, (y + 1) * W + x}), pb.edge_weight.push_back(0.5);
+    }
+  pb.label_cost.assign(K, 3.0);
+  auto r = alpha_expansion(pb);
+  ASSERT_TRUE(r) << r.error().message;
+  expect_consistent(pb, *r);
+  ASSERT_GE(r->iterations, 2);
+  EXPECT_LT(r->expansions, K * r->iterations);
+
+  int total = 0, restarts = 0;
+  for (int t = 0; t < 6; ++t) {
+    const int p = (5 + 6 * t) * W + 5 + 6 * t;
+    LabelingOptions opt;
+    opt.initial = r->label;
+    int other = -1;
+    for (auto [l, c] : pb.data[p])
+      if (l != r->label[p] && (other < 0 || l < other)) other = l;
+    if (other < 0) continue;
+    opt.initial[p] = other;
+    auto s = alpha_expansion(pb, opt);
+    ASSERT_TRUE(s) << s.error().message;
+    expect_consistent(pb, *s);
+    EXPECT_EQ(s->label, r->label) << "node " << p;
+    EXPECT_EQ(s->energy, r->energy) << "node " << p;
+    EXPECT_GE(s->iterations, 2);
+    total += s->expansions;
+    ++restarts;
+  }
+  ASSERT_EQ(restarts, 6);
+  // 650 with the rule; re-expanding every label after each kept move ran 954.
+  EXPECT_LE(total, restarts * K + K);
+}
+
 TEST(GraphCutErrors, Rejected) {
   LabelingProblem ok;
   ok.nodes = 2;

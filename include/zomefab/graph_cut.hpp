@@ -40,6 +40,8 @@ struct LabelingResult {
   int iterations = 0;   // full cycles over the labels run (the last one lowered nothing, unless
                         // max_cycles stopped the solver first)
   int moves = 0;        // expansion moves that changed the labeling
+  int expansions = 0;   // expansion moves solved by max-flow (a label whose move cannot have
+                        // changed since its last one, or with no node to move, is skipped)
   int labels_used = 0;  // distinct labels in `label`
   // Energy of the initial labeling, then after every cycle: never increasing.
   std::vector<double> cycle_energy;

@@ -15,8 +15,12 @@
 //    (Kolmogorov-Zabih 2004), i.e. w (1 - x_p x_q);
 //  - label costs (Delong et al. 2012): a label l != a whose every node takes part gets an
 //    auxiliary node y (y = 1 "l survives"): h_l on y = 0, and h_l on (x_p = 0, y = 1) for each
-//    of its nodes, which is min over y of h_l [some node keeps l]; if a is unused, an auxiliary
-//    node z (z = 1 "a is used"): h_a on z = 1 and h_a on (x_p = 1, z = 0) for every participant.
+//    of its nodes, which is min over y of h_l [some node keeps l]. If a is unused, h_a [some
+//    x_p = 1] is left out of the graph: it is the same for every non-empty move, so the cut
+//    without it is the optimal move whenever a move gains, and the energy check (which counts h_a)
+//    rejects it otherwise. (An auxiliary node z tied to every participant, as in Delong et al.,
+//    gives the same optimum but is a hub: on the graph-cut bench with label costs its 32 moves
+//    took three quarters of all max-flow time.)
 //    A label some of whose nodes cannot take a is a constant of the move.
 // Every term is submodular, so the min cut is the optimal move. Its energy change is then
 // recomputed in double from the problem itself and the move is only kept if it lowers the energy.
@@ -183,6 +187,14 @@ class Solver {
       cur_cost_[p] = data_cost(pb, p, label_[p]);
       ++count_[label_[p]];
     }
+    if (has_label_cost_) {
+      // Per label, its nodes (a doubly linked list), for mark_dirty.
+      mem_head_.assign(k_, -1);
+      mem_next_.assign(n_, -1);
+      mem_prev_.assign(n_, -1);
+      for (int p = n_ - 1; p >= 0; --p) link(p, label_[p]);
+      seen_.assign(k_, 0);
+    }
     energy_ = energy_of(pb, label_).total();
 
     local_.assign(n_, -1);
@@ -226,6 +238,7 @@ class Solver {
       out.cycle_energy.push_back(energy_);
       if (!improved) break;
     }
+    out.expansions = expansions_;
   }
 
  private:
@@ -308,17 +321,12 @@ class Solver {
         const int l = label_[part_[i]];
         if (aux_[l] >= 0) g.add_edge(i, aux_[l], cap<Cap>(h_[l], scale), Cap(0));
       }
-      if (count_[a] == 0 && h_[a] > 0) {
-        const Cap c = cap<Cap>(h_[a], scale);
-        const int z = g.add_node();
-        g.add_tweights(z, c, Cap(0));
-        for (int i = 0; i < m; ++i) g.add_edge(z, i, c, Cap(0));
-      }
       for (int l : touched_) {
         cnt_in_[l] = 0;
         aux_[l] = -1;
       }
     }
+    ++expansions_;
     g.maxflow();
 
     changed_.clear();
@@ -369,32 +377,36 @@ class Solver {
         }
       }
       kept = delta < -1e-12 * mag;
-      for (int i : changed_) moving_[part_[i]] = 0;
       if (kept) {
         for (int i : changed_) {
           const int p = part_[i];
           --count_[label_[p]];
           ++count_[a];
+          if (has_label_cost_) {
+            unlink(p);
+            link(p, a);
+          }
           label_[p] = a;
           cur_cost_[p] = alpha_cost_[i];
         }
         energy_ += delta;
-        mark_dirty();
+        mark_dirty(a);  // touched_ still lists the labels that lost nodes
         dirty_[a] = 0;  // a second expansion on a right after an optimal one cannot gain
       }
+      for (int i : changed_) moving_[part_[i]] = 0;
     }
     for (int p : part_) local_[p] = -1;
     return kept;
   }
 
-  // After a kept move: the labels whose move graph the change may have altered. Without label
-  // costs that is every label allowed at a changed node or at one of its neighbours; with label
-  // costs the move depends on global label counts, so every label.
-  void mark_dirty() {
-    if (has_label_cost_) {
-      std::fill(dirty_.begin(), dirty_.end(), 1);
-      return;
-    }
+  // After a kept move on a (applied, moving_ still set on the moved nodes): the labels whose move
+  // graph it may have altered; any other label would solve again the graph it last solved without
+  // gain. Data and Potts terms: the labels allowed at a moved node or at one of its neighbours.
+  // Label costs: only a and the losers changed their node sets, so for a label b allowed at no
+  // moved node the graph gains the auxiliary node of a loser l only if b is allowed at every node
+  // l kept, and loses that of a only if b was allowed at every former node of a; whether h_b is
+  // paid changes only if b lost all its nodes, which allow b (marked already).
+  void mark_dirty(int a) {
     for (int i : changed_) {
       const int p = part_[i];
       for (int j = node_off_[p]; j < node_off_[p + 1]; ++j) dirty_[node_label_[j]] = 1;
@@ -403,6 +415,46 @@ class Solver {
         for (int j = node_off_[q]; j < node_off_[q + 1]; ++j) dirty_[node_label_[j]] = 1;
       }
     }
+    if (!has_label_cost_) return;
+    if (h_[a] > 0) mark_common(a);
+    for (int l : touched_)
+      if (h_[l] > 0) mark_common(l);
+  }
+
+  // Marks the labels allowed at every node of l that is not moving. Only labels not dirty yet are
+  // candidates, so the walk over l's nodes usually stops after a few nodes.
+  void mark_common(int l) {
+    cand_.clear();
+    bool first = true;
+    for (int p = mem_head_[l]; p >= 0; p = mem_next_[p]) {
+      if (moving_[p]) continue;
+      if (first) {
+        for (int j = node_off_[p]; j < node_off_[p + 1]; ++j)
+          if (!dirty_[node_label_[j]]) cand_.push_back(node_label_[j]);
+        first = false;
+      } else {
+        for (int j = node_off_[p]; j < node_off_[p + 1]; ++j) seen_[node_label_[j]] = 1;
+        cand_.erase(std::remove_if(cand_.begin(), cand_.end(), [&](int b) { return !seen_[b]; }), cand_.end());
+        for (int j = node_off_[p]; j < node_off_[p + 1]; ++j) seen_[node_label_[j]] = 0;
+      }
+      if (cand_.empty()) return;
+    }
+    for (int b : cand_) dirty_[b] = 1;
+  }
+
+  void link(int p, int l) {
+    mem_prev_[p] = -1;
+    mem_next_[p] = mem_head_[l];
+    if (mem_head_[l] >= 0) mem_prev_[mem_head_[l]] = p;
+    mem_head_[l] = p;
+  }
+  // Precondition: p is in the list of label_[p].
+  void unlink(int p) {
+    if (mem_prev_[p] >= 0)
+      mem_next_[mem_prev_[p]] = mem_next_[p];
+    else
+      mem_head_[label_[p]] = mem_next_[p];
+    if (mem_next_[p] >= 0) mem_prev_[mem_next_[p]] = mem_prev_[p];
   }
 
   const LabelingProblem& pb_;
@@ -419,11 +471,13 @@ class Solver {
   std::vector<int> label_;
   std::vector<double> cur_cost_;
   std::vector<int> count_;
+  std::vector<int> mem_head_, mem_next_, mem_prev_;  // per label its nodes (with label costs only)
   double energy_ = 0;
+  int expansions_ = 0;
 
   // Scratch.
-  std::vector<int> local_, part_, changed_, touched_, cnt_in_, aux_;
-  std::vector<char> moving_, dirty_;
+  std::vector<int> local_, part_, changed_, touched_, cnt_in_, aux_, cand_;
+  std::vector<char> moving_, dirty_, seen_;
   std::vector<double> alpha_cost_, e0_, e1_;
 };
 
