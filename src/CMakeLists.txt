@@ -29,6 +29,7 @@ add_library(zomefab_core STATIC
   mesh/mesh_repair.cpp
   mesh/cgal_self_intersect.cpp
   mesh/cgal_boolean.cpp
+  mesh/cgal_convex_hull.cpp
   shell/offset_shell.cpp
   shell/cut_pieces.cpp
   shell/piece_cleanup.cpp

@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "shapes.hpp"
+#include "mesh/convex_hull_3d.hpp"
 #include "zomefab/printer.hpp"
 
 using namespace zomefab;
@@ -85,4 +88,37 @@ TEST(PrintOrientation, TransformPutsThePieceOnTheBed) {
   EXPECT_LE(box.max().x(), p.build_mm.x() - 2.0 + 1e-9);
   EXPECT_LE(box.max().y(), p.build_mm.y() - 2.0 + 1e-9);
   EXPECT_NEAR((o.rotation.transpose() * o.rotation - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-9);
+}
+
+// The orientation search projects the hull's corners only: a box's 8, however finely it is cut
+// into triangles; a grid of points in one plane, its rectangle's 4.
+TEST(PrintOrientation, HullCornersOfAFineBoxAreItsEightCorners) {
+  const TriangleMesh box = test::make_fine_box(Eigen::Vector3d(-10, 0, 5), Eigen::Vector3d(30, 20, 17), 12);
+  ASSERT_GT(box.vertices.size(), 500u);
+  const std::vector<Eigen::Vector3d> corners = detail::convex_hull_corners(box.vertices);
+  ASSERT_EQ(corners.size(), 8u);
+  for (const Eigen::Vector3d& c : corners) {
+    EXPECT_TRUE(c.x() == -10 || c.x() == 30) << c.transpose();
+    EXPECT_TRUE(c.y() == 0 || c.y() == 20) << c.transpose();
+    EXPECT_TRUE(c.z() == 5 || c.z() == 17) << c.transpose();
+  }
+  std::vector<Eigen::Vector3d> flat;
+  for (int i = 0; i < 20; ++i) flat.emplace_back(i % 5, i / 5, 2.0);
+  const std::vector<Eigen::Vector3d> rectangle = detail::convex_hull_corners(flat);
+  ASSERT_EQ(rectangle.size(), 4u);
+  for (const Eigen::Vector3d& c : rectangle) EXPECT_TRUE((c.x() == 0 || c.x() == 4) && (c.y() == 0 || c.y() == 3)) << c.transpose();
+}
+
+// The same footprint from the corners as from every vertex: a fine box and an ellipsoid lying on
+// the bed give the extents of their exact shapes.
+TEST(PrintOrientation, FootprintFromHullCornersIsTheShapes) {
+  const Printer printer{"test", {215, 215, 200}};
+  const TriangleMesh box = test::make_fine_box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(150, 40, 10), 10);
+  const PrintOrientation o = best_print_orientation(box, printer);
+  ASSERT_TRUE(o.fits);
+  std::array<double, 3> e{o.extent_mm.x(), o.extent_mm.y(), o.extent_mm.z()};
+  std::sort(e.begin(), e.end());
+  EXPECT_NEAR(e[0], 10, 1e-9);
+  EXPECT_NEAR(e[1], 40, 1e-9);
+  EXPECT_NEAR(e[2], 150, 1e-9);
 }

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "mesh/convex_hull_2d.hpp"
+#include "mesh/convex_hull_3d.hpp"
 #include "zomefab/printer.hpp"
 
 namespace zomefab {
@@ -125,6 +126,8 @@ PrintOrientation best_print_orientation(const TriangleMesh& piece, const Printer
     ups.emplace_back(r * std::cos(golden * i), r * std::sin(golden * i), z);
   }
 
+  // Footprints and heights are the hull's: its corners stand for all the vertices.
+  const std::vector<Eigen::Vector3d> corners = detail::convex_hull_corners(piece.vertices);
   const Eigen::Vector3d room = printer.build_mm - Eigen::Vector3d(2 * o.margin_mm, 2 * o.margin_mm, o.margin_mm);
   PrintOrientation best;
   double best_score = std::numeric_limits<double>::infinity();
@@ -132,9 +135,9 @@ PrintOrientation best_print_orientation(const TriangleMesh& piece, const Printer
   for (const Eigen::Vector3d& up : ups) {
     const Eigen::Matrix3d R_up = Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     std::vector<Eigen::Vector2d> flat;
-    flat.reserve(piece.vertices.size());
+    flat.reserve(corners.size());
     double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
-    for (const auto& v : piece.vertices) {
+    for (const auto& v : corners) {
       const Eigen::Vector3d q = R_up * v;
       flat.emplace_back(q.x(), q.y());
       zmin = std::min(zmin, q.z());
