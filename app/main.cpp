@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -46,7 +47,9 @@ class Progress {
   ~Progress() { done(); }
   ProgressFn fn() {
     if (!on_) return {};
+    // Called from worker threads too (a stage's pieces side by side): one line at a time.
     return [this](std::string_view stage, double f) {
+      const std::lock_guard<std::mutex> lock(mutex_);
       const int pct = static_cast<int>(f * 100);
       if (stage == stage_ && pct == pct_) return;
       stage_ = std::string(stage);
@@ -57,17 +60,23 @@ class Progress {
     };
   }
   void stage(std::string_view text) {
-    done();
+    const std::lock_guard<std::mutex> lock(mutex_);
+    end_line();
     if (on_) fmt::print(stderr, "  {}\n", text);
   }
   void done() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    end_line();
+  }
+
+ private:
+  void end_line() {
     if (open_) fmt::print(stderr, "\n");
     open_ = false;
     pct_ = -1;
   }
-
- private:
   bool on_;
+  std::mutex mutex_;
   bool open_ = false;
   std::string stage_;
   int pct_ = -1;

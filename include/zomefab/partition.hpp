@@ -12,6 +12,7 @@
 #include "zomefab/frame.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/printer.hpp"
+#include "zomefab/progress.hpp"
 #include "zomefab/status.hpp"
 
 namespace zomefab {
@@ -52,6 +53,8 @@ struct PartitionOptions {
   // A patch wrapped round a few balls passes the normal test and no push takes it off (bunny at
   // 400 mm had one). Empty: not tested.
   std::function<bool(const std::vector<Eigen::Vector3d>& inner_points, const Eigen::Vector3d& out)> passes_frame;
+  // Told each part as it goes ("partition: graph cut", "partition: pieces that fit" by round, ...). Empty: silent.
+  ProgressFn progress;
   std::vector<Eigen::Vector3d> frame_directions;
   // Rounds of connectivity repair, splitting and merging; 0 = the graph cut alone (its
   // violations of the constraints listed as problems).

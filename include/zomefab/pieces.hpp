@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "zomefab/mesh.hpp"
+#include "zomefab/progress.hpp"
 #include "zomefab/status.hpp"
 
 namespace zomefab {
@@ -48,6 +49,9 @@ struct PieceCutOptions {
   // seam swept along the surface normal.
   std::vector<Eigen::Vector3d> label_direction;
   std::vector<int> label_rank;
+  // Told each part of the cut as it goes ("cut: band", "cut: pieces" with the share of labels
+  // meshed, ...); may be called from worker threads. Empty: silent.
+  ProgressFn progress;
 };
 
 struct CutPiece {

@@ -506,6 +506,7 @@ Result<SmoothSeamPartition> partition_with_smooth_seams(const TriangleMesh& mesh
   out.partition = std::move(*partition);
   out.seconds_partition = since(t0);
 
+  report(po.progress, "partition: smoothing seams", 0);
   t0 = Clock::now();
   SurfacePartition& p = out.partition;
   if ((o.smoothing.rounds > 0 || o.remove_teeth) && p.problems.empty()) {

@@ -678,6 +678,7 @@ Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::
   p.edge_weight = s.edge_weight;
   if (o.label_cost > 0) p.label_cost.assign(landings.size(), o.label_cost);
 
+  report(o.progress, "partition: graph cut", 0);
   auto r = alpha_expansion(p, lo);
   if (!r) return r.error();
   std::vector<int> label = r->label;  // landing per triangle
@@ -688,6 +689,7 @@ Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::
   SurfacePartition out;
   bool changed = true;
   for (; changed && out.rounds < o.max_rounds; ++out.rounds) {
+    report(o.progress, "partition: pieces that fit", static_cast<double>(out.rounds) / o.max_rounds);
     changed = c.repair_connectivity();
     if (c.split_oversized()) {
       changed = true;

@@ -165,6 +165,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   po.printer = o.printer;
   po.solid_growth_mm = thickness;
   po.orientation = o.orientation;
+  po.progress = progress;
   // One push must also take each piece past the frame (along one of the 27 normal-test
   // directions or the 62 holes'), tested as the order search tests it (sweep_frame_hits).
   const Frame& zome = out.frame.frame;
@@ -205,6 +206,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   PieceCutOptions co = o.cut;
   co.thickness_mm = thickness;
   co.max_voxels = *voxel_budget;
+  co.progress = progress;
   say(fmt::format("cutting {} pieces from the shell", out.partition.pieces));
   auto cut = cut_pieces(out.partition_mesh, out.partition.triangle_label, out.partition.pieces, co);
   if (!cut) return cut.error();

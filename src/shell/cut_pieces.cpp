@@ -29,6 +29,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -472,6 +473,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       clock = now;
       return d;
     };
+    report(options.progress, "cut: band", 0);
     detail::DistanceBand band = detail::make_distance_band(outer_mm, h, std::ceil(t / h) + 3, 2);
     if (!band.dist) return make_error(ErrorCode::kInvalidMesh, "pieces: the mesh gave an empty volume (not closed at " + fmt_mm(h) + " mm voxels?)");
     if (options.min_feature_mm > 0) {
@@ -496,6 +498,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       });
     }
     out.seconds.band = lap();
+    report(options.progress, "cut: other labels", 0);
     out.stored_voxels = static_cast<std::size_t>(band.dist->tree().activeVoxelCount());
     const openvdb::FloatTree& dist = band.dist->tree();
     const Int32Tree& closest = band.closest->tree();
@@ -504,6 +507,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     const double limit = (t + kerf) / h + 4;  // index units
     propagate_other_label(dist, closest, other, band.mesh, triangle_label, limit + 4);
     out.seconds.other_label = lap();
+    report(options.progress, "cut: fields", 0);
 
     const auto ntri = static_cast<openvdb::Int32>(outer_mm.triangles.size());
     // With leaning cuts the seam band reaches as far as a cut can lean.
@@ -634,6 +638,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     other.clear();
 
     out.seconds.fields = lap();
+    report(options.progress, "cut: pieces", 0);
     std::vector<double> patch_area(static_cast<std::size_t>(labels), 0.0);
     std::vector<char> used(static_cast<std::size_t>(labels), 0);
     for (std::size_t f = 0; f < outer_mm.triangles.size(); ++f) {
@@ -703,8 +708,19 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
         all[best]->outer_area_mm2 += 0.5 * (b - a).cross(c - a).norm();
       }
     };
-    for (int l = 0; l < labels; ++l) {
-      if (!used[static_cast<std::size_t>(l)]) continue;
+    // The labels are meshed side by side (each from its own grid), their pieces then listed in
+    // label order: the same pieces, in the same order, as one label after another.
+    struct Meshed {
+      std::vector<CutPiece> pieces;
+      bool without_volume = false;
+      std::size_t split_off = 0;
+    };
+    std::vector<Meshed> meshed(static_cast<std::size_t>(labels));
+    std::atomic<int> labels_done{0};
+    const int labels_used = static_cast<int>(std::count(used.begin(), used.end(), 1));
+    tbb::parallel_for(0, labels, 1, [&](int l) {
+      if (!used[static_cast<std::size_t>(l)]) return;
+      Meshed& result = meshed[static_cast<std::size_t>(l)];
       CutPiece piece;
       piece.label = l;
       piece.outer_area_mm2 = patch_area[static_cast<std::size_t>(l)];
@@ -718,9 +734,9 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       // teeth and tongue behind lips that meet), which the volume fills as solid. The shell
       // there belongs to the pieces round it.
       if (piece.mesh.triangles.empty()) {
-        ++out.labels_without_volume;
-        out.area_without_volume_mm2 += piece.outer_area_mm2;
-        continue;
+        result.without_volume = true;
+        report(options.progress, "cut: pieces", static_cast<double>(++labels_done) / labels_used);
+        return;
       }
       // With one label the piece's void would be the frame's room; with more, a void under one
       // label is a bubble the frame cannot reach (fill_voids).
@@ -739,17 +755,26 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
           parts.push_back(std::move(extra));
         }
       if (!parts.empty()) {
-        out.parts_split_off += parts.size();
+        result.split_off = parts.size();
         split_outer_area(piece, parts);
       }
       parts.insert(parts.begin(), std::move(piece));
-      for (CutPiece& part : parts) {
-        finish_piece(part);
-        out.pieces.push_back(std::move(part));
+      for (CutPiece& part : parts) finish_piece(part);
+      result.pieces = std::move(parts);
+      report(options.progress, "cut: pieces", static_cast<double>(++labels_done) / labels_used);
+    });
+    for (int l = 0; l < labels; ++l) {
+      Meshed& m = meshed[static_cast<std::size_t>(l)];
+      if (m.without_volume) {
+        ++out.labels_without_volume;
+        out.area_without_volume_mm2 += patch_area[static_cast<std::size_t>(l)];
       }
+      out.parts_split_off += m.split_off;
+      for (CutPiece& part : m.pieces) out.pieces.push_back(std::move(part));
     }
 
     out.seconds.meshing = lap();
+    report(options.progress, "cut: uncut shell", 0);
     // The uncut shell from the same field, for the volume check.
     {
       openvdb::FloatGrid::Ptr shell = band.dist->deepCopy();
@@ -770,6 +795,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     }
 
     out.seconds.shell = lap();
+    report(options.progress, "cut: Hausdorff", 0);
     // Outer Hausdorff, pieces -> input: piece vertices on the outer face (|d| <= h/2 by the
     // interpolated field), each to the nearest of the closest triangles of its 27 voxels (an
     // upper bound on the true distance, from real triangles).
