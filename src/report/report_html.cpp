@@ -5,6 +5,7 @@
 #include "zomefab/report.hpp"
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -373,7 +374,15 @@ Result<std::vector<std::pair<std::string, std::string>>> report_files(const fs::
   scene["radius"] = radius;
   scene["view"] = {view.x(), view.y(), view.z()};
   scene["up"] = {up.x(), up.y(), up.z()};
-  if (model) scene["model"] = mesh_json(simplified_for_view(*model, options.model_triangles));
+  // The pieces (and the model) simplified for the view side by side: each is its own mesh.
+  std::vector<TriangleMesh> simple(pieces.size() + 1);
+  tbb::parallel_for(std::size_t{0}, simple.size(), [&](std::size_t i) {
+    if (i < pieces.size())
+      simple[i] = simplified_for_view(pieces[i].assembled, options.piece_triangles);
+    else if (model)
+      simple[i] = simplified_for_view(*model, options.model_triangles);
+  });
+  if (model) scene["model"] = mesh_json(simple.back());
   scene["frame"]["balls"] = json::array();
   for (const auto& b : balls) scene["frame"]["balls"].push_back({b.x(), b.y(), b.z()});
   scene["frame"]["struts"] = json::array();
@@ -382,12 +391,13 @@ Result<std::vector<std::pair<std::string, std::string>>> report_files(const fs::
   scene["frame"]["strut_radius"] = strut_radius;
   for (const char* c : {"blue", "yellow", "red", "green"}) scene["frame"]["colours"][c] = hex(strut_colour(c));
   scene["pieces"] = json::array();
-  for (const auto& p : pieces) {
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const auto& p = pieces[i];
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (const auto& v : p.assembled.vertices) c += v;
     if (!p.assembled.vertices.empty()) c /= static_cast<double>(p.assembled.vertices.size());
     scene["pieces"].push_back({{"name", p.name}, {"colour", hex(p.colour)}, {"centroid", {c.x(), c.y(), c.z()}},
-                               {"mesh", mesh_json(simplified_for_view(p.assembled, options.piece_triangles))}});
+                               {"mesh", mesh_json(simple[i])}});
   }
   scene["steps"] = json::array();
   for (const auto& s : steps) scene["steps"].push_back({{"pieces", s.pieces}, {"text", s.text}});
@@ -431,7 +441,9 @@ Result<std::vector<std::pair<std::string, std::string>>> report_files(const fs::
     for (auto& d : drawn) exploded.push_back(d);
     files.emplace_back("report/exploded.png", png_bytes(draw_meshes(exploded, view, up, W, H)));
   }
-  for (const auto& p : pieces) {
+  std::vector<std::string> piece_png(pieces.size());
+  tbb::parallel_for(std::size_t{0}, pieces.size(), [&](std::size_t i) {
+    const auto& p = pieces[i];
     // Seen along its push direction (pieces.json "direction"): its inside, with its pegs towards
     // the viewer; without one, from the model's centre out.
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -440,9 +452,9 @@ Result<std::vector<std::pair<std::string, std::string>>> report_files(const fs::
     Eigen::Vector3d d = p.direction.norm() > 0.5 ? p.direction : Eigen::Vector3d(centre - c);
     if (d.norm() < 1e-9) d = view;
     const Eigen::Vector3d piece_up = std::abs(d.normalized().dot(up)) > 0.95 ? front : up;
-    files.emplace_back(fmt::format("report/{}.png", p.name),
-                       png_bytes(draw_meshes({{&p.assembled, p.colour, Eigen::Vector3d::Zero()}}, d, piece_up, options.piece_picture_px, options.piece_picture_px)));
-  }
+    piece_png[i] = png_bytes(draw_meshes({{&p.assembled, p.colour, Eigen::Vector3d::Zero()}}, d, piece_up, options.piece_picture_px, options.piece_picture_px));
+  });
+  for (std::size_t i = 0; i < pieces.size(); ++i) files.emplace_back(fmt::format("report/{}.png", pieces[i].name), std::move(piece_png[i]));
 
   // The page.
   std::string model_name = "model";
