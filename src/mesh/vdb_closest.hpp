@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <unordered_map>
 #include <utility>
@@ -21,24 +22,47 @@ using Int32Tree = openvdb::FloatTree::ValueConverter<openvdb::Int32>::Type;
 
 using IndexUpdates = std::vector<std::vector<std::pair<openvdb::Index, openvdb::Int32>>>;
 
+// Voxels to look at again, per leaf (bit = voxel offset).
+using VoxelMasks = std::vector<openvdb::util::NodeMask<3>>;
+
 // The end of one Jacobi sweep over leaves: writes each leaf's updates (voxel offset, triangle)
-// and marks for the next sweep the leaves that changed and their 26 neighbours (todo). Returns
-// whether anything changed.
+// and marks for the next sweep the 26 neighbours of every voxel that changed (visit) and their
+// leaves (todo). A voxel none of whose neighbours changed would find what it found last sweep
+// (the same candidates against the same start), so the next sweep looks at the marked voxels
+// only: the same result as sweeping every voxel of the marked leaves, for far fewer voxels once
+// the changes are a thin front. Returns whether anything changed.
 inline bool apply_sweep(std::vector<Int32Tree::LeafNodeType*>& leaves, const IndexUpdates& updates,
-                        const std::unordered_map<openvdb::Coord, std::size_t>& leaf_of, std::vector<char>& todo) {
+                        const std::unordered_map<openvdb::Coord, std::size_t>& leaf_of, std::vector<char>& todo, VoxelMasks& visit) {
+  using Leaf = Int32Tree::LeafNodeType;
   std::fill(todo.begin(), todo.end(), 0);
+  for (auto& m : visit) m.setOff();
   bool any = false;
   for (std::size_t i = 0; i < leaves.size(); ++i) {
     if (updates[i].empty()) continue;
     any = true;
     for (const auto& [off, k] : updates[i]) leaves[i]->setValueOnly(off, k);
+    // The 27 leaves round this one (index 13 is itself), -1 where there is none.
     const openvdb::Coord o = leaves[i]->origin();
-    for (int dx = -8; dx <= 8; dx += 8)
-      for (int dy = -8; dy <= 8; dy += 8)
-        for (int dz = -8; dz <= 8; dz += 8) {
-          auto f = leaf_of.find(o.offsetBy(dx, dy, dz));
-          if (f != leaf_of.end()) todo[f->second] = 1;
+    std::array<long long, 27> near;
+    for (int dx = -1, n = 0; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz, ++n) {
+          auto f = leaf_of.find(o.offsetBy(8 * dx, 8 * dy, 8 * dz));
+          near[static_cast<std::size_t>(n)] = f == leaf_of.end() ? -1 : static_cast<long long>(f->second);
         }
+    for (const auto& [off, k] : updates[i]) {
+      const openvdb::Coord c = Leaf::offsetToLocalCoord(off);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            const int x = c.x() + dx, y = c.y() + dy, z = c.z() + dz;
+            const int lx = x < 0 ? 0 : x > 7 ? 2 : 1, ly = y < 0 ? 0 : y > 7 ? 2 : 1, lz = z < 0 ? 0 : z > 7 ? 2 : 1;
+            const long long j = near[static_cast<std::size_t>(9 * lx + 3 * ly + lz)];
+            if (j < 0) continue;
+            visit[static_cast<std::size_t>(j)].setOn(Leaf::coordToOffset(openvdb::Coord(x & 7, y & 7, z & 7)));
+            todo[static_cast<std::size_t>(j)] = 1;
+          }
+    }
   }
   return any;
 }
@@ -59,6 +83,8 @@ int propagate_closest_triangles(openvdb::FloatTree& dist, Int32Tree& index, open
     leaf_of.emplace(dleaves[i]->origin(), i);
   }
   std::vector<char> todo(dleaves.size(), 1);
+  VoxelMasks visit(dleaves.size());
+  for (std::size_t i = 0; i < dleaves.size(); ++i) visit[i] = dleaves[i]->getValueMask();  // the first sweep: every voxel
   IndexUpdates updates(dleaves.size());
   int sweeps = 0;
   for (; sweeps < max_sweeps; ++sweeps) {
@@ -68,9 +94,10 @@ int propagate_closest_triangles(openvdb::FloatTree& dist, Int32Tree& index, open
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
         updates[i].clear();
         if (!todo[i] || !ileaves[i]) continue;
-        for (auto it = dleaves[i]->cbeginValueOn(); it; ++it) {
-          const openvdb::Coord ijk = it.getCoord();
+        for (auto it = visit[i].beginOn(); it; ++it) {
           const openvdb::Index off = it.pos();
+          if (!dleaves[i]->isValueOn(off)) continue;
+          const openvdb::Coord ijk = dleaves[i]->offsetToGlobalCoord(off);
           const Eigen::Vector3d p(ijk.x(), ijk.y(), ijk.z());
           const openvdb::Int32 start = ileaves[i]->getValue(off);
           openvdb::Int32 best = start;
@@ -90,7 +117,7 @@ int propagate_closest_triangles(openvdb::FloatTree& dist, Int32Tree& index, open
         }
       }
     });
-    if (!apply_sweep(ileaves, updates, leaf_of, todo)) break;
+    if (!apply_sweep(ileaves, updates, leaf_of, todo, visit)) break;
   }
   return sweeps;
 }

@@ -75,7 +75,8 @@ double piece_band_estimate(double area, double t, double h) { return area / (h *
 // For every band voxel, the closest triangle whose label differs from that of its closest
 // triangle, while d2 - d1 <= limit (index units); -1 elsewhere. Jacobi sweeps (deterministic).
 int propagate_other_label(const openvdb::FloatTree& dist, const Int32Tree& closest, Int32Tree& other, const detail::IndexMesh& mesh,
-                          const std::vector<int>& label, double limit) {
+                          const std::vector<int>& label, double limit, const ProgressFn& progress) {
+  const double expected_sweeps = std::max(1.0, limit);  // a front moves about a voxel a sweep
   std::vector<const FloatLeaf*> dleaves;
   dist.getNodes(dleaves);
   std::vector<const IndexLeaf*> cleaves(dleaves.size());
@@ -117,20 +118,26 @@ int propagate_other_label(const openvdb::FloatTree& dist, const Int32Tree& close
         }
   }
   detail::IndexUpdates updates(dleaves.size());
+  // The first sweep: every voxel of those leaves; then the neighbours of what changed (apply_sweep).
+  detail::VoxelMasks visit(dleaves.size());
+  for (std::size_t i = 0; i < dleaves.size(); ++i)
+    if (todo[i]) visit[i] = dleaves[i]->getValueMask();
   int sweeps = 0;
   for (; sweeps < 400; ++sweeps) {
+    report(progress, "cut: other labels", std::min(0.99, sweeps / expected_sweeps));
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, dleaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
       openvdb::tree::ValueAccessor<const Int32Tree, false> cacc(closest), oacc(other);
       std::vector<openvdb::Int32> tried;
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
         updates[i].clear();
         if (!todo[i] || !cleaves[i] || !oleaves[i]) continue;
-        for (auto it = dleaves[i]->cbeginValueOn(); it; ++it) {
+        for (auto it = visit[i].beginOn(); it; ++it) {
           const openvdb::Index off = it.pos();
+          if (!dleaves[i]->isValueOn(off)) continue;
           const openvdb::Int32 k1 = cleaves[i]->getValue(off);
           if (k1 < 0 || k1 >= ntri) continue;
           const int l1 = label[static_cast<std::size_t>(k1)];
-          const openvdb::Coord ijk = it.getCoord();
+          const openvdb::Coord ijk = dleaves[i]->offsetToGlobalCoord(off);
           const Eigen::Vector3d p(ijk.x(), ijk.y(), ijk.z());
           const double d1 = std::sqrt(mesh.dist2(p, static_cast<std::size_t>(k1)));
           const openvdb::Int32 start = oleaves[i]->getValue(off);
@@ -155,7 +162,7 @@ int propagate_other_label(const openvdb::FloatTree& dist, const Int32Tree& close
         }
       }
     });
-    if (!detail::apply_sweep(oleaves, updates, leaf_of, todo)) break;
+    if (!detail::apply_sweep(oleaves, updates, leaf_of, todo, visit)) break;
   }
   return sweeps;
 }
@@ -505,7 +512,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     Int32Tree other(closest);
     for (auto it = other.beginValueOn(); it; ++it) it.setValue(-1);
     const double limit = (t + kerf) / h + 4;  // index units
-    propagate_other_label(dist, closest, other, band.mesh, triangle_label, limit + 4);
+    propagate_other_label(dist, closest, other, band.mesh, triangle_label, limit + 4, options.progress);
     out.seconds.other_label = lap();
     report(options.progress, "cut: fields", 0);
 
