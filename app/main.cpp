@@ -458,7 +458,7 @@ int main(int argc, char** argv) {
     build->add_option("--printer", ba.printer, "Printer: ultimaker3, prusa-mk4, prusa-mk3s, ender3, bambu-x1, custom:WxDxH (mm) or a JSON file")
         ->capture_default_str();
     build->add_option("--kerf", ba.job.cut.kerf_mm, "Gap between neighbouring pieces, mm")->capture_default_str();
-    build->add_option("--voxel", ba.job.cut.voxel_mm, "Voxel of the shell's volume, mm (0, the default: 0.5 mm, or coarser where a large shell would not fit the voxel and memory limits; a size given is used or refused)")
+    build->add_option("--voxel", ba.job.cut.voxel_mm, "Voxel of the shell's volume, mm (0, the default: 0.5 mm up to 650 mm, 1/1300 of the largest extent above, at most half the shell, and coarser where the shell would not fit the voxel and memory limits; a size given is used or refused)")
         ->capture_default_str();
     build->add_option("--max-memory", ba.job.max_memory_mb,
                       "Memory the build may use, MB (0: 85 % of this machine's); a model whose shell does not fit at --voxel is refused before any work")

@@ -529,5 +529,20 @@ TEST(Pieces, AutomaticVoxelCoarsensForLargeModels) {
   EXPECT_LE(h, 1.25);
 }
 
+// The default voxel grows with the model above 650 mm (1/1300 of the largest extent), capped at
+// half the shell; models up to 650 mm are cut at 0.5 mm as before.
+TEST(Pieces, DefaultVoxelFollowsTheModelsSize) {
+  EXPECT_DOUBLE_EQ(default_piece_voxel_mm(300, 2.5), 0.5);
+  EXPECT_DOUBLE_EQ(default_piece_voxel_mm(650, 2.5), 0.5);
+  EXPECT_DOUBLE_EQ(default_piece_voxel_mm(1000, 2.5), 1000.0 / 1300);
+  EXPECT_DOUBLE_EQ(default_piece_voxel_mm(2000, 2.5), 1.25);
+  EXPECT_DOUBLE_EQ(default_piece_voxel_mm(2000, 4.0), 2000.0 / 1300);
+  EXPECT_DOUBLE_EQ(default_piece_voxel_mm(300, 0.8), 0.4);  // a thin shell: half of it
+  // A 1.3 m sphere (few triangles, so its band is far below max_voxels): the size rule alone.
+  const TriangleMesh big = test::make_ellipsoid({0, 0, 0}, {650, 650, 650}, 3);
+  PieceCutOptions o;
+  EXPECT_NEAR(auto_piece_voxel_mm(big, o), 1300.0 / 1300, 0.02);
+}
+
 }  // namespace
 }  // namespace zomefab

@@ -130,7 +130,15 @@ struct CutResult {
 Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int>& triangle_label, int labels,
                              const PieceCutOptions& options = {});
 
-// The voxel cut_pieces would use for voxel_mm = 0 (0.5 mm, coarser for large models).
+// The voxel a model of this largest extent is cut at by default (voxel_mm = 0) before any
+// memory limit: 0.5 mm up to 650 mm, 1/1300 of the extent above (0.77 mm at 1 m: the band of a
+// 1 m bust then fits 4 GB; at 2 m the cap), at most half the shell's thickness. What a voxel
+// loses (the outer surface within about a voxel of the model) stays below 0.1 % of the size.
+double default_piece_voxel_mm(double largest_extent_mm, double thickness_mm);
+constexpr double kVoxelPerExtent = 1.0 / 1300;
+
+// The voxel cut_pieces would use for voxel_mm = 0: default_piece_voxel_mm for the mesh's box,
+// coarser where the band would exceed max_voxels.
 double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& options);
 
 // The band voxels the cut stores for a surface of `area_mm2` (the estimate cut_pieces checks

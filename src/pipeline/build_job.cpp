@@ -108,7 +108,10 @@ Result<double> cut_voxel_budget(const BuildJobOptions& o, double thickness, std:
     area += 0.5 * (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]).norm();
   }
   area *= *scale * *scale;
-  const double h = o.cut.voxel_mm > 0 ? o.cut.voxel_mm : std::min(0.5, thickness / 2);
+  Eigen::AlignedBox3d box;
+  for (const auto& v : mesh->vertices) box.extend(v);
+  const double extent = mesh->vertices.empty() ? 0.0 : box.sizes().maxCoeff() * *scale;
+  const double h = o.cut.voxel_mm > 0 ? o.cut.voxel_mm : default_piece_voxel_mm(extent, thickness);
   const double voxels = piece_band_voxels(area, thickness, h);
   if (voxels <= budget) return budget;
   double fits = h;

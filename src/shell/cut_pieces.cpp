@@ -425,10 +425,16 @@ double piece_band_voxels(double area_mm2, double thickness_mm, double voxel_mm) 
   return piece_band_estimate(area_mm2, thickness_mm, voxel_mm);
 }
 
+double default_piece_voxel_mm(double largest_extent_mm, double thickness_mm) {
+  return std::min(thickness_mm / 2, std::max(0.5, largest_extent_mm * kVoxelPerExtent));
+}
+
 double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& options) {
   const double t = options.thickness_mm;
   const double area = detail::surface_area(outer_mm);
-  double h = std::min(0.5, t / 2);
+  Eigen::AlignedBox3d box;
+  for (const auto& v : outer_mm.vertices) box.extend(v);
+  double h = default_piece_voxel_mm(outer_mm.vertices.empty() ? 0.0 : box.sizes().maxCoeff(), t);
   while (piece_band_estimate(area, t, h) > options.max_voxels && h < t / 2) h = std::min(t / 2, h * 1.05);
   return h;
 }
