@@ -45,7 +45,7 @@ def model_path(name):
     return os.path.join(SHARED, name)
 
 
-def runs_of(sets):
+def runs_of(sets, sizes=None):
     runs = []
     for s in sets:
         if s == "bust":
@@ -53,7 +53,8 @@ def runs_of(sets):
         elif s == "scale":
             for name in ["spot.obj", "max-planck.obj"]:
                 for size, cube in SCALE:
-                    runs.append(("scale", name, size, cube))
+                    if sizes is None or size in sizes:
+                        runs.append(("scale", name, size, cube))
         elif s == "all400":
             for name in ALL400:
                 runs.append(("all400", name, 400, "B0"))
@@ -73,6 +74,7 @@ def run_one(binary, model, size, cube, extra, timeout):
     except subprocess.TimeoutExpired:
         proc.kill()
         _, err = proc.communicate()
+        err += f"\nstopped after {timeout:g} s (--timeout)"
     wall = time.monotonic() - t0
     row = {"exit": proc.returncode, "wall_s": wall, "error": err.strip().splitlines()[-1] if err.strip() else ""}
     rep = os.path.join(folder, "report.json")
@@ -173,17 +175,20 @@ def main():
     ap.add_argument("--write", help="Markdown file whose macro-build section is replaced with the table")
     ap.add_argument("--json", help="also write every run's figures (with the cut's and frame's parts) here")
     ap.add_argument("--timeout", type=float, default=3600, help="seconds a build may take before it is stopped")
+    ap.add_argument("--sizes", help="the scale set's heights to run, e.g. 300,600,1000 (default: all four)")
     ap.add_argument("extra", nargs="*", help="further options for every build (after --)")
     a = ap.parse_args()
     rows = []
     started = time.strftime("%Y-%m-%d")
-    for group, name, size, cube in runs_of(a.sets or ["bust", "scale"]):
+    sizes = [int(x) for x in a.sizes.split(",")] if a.sizes else None
+    for group, name, size, cube in runs_of(a.sets or ["bust", "scale"], sizes):
         row = timed(a.binary, model_path(name), size, cube, a.extra, a.timeout)
         rows.append((group, name, size, cube, row))
         print(f"{name} {size} mm {cube}: exit {row['exit']}, {row['wall_s']:.1f} s, {row['peak_mb']:.0f} MB"
               + (f", cut {row['cut_s']:.1f} s" if "cut_s" in row else f": {row['error']}"), file=sys.stderr, flush=True)
     text = (f"Measured {started} on {machine()}, Debian {platform.freedesktop_os_release().get('VERSION_ID', '?')}, at commit "
-            f"{commit()}, one build at a time: `bench/macro_build.py {' '.join('--set ' + s for s in (a.sets or ['bust', 'scale']))}`"
+            f"{commit()}, one build at a time: `bench/macro_build.py {' '.join('--set ' + s for s in (a.sets or ['bust', 'scale']))}"
+            f"{(' --sizes ' + a.sizes) if a.sizes else ''} --timeout {a.timeout:g}`"
             f"{(' -- ' + ' '.join(a.extra)) if a.extra else ''}. Each build is `zomefab build MODEL --height H --cube C -o DIR "
             f"--no-estimate -q`; stage times in seconds from report.json.\n\n" + table(rows) + "\n")
     print(text)
