@@ -36,8 +36,7 @@ def run(binary, model, height, every, seed):
         with open(os.path.join(out, "f", "frame-report.json")) as f:
             r = json.load(f)
         row.update({"seconds": r["annealing"]["seconds"], "proposals": r["annealing"]["proposals"],
-                    "energy": r["energy"]["after"]["total"], "p95": r["coverage"]["after"]["distance_to_nearest_ball_mm"]["p95"],
-                    "parts": sum(v for v in r["parts_after"].values()) if isinstance(r.get("parts_after"), dict) else None})
+                    "energy": r["energy"]["after"]["total"], "p95": r["coverage"]["after"]["distance_to_nearest_ball_mm"]["p95"]})
     except (OSError, KeyError, ValueError):
         row["error"] = p.stderr.strip()[-200:]
     shutil.rmtree(out, ignore_errors=True)
