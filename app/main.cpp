@@ -340,7 +340,7 @@ int run_build(BuildArgs& b) {
     fab = std::move(*r);
     return fab->files;
   };
-  auto written = write_folder(a.out, a.force, result->files, true, [&](std::string_view s) { progress.stage(s); }, fabricate);
+  auto written = write_folder(a.out, a.force, result->files, true, [&](std::string_view s) { progress.stage(s); }, fabricate, progress.fn());
   progress.done();
   if (!written) return fail(written.error());
   if (fab && !fab->estimate_skipped.empty()) fmt::print(stderr, "zomefab: warning: no print estimates: {}\n", fab->estimate_skipped);
@@ -381,7 +381,7 @@ int run_estimate(EstimateArgs& e) {
     fab = std::move(*r);
     return fab->files;
   };
-  auto written = write_folder(e.dir, true, *files, true, [&](std::string_view s) { progress.stage(s); }, fabricate);
+  auto written = write_folder(e.dir, true, *files, true, [&](std::string_view s) { progress.stage(s); }, fabricate, progress.fn());
   progress.done();
   if (!written) return fail(written.error());
   if (fab && !fab->estimate_skipped.empty()) fmt::print(stderr, "zomefab: warning: no print estimates: {}\n", fab->estimate_skipped);
@@ -422,7 +422,9 @@ int run_coupon(const CouponArgs& a) {
 }
 
 int run_validate(const std::string& dir, bool quiet) {
-  auto rep = validate_folder(dir);
+  Progress progress(quiet);
+  auto rep = validate_folder(dir, progress.fn());
+  progress.done();
   if (!rep) return fail(rep.error());
   for (const auto& w : rep->warnings) fmt::print(stderr, "{}: warning: {}\n", dir, w);
   if (rep->ok()) {

@@ -80,10 +80,12 @@ std::string fabrication_summary(const FabricationResult& result);
 // write_folder (pipeline.hpp) with a step run on the staged folder once its files are in: the
 // files it returns are added before the folder is validated and moved into place (the
 // fabrication stage slices the pieces as written). An error from the step: nothing is written.
+// `progress` is passed to the validation.
 using StagedStep = std::function<Result<std::vector<std::pair<std::string, std::string>>>(const std::filesystem::path& staging)>;
 Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path& dir, bool replace,
                                                      const std::vector<std::pair<std::string, std::string>>& files, bool validate,
-                                                     const std::function<void(std::string_view)>& stage, const StagedStep& before_commit);
+                                                     const std::function<void(std::string_view)>& stage, const StagedStep& before_commit,
+                                                     const ProgressFn& progress = {});
 
 // Every file of an existing output folder (relative name -> bytes) but those the fabrication stage
 // writes (plates/, plates.json, estimates.json, report.html, report/): what `zomefab estimate`

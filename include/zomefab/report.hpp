@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "zomefab/progress.hpp"
 #include "zomefab/status.hpp"
 
 namespace zomefab {
@@ -19,6 +20,7 @@ struct ReportOptions {
   int picture_px = 900;                  // frame, assembled and exploded pictures (width)
   int piece_picture_px = 240;            // each piece's picture
   std::filesystem::path three_js = "/usr/share/javascript/three";  // Debian's libjs-three
+  ProgressFn progress;  // told the view meshes and pictures as they are made (worker threads)
 };
 
 // Reads a built folder (pieces.json, pieces/, assembly.json, frame.json, bom.json, model.stl,

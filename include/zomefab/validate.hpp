@@ -8,6 +8,7 @@
 
 #include "zomefab/frame.hpp"
 #include "zomefab/mesh_parts.hpp"
+#include "zomefab/progress.hpp"
 #include "zomefab/surface_query.hpp"
 #include "zomefab/status.hpp"
 
@@ -56,7 +57,8 @@ ValidationReport validate_frame(const Frame& frame, const SurfaceDistance* surfa
 // clearance and to its depth (points tested in the piece's mesh), and the order replayed by
 // sweeping every piece in against the frame and the pieces before it; what assembly.json declares
 // it could not do goes to `warnings`. An unreadable folder is an error; a readable but wrong one
-// is a report.
-Result<ValidationReport> validate_folder(const std::filesystem::path& dir);
+// is a report. `progress` is told the pieces' checks as they go ("validating: pieces", "...: piece
+// pairs", "...: pieces against the frame"), from worker threads.
+Result<ValidationReport> validate_folder(const std::filesystem::path& dir, const ProgressFn& progress = {});
 
 }  // namespace zomefab

@@ -432,7 +432,9 @@ Result<FabricationResult> run_fabrication_stage(const fs::path& staging, const F
     if (Status s = write_file(staging / name, bytes); !s) return s.error();
   }
   if (stage) stage("report.html");
-  auto report = report_files(staging);
+  ReportOptions ro;
+  ro.progress = progress;
+  auto report = report_files(staging, ro);
   if (!report) return make_error(report.error().code, "the report: " + report.error().message);
   for (auto& f : *report) r->files.push_back(std::move(f));
   return r;

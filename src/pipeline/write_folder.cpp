@@ -20,7 +20,8 @@ Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path
 
 Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path& dir, bool replace,
                                                      const std::vector<std::pair<std::string, std::string>>& files, bool validate,
-                                                     const std::function<void(std::string_view)>& stage, const StagedStep& before_commit) {
+                                                     const std::function<void(std::string_view)>& stage, const StagedStep& before_commit,
+                                                     const ProgressFn& progress) {
   const auto say = [&](const std::string& s) {
     if (stage) stage(s);
   };
@@ -39,7 +40,7 @@ Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path
   if (validate) {
     // The folder is checked as a whole before it appears: frame and pieces.
     say("validating");
-    auto v = validate_folder(out->staging());
+    auto v = validate_folder(out->staging(), progress);
     if (!v) return v.error();
     if (!v->ok()) {
       std::string list;

@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -376,7 +377,9 @@ Result<std::vector<std::pair<std::string, std::string>>> report_files(const fs::
   scene["up"] = {up.x(), up.y(), up.z()};
   // The pieces (and the model) simplified for the view side by side: each is its own mesh.
   std::vector<TriangleMesh> simple(pieces.size() + 1);
+  std::atomic<std::size_t> done{0};
   tbb::parallel_for(std::size_t{0}, simple.size(), [&](std::size_t i) {
+    report(options.progress, "report: view meshes", static_cast<double>(done++) / static_cast<double>(simple.size()));
     if (i < pieces.size())
       simple[i] = simplified_for_view(pieces[i].assembled, options.piece_triangles);
     else if (model)
@@ -442,7 +445,9 @@ Result<std::vector<std::pair<std::string, std::string>>> report_files(const fs::
     files.emplace_back("report/exploded.png", png_bytes(draw_meshes(exploded, view, up, W, H)));
   }
   std::vector<std::string> piece_png(pieces.size());
+  done = 0;
   tbb::parallel_for(std::size_t{0}, pieces.size(), [&](std::size_t i) {
+    report(options.progress, "report: pictures", static_cast<double>(done++) / static_cast<double>(pieces.size()));
     const auto& p = pieces[i];
     // Seen along its push direction (pieces.json "direction"): its inside, with its pegs towards
     // the viewer; without one, from the model's centre out.

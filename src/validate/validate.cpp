@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -390,7 +391,7 @@ void check_piece_frame(const Frame& f, PieceUnderTest& p, int& tested) {
 }
 
 // The pieces of DIR/pieces.json, checked file by file, pair by pair and against the frame.
-void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationReport& rep) {
+void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationReport& rep, const ProgressFn& progress) {
   const auto start = std::chrono::steady_clock::now();
   Problems problems(rep.problems, 50);
   const auto text = read_text_file(dir / "pieces.json");
@@ -442,7 +443,11 @@ void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationRe
   }
 
   // Each file alone (reading and analysing dominate: one task per piece).
-  tbb::parallel_for(std::size_t{0}, pieces.size(), [&](std::size_t i) { check_piece_file(dir, build, printer, pieces[i]); });
+  std::atomic<std::size_t> done{0};
+  tbb::parallel_for(std::size_t{0}, pieces.size(), [&](std::size_t i) {
+    check_piece_file(dir, build, printer, pieces[i]);
+    report(progress, "validating: pieces", static_cast<double>(++done) / static_cast<double>(pieces.size()));
+  });
 
   // The volumes add up (the measured ones where the file was read, else the listed ones).
   double total = 0;
@@ -462,8 +467,10 @@ void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationRe
     for (std::size_t j = i + 1; j < pieces.size(); ++j)
       if (pieces[i].read && pieces[j].read && pieces[i].box.intersects(pieces[j].box)) pairs.emplace_back(i, j);
   std::vector<char> overlap(pairs.size(), 0);
+  done = 0;
   tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t k) {
     overlap[k] = solids_intersect(pieces[pairs[k].first].assembled, pieces[pairs[k].second].assembled) ? 1 : 0;
+    report(progress, "validating: piece pairs", static_cast<double>(++done) / static_cast<double>(pairs.size()));
   });
   rep.checked_piece_pairs = static_cast<int>(pairs.size());
 
@@ -482,8 +489,10 @@ void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationRe
 
   // Against the frame, one task per piece (each builds its own distance tree).
   std::vector<int> tested(pieces.size(), 0);
+  done = 0;
   tbb::parallel_for(std::size_t{0}, pieces.size(), [&](std::size_t i) {
     if (pieces[i].read) check_piece_frame(f, pieces[i], tested[i]);
+    report(progress, "validating: pieces against the frame", static_cast<double>(++done) / static_cast<double>(pieces.size()));
   });
   for (int t : tested) rep.checked_frame_parts += t;
   if (assembly) {
@@ -510,7 +519,7 @@ void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationRe
 
 }  // namespace
 
-Result<ValidationReport> validate_folder(const std::filesystem::path& dir) {
+Result<ValidationReport> validate_folder(const std::filesystem::path& dir, const ProgressFn& progress) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return make_error(ErrorCode::kIo, fmt::format("{} is not a folder", dir.string()));
@@ -592,7 +601,7 @@ Result<ValidationReport> validate_folder(const std::filesystem::path& dir) {
   for (const char* name : {"preview.ply", "report.json"})
     if (!fs::is_regular_file(dir / name, ec)) rep.problems.push_back(fmt::format("{} is missing", name));
   if (fs::exists(dir / "pieces.json", ec)) {
-    check_pieces(dir, f, rep);
+    check_pieces(dir, f, rep, progress);
     check_plates(dir, rep.problems, rep.warnings);
   }
   return rep;
