@@ -76,15 +76,7 @@ def main():
             f"medians over the seeds.\n\n" + "\n".join(lines) + "\n")
     print(text)
     if a.write:
-        with open(a.write) as f:
-            doc = f.read()
-        begin, end = "<!-- anneal-curve:begin -->", "<!-- anneal-curve:end -->"
-        if begin in doc and end in doc:
-            doc = doc[: doc.index(begin) + len(begin)] + "\n" + text + doc[doc.index(end):]
-        else:
-            doc += f"\n## The optimizer's quality per second (bench/anneal_curve.py)\n\n{begin}\n{text}{end}\n"
-        with open(a.write, "w") as f:
-            f.write(doc)
+        macro_build.write_section(a.write, "anneal-curve", "The optimizer's quality per second (bench/anneal_curve.py)", text)
     return 0
 
 

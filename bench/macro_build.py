@@ -13,7 +13,7 @@ not in the build's stages or the fabrication stage: reading the model for the me
 staging the folder and `zomefab validate` on it.
 
 With --write, the table replaces the part of the file between the markers
-`<!-- macro-build:begin -->` and `<!-- macro-build:end -->`, headed by the machine and the commit.
+`<!-- macro-build:SETS:begin -->` and `<!-- macro-build:SETS:end -->` (SETS: the sets joined by +), headed by the machine and the commit.
 Runs one build at a time: the machines have 2 cores, and a second build would halve both.
 """
 import argparse
@@ -168,6 +168,20 @@ def table(rows):
     return "\n".join(lines)
 
 
+def write_section(path, key, heading, text):
+    """Replaces the part of the Markdown file `path` between `<!-- KEY:begin -->` and
+    `<!-- KEY:end -->` with `text`, or appends it under `heading` when the markers are not there."""
+    with open(path) as f:
+        doc = f.read()
+    begin, end = f"<!-- {key}:begin -->", f"<!-- {key}:end -->"
+    if begin in doc and end in doc:
+        doc = doc[: doc.index(begin) + len(begin)] + "\n" + text + doc[doc.index(end):]
+    else:
+        doc += f"\n## {heading}\n\n{begin}\n{text}{end}\n"
+    with open(path, "w") as f:
+        f.write(doc)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--set", action="append", dest="sets", help="bust, scale, all400 (repeatable; default: bust and scale)")
@@ -196,15 +210,8 @@ def main():
         with open(a.json, "w") as f:
             json.dump([{"set": g, "model": n, "height_mm": s, "cube": c, **r} for g, n, s, c, r in rows], f, indent=1)
     if a.write:
-        with open(a.write) as f:
-            doc = f.read()
-        begin, end = "<!-- macro-build:begin -->", "<!-- macro-build:end -->"
-        if begin in doc and end in doc:
-            doc = doc[: doc.index(begin) + len(begin)] + "\n" + text + doc[doc.index(end):]
-        else:
-            doc += f"\n## Whole builds (bench/macro_build.py)\n\n{begin}\n{text}{end}\n"
-        with open(a.write, "w") as f:
-            f.write(doc)
+        sets = "+".join(a.sets or ["bust", "scale"])
+        write_section(a.write, f"macro-build:{sets}", f"Whole builds (bench/macro_build.py, {sets})", text)
     return 0 if all(r["exit"] == 0 for *_, r in rows) else 1
 
 
