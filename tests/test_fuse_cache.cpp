@@ -1,11 +1,14 @@
 // FuseCache and mesh_content_name (src/connect/fuse_cache.hpp): unions remembered by what made
-// them, and forgotten oldest first past the byte limit.
+// them, and forgotten oldest first past the byte limit. SweepTestCache (sweep_cache.hpp): sweep
+// tests remembered across order searches.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <utility>
 
 #include "connect/fuse_cache.hpp"
+#include "connect/sweep_cache.hpp"
+#include "zomefab/zome.hpp"
 #include "shapes.hpp"
 
 namespace zomefab {
@@ -65,6 +68,52 @@ TEST(FuseCache, DropsTheOldestPastItsLimit) {
   FuseCache small(100);
   small.store(1, {peg(1, 1.0)}, box);
   EXPECT_FALSE(small.find(1, {peg(1, 1.0)}).has_value());
+}
+
+TEST(SweepTestCache, KeysDifferInEveryField) {
+  SweepTestCache cache;
+  const SweepTestKey k{1, 2, 3, true};
+  cache.store(k, true);
+  cache.store({1, 2, 3, false}, false);
+  EXPECT_EQ(cache.find(k), std::optional<bool>(true));
+  EXPECT_EQ(cache.find({1, 2, 3, false}), std::optional<bool>(false));  // stored, not blocked
+  EXPECT_FALSE(cache.find({2, 1, 3, true}).has_value());                // moving and still swapped
+  EXPECT_FALSE(cache.find({1, 2, 4, true}).has_value());                // another hole
+  EXPECT_EQ(cache.size(), 2u);
+}
+
+TEST(SweepTestCache, ASecondSearchOnTheSamePiecesRunsNoSweepAndPlansTheSame) {
+  // Two plates stacked over two balls: each one's way on crosses the other, so the search
+  // sweeps them against each other.
+  Frame frame;
+  frame.add_ball(GVec3{});
+  frame.add_ball(strut_vector(0, *find_part("B0")));
+  ASSERT_TRUE(frame.add_strut(0, 1).has_value());
+  const std::vector<TriangleMesh> plates{test::make_fine_box({-60, -60, 30}, {110, 60, 32.5}, 24),
+                                         test::make_fine_box({-40, -40, 45}, {90, 40, 47.5}, 24)};
+  FuseCache fused;
+  SweepTestCache sweeps;
+  const ConnectOptions o;
+  const auto first = plan_assembly(frame, plates, Eigen::Vector3d::UnitZ(), o, 4, {}, {}, {}, fused, sweeps);
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  ASSERT_GT(first->sweep_tests, 0u);
+  EXPECT_EQ(sweeps.size(), first->sweep_tests);
+  const auto second = plan_assembly(frame, plates, Eigen::Vector3d::UnitZ(), o, 4, {}, {}, {}, fused, sweeps);
+  ASSERT_TRUE(second.ok()) << second.error().message;
+  EXPECT_EQ(second->sweep_tests, 0u);
+  EXPECT_EQ(second->order.order, first->order.order);
+  EXPECT_EQ(second->order.before, first->order.before);
+  ASSERT_EQ(second->connectors.size(), first->connectors.size());
+  for (std::size_t i = 0; i < plates.size(); ++i) {
+    EXPECT_EQ(second->connectors[i].direction_index, first->connectors[i].direction_index);
+    EXPECT_EQ(second->connectors[i].pegs.size(), first->connectors[i].pegs.size());
+    EXPECT_EQ(mesh_content_name(second->solids[i]), mesh_content_name(first->solids[i]));
+  }
+  // Without the shared cache the same search runs its tests again.
+  SweepTestCache fresh;
+  const auto third = plan_assembly(frame, plates, Eigen::Vector3d::UnitZ(), o, 4, {}, {}, {}, fused, fresh);
+  ASSERT_TRUE(third.ok());
+  EXPECT_EQ(third->sweep_tests, first->sweep_tests);
 }
 
 }  // namespace

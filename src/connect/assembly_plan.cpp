@@ -16,6 +16,7 @@
 #include <unordered_map>
 
 #include "connect/fuse_cache.hpp"
+#include "connect/sweep_cache.hpp"
 #include "connect/sweep_grid.hpp"
 #include "zomefab/boolean.hpp"
 #include "zomefab/connect.hpp"
@@ -95,13 +96,15 @@ struct Swept {
 // The blocking relation of the order, kept as pieces change: a test is (moving piece, its
 // direction hole, still piece), exact (the piece with its pegs, every vertex) or sampled (the
 // bare piece, about `samples` vertices: a screen for directions not yet chosen). Results are
-// cached by the two solids' contents, so a change undone (or a piece glued bare, whose solid
-// is the bare piece's) finds its tests done; a change costs a new ray tree only for a solid not
-// seen as a piece's current one.
+// cached by the two solids' contents (sweep_cache.hpp, shared by the build's searches), so a
+// change undone (or a piece glued bare, whose solid is the bare piece's), or a piece that comes
+// out of a later cut as it was, finds its tests done; a change costs a new ray tree only for a
+// solid not seen as a piece's current one.
 class Blocking {
  public:
-  Blocking(const std::vector<TriangleMesh>& bare, const std::vector<TriangleMesh>& solids, const Frame& frame, int samples)
-      : frame_(frame), samples_(samples), bare_(bare.size()), solid_(solids.size()) {
+  Blocking(const std::vector<TriangleMesh>& bare, const std::vector<TriangleMesh>& solids, const Frame& frame, int samples,
+           SweepTestCache& cache)
+      : frame_(frame), samples_(samples), bare_(bare.size()), solid_(solids.size()), cache_(cache) {
     tbb::parallel_for(std::size_t{0}, bare.size(), [&](std::size_t i) {
       bare_[i] = std::make_shared<const Swept>(bare[i], samples);
       solid_[i] = bare_[i]->name == mesh_content_name(solids[i]) ? bare_[i] : std::make_shared<const Swept>(solids[i], samples);
@@ -128,11 +131,11 @@ class Blocking {
   }
   // Runs the uncached tests among `tests` (i, d, j) in parallel.
   void run(const std::vector<std::tuple<int, int, int>>& tests, bool exact) {
-    std::vector<Key> todo;
+    std::vector<SweepTestKey> todo;
     std::vector<std::pair<const Swept*, const Swept*>> meshes;
     for (const auto& t : tests) {
-      const Key k = key(t, exact);
-      if (cache_.count(k)) continue;
+      const SweepTestKey k = key(t, exact);
+      if (cache_.find(k)) continue;
       todo.push_back(k);
       meshes.emplace_back(mover(std::get<0>(t), exact), solid_[static_cast<std::size_t>(std::get<2>(t))].get());
     }
@@ -142,10 +145,10 @@ class Blocking {
       const Swept& s = *meshes[k].second;
       hit[k] = sweep_blocked(m.mesh, m.box, *m.rays, dir(todo[k].dir), s.mesh, s.box, *s.rays, exact ? 1 : std::max(m.stride, s.stride), true).rays > 0;
     });
-    for (std::size_t k = 0; k < todo.size(); ++k) cache_[todo[k]] = hit[k];
+    for (std::size_t k = 0; k < todo.size(); ++k) cache_.store(todo[k], hit[k] != 0);
     tests_ += todo.size();
   }
-  bool blocked(int i, int d, int j, bool exact) const { return cache_.at(key({i, d, j}, exact)); }
+  bool blocked(int i, int d, int j, bool exact) const { return *cache_.find(key({i, d, j}, exact)); }
   // The exact relation for the directions in `pcs` and its order (the subassemblies' pieces
   // going on together).
   // `rank` (when given) orders the pieces free to go instead of their height along `up`.
@@ -175,28 +178,15 @@ class Blocking {
   std::size_t tests() const { return tests_; }
 
  private:
-  // A test by what it sweeps: the moving solid's content (the bare piece's, when sampled), the
-  // direction, the still solid's content, and whether every vertex casts a ray.
-  struct Key {
-    std::uint64_t moving, still;
-    int dir;
-    bool exact;
-    bool operator==(const Key& o) const { return moving == o.moving && still == o.still && dir == o.dir && exact == o.exact; }
-  };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const {
-      return static_cast<std::size_t>(k.moving * 0x9E3779B97F4A7C15ull ^ (k.still + 0x632BE59BD9B4E019ull + (k.moving << 6)) ^
-                                      (static_cast<std::uint64_t>(k.dir) << 1 | static_cast<std::uint64_t>(k.exact)));
-    }
-  };
   const Swept* mover(int i, bool exact) const { return (exact ? solid_ : bare_)[static_cast<std::size_t>(i)].get(); }
-  Key key(const std::tuple<int, int, int>& t, bool exact) const {
+  // The moving solid is the bare piece when sampled.
+  SweepTestKey key(const std::tuple<int, int, int>& t, bool exact) const {
     return {mover(std::get<0>(t), exact)->name, solid_[static_cast<std::size_t>(std::get<2>(t))]->name, std::get<1>(t), exact};
   }
   const Frame& frame_;
   int samples_;
   std::vector<std::shared_ptr<const Swept>> bare_, solid_;
-  std::unordered_map<Key, char, KeyHash> cache_;
+  SweepTestCache& cache_;
   std::size_t tests_ = 0;
 };
 
@@ -255,13 +245,15 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
                                    const std::function<void(std::string_view, double)>& progress,
                                    const std::vector<int>& preferred_direction, const std::vector<int>& rank) {
   FuseCache cache;
-  return plan_assembly(frame, pieces, up, o, max_direction_changes, progress, preferred_direction, rank, cache);
+  SweepTestCache sweeps;
+  return plan_assembly(frame, pieces, up, o, max_direction_changes, progress, preferred_direction, rank, cache, sweeps);
 }
 
 Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<TriangleMesh>& pieces, const Eigen::Vector3d& up,
                                    const ConnectOptions& o, int max_direction_changes,
                                    const std::function<void(std::string_view, double)>& progress,
-                                   const std::vector<int>& preferred_direction, const std::vector<int>& rank, FuseCache& cache) {
+                                   const std::vector<int>& preferred_direction, const std::vector<int>& rank, FuseCache& cache,
+                                   SweepTestCache& sweeps) {
   if (o.max_pegs_per_piece < 1) return make_error(ErrorCode::kInvalidArgument, "at least one peg per piece is needed");
   if (!(o.max_length_mm > 0)) return make_error(ErrorCode::kInvalidArgument, "the longest peg must be a positive length");
   AssemblyPlan plan;
@@ -303,7 +295,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
   for (double s : seconds) plan.fuse_max_piece_seconds = std::max(plan.fuse_max_piece_seconds, s);
 
   t = Clock::now();
-  Blocking blocking(pieces, plan.solids, frame, o.sweep_samples);
+  Blocking blocking(pieces, plan.solids, frame, o.sweep_samples, sweeps);
   plan.order = blocking.order(plan.connectors, up, rank);
   std::set<std::pair<int, int>> tried;
   std::set<std::tuple<int, int, int>> tried_pairs;

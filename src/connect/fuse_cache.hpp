@@ -18,6 +18,7 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "connect/sweep_cache.hpp"
 #include "zomefab/connect.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/status.hpp"
@@ -53,11 +54,13 @@ class FuseCache {
   mutable std::size_t hits_ = 0, misses_ = 0;
 };
 
-// plan_assembly (connect.hpp) with the unions kept in `cache` across calls on the same frame and
-// options (the build's first plan, its second cut and its joinings).
+// plan_assembly (connect.hpp) with the unions kept in `cache` and the sweep tests in `sweeps`
+// across calls on the same frame and options (the build's first plan, its second cut and its
+// joinings).
 Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<TriangleMesh>& pieces, const Eigen::Vector3d& up,
                                    const ConnectOptions& options, int max_direction_changes,
                                    const std::function<void(std::string_view, double)>& progress,
-                                   const std::vector<int>& preferred_direction, const std::vector<int>& rank, FuseCache& cache);
+                                   const std::vector<int>& preferred_direction, const std::vector<int>& rank, FuseCache& cache,
+                                   SweepTestCache& sweeps);
 
 }  // namespace zomefab

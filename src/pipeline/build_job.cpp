@@ -250,7 +250,8 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   // their pieces are cut as before): up to 512 MB, and an eighth of the build's memory limit,
   // which the cut was sized to (its band is gone by now).
   FuseCache fuse_cache(static_cast<std::size_t>(std::min(512.0, build_memory_limit_mb(o) / 8) * 1e6));
-  auto plan = plan_assembly(out.frame.frame, solids, up, o.connect, o.max_direction_changes, progress_fn, {}, {}, fuse_cache);
+  SweepTestCache sweep_cache;  // the sweep tests, by the solids' contents (sweep_cache.hpp)
+  auto plan = plan_assembly(out.frame.frame, solids, up, o.connect, o.max_direction_changes, progress_fn, {}, {}, fuse_cache, sweep_cache);
   double earlier_place = 0, earlier_fuse = 0, earlier_order = 0;
   if (!plan) return plan.error();
   if (!plan->order.complete() && o.lean_cuts) {
@@ -292,7 +293,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       std::vector<TriangleMesh> again;
       for (const CutPiece& c : recut->pieces) again.push_back(c.mesh);
       // The directions the cut leaned for, kept: a change would undo the lean.
-      auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, 0, progress_fn, preferred, rank, fuse_cache);
+      auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, 0, progress_fn, preferred, rank, fuse_cache, sweep_cache);
       if (!plan2) return plan2.error();
       if (plan2->order.order.size() > plan->order.order.size()) {
         out.cut = std::move(*recut);
@@ -399,7 +400,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
         if (k >= 0) preferred[static_cast<std::size_t>(k)] = plan->connectors[static_cast<std::size_t>(i)].direction_index;
       }
       const auto t_joined_plan = Clock::now();
-      auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, o.max_direction_changes, progress_fn, preferred, {}, fuse_cache);
+      auto plan2 = plan_assembly(out.frame.frame, again, up, o.connect, o.max_direction_changes, progress_fn, preferred, {}, fuse_cache, sweep_cache);
       jr.plan_seconds = since(t_joined_plan);
       if (!plan2) return plan2.error();
       jr.unplaced_after = static_cast<int>(plan2->order.unplaced.size());
