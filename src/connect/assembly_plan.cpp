@@ -431,8 +431,26 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
     };
     bool kept = false;
     int trials = 0;
-    for (const Candidate& c : cands) {
+    // The unions the next candidates need, made side by side into the fuse cache (the union is
+    // most of a trial's time, and the trials run one after another): the pegs a candidate gets
+    // follow from the connectors as they are until a change is kept, and a kept change ends the
+    // loop, so the attempts find these unions and the search goes as it did. Two at a time (the
+    // cores); a union made for a candidate never tried stays cached for a later round.
+    const auto prefuse = [&](std::size_t from) {
+      std::vector<std::size_t> next;
+      for (std::size_t k = from; k < cands.size() && next.size() < 2; ++k)
+        if (!plan.connectors[static_cast<std::size_t>(cands[k].piece)].pegs.empty()) next.push_back(k);
+      if (next.size() < 2) return;  // one alone gains nothing from being made early
+      tbb::parallel_for(std::size_t{0}, next.size(), [&](std::size_t j) {
+        const Candidate& c = cands[next[j]];
+        const auto up_ = static_cast<std::size_t>(c.piece);
+        if (auto pc = planner.repick(c.piece, c.dir, plan.connectors)) (void)fuse_whole(fusing, planner, c.piece, pieces[up_], names[up_], *pc);
+      });
+    };
+    for (std::size_t ci = 0; ci < cands.size(); ++ci) {
+      const Candidate& c = cands[ci];
       if (trials >= kTrialsPerRound) break;
+      if (ci % 2 == 0) prefuse(ci);
       tried.insert({c.piece, c.dir});
       const int r = attempt({{c.piece, c.dir}}, {});
       trials += r >= 0;
