@@ -1,4 +1,4 @@
-add_executable(zomefab_bench bench_main.cpp bench_anneal.cpp bench_graph_cut.cpp bench_boolean.cpp)
+add_executable(zomefab_bench bench_main.cpp bench_anneal.cpp bench_graph_cut.cpp bench_boolean.cpp bench_simplify.cpp)
 target_link_libraries(zomefab_bench PRIVATE zomefab_core benchmark::benchmark)
 target_compile_definitions(zomefab_bench PRIVATE ZOMEFAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 
