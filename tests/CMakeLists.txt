@@ -27,6 +27,7 @@ add_executable(zomefab_tests
   test_boolean.cpp
   test_assembly_order.cpp
   test_fuse_cache.cpp
+  test_simplify.cpp
   test_assembly_checks.cpp
   test_assembly_view.cpp
   test_peg_placement.cpp
