@@ -4,6 +4,8 @@
 #include <algorithm>
 
 #include "shapes.hpp"
+#include "mesh/cgal_self_intersect.hpp"
+#include "mesh/crossings.hpp"
 #include "shell/piece_cleanup.hpp"
 #include "zomefab/mesh.hpp"
 
@@ -90,6 +92,30 @@ TEST(PieceCleanup, SolidPartsAreSplitOffLargestFirstAndVoidsStop) {
   test::append_mesh(hollow, test::make_box({20, 0, 0}, {22, 2, 2}));
   EXPECT_TRUE(detail::split_off_parts(hollow).empty());
   EXPECT_EQ(analyze_mesh(hollow).components, 3u);
+}
+
+TEST(PieceCleanup, RemoveCrossingsWithTheSnapsCountRepairsAsACountedRepair) {
+  // The spiked sphere: CGAL's repair removes the spike. Told the pairs counted, the repair
+  // does what repair_crossings does after its own count.
+  const TriangleMesh spiked = test::make_spiked_sphere();
+  const std::optional<std::size_t> found = count_self_intersections(spiked, nullptr);
+  ASSERT_TRUE(found.has_value());
+  ASSERT_GT(*found, 0u);
+  TriangleMesh counted = spiked, own = spiked;
+  std::size_t left_counted = 99, left_own = 99;
+  EXPECT_EQ(repair_counted_crossings(counted, *found, &left_counted), *found);
+  EXPECT_EQ(repair_crossings(own, &left_own), *found);
+  EXPECT_EQ(left_counted, 0u);
+  EXPECT_EQ(left_own, 0u);
+  EXPECT_EQ(counted.vertices, own.vertices);
+  EXPECT_EQ(counted.triangles, own.triangles);
+  CutPiece piece;
+  piece.mesh = spiked;
+  piece.self_intersections = *found;
+  detail::remove_crossings(piece);
+  EXPECT_EQ(piece.self_intersections, 0u);
+  EXPECT_EQ(piece.repaired_self_intersections, *found);
+  EXPECT_EQ(piece.mesh.triangles, own.triangles);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// The last repair of a piece's crossings, on its STL mesh (private to the library; build_job).
+// The last repair of a piece's crossings, on its STL mesh, and the repair of crossings already
+// counted (private to the library; build_job, the cut).
 #pragma once
 
 #include <cstddef>
@@ -14,5 +15,11 @@ namespace zomefab {
 // long, whose neighbours CGAL would not flip, and refusing them failed the build with exit 3).
 // Earlier stages keep repair_crossings: the cut's checks and the booleans want no sliver.
 std::size_t repair_crossings_keeping_slivers(TriangleMesh& mesh, std::size_t* left = nullptr);
+
+// repair_crossings of a mesh whose crossing pairs were just counted (`found`, by
+// count_self_intersections on the mesh as it is): the repair's own first count, a whole pass
+// over the mesh, is not made again (the cut's pieces, counted by the snap: a fifth of the
+// cut's meshing time on max-planck at 400 mm).
+std::size_t repair_counted_crossings(TriangleMesh& mesh, std::size_t found, std::size_t* left = nullptr);
 
 }  // namespace zomefab

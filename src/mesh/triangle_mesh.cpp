@@ -69,8 +69,9 @@ std::string repair_summary(const RepairReport& r) {
 }  // namespace
 
 namespace {
-std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left, bool keep_slivers) {
-  const std::optional<std::size_t> found = count_self_intersections(mesh, nullptr);
+// `counted`: the mesh's crossing pairs as just counted (the count is then not made again).
+std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left, bool keep_slivers, std::optional<std::size_t> counted = std::nullopt) {
+  const std::optional<std::size_t> found = counted ? counted : count_self_intersections(mesh, nullptr);
   if (left) *left = found.value_or(0);
   if (!found || *found == 0) return found.value_or(0);
   TriangleMesh fixed = mesh;
@@ -98,6 +99,8 @@ std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left, bool keep_sl
 std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left) { return repair_crossings(mesh, left, false); }
 
 std::size_t repair_crossings_keeping_slivers(TriangleMesh& mesh, std::size_t* left) { return repair_crossings(mesh, left, true); }
+
+std::size_t repair_counted_crossings(TriangleMesh& mesh, std::size_t found, std::size_t* left) { return repair_crossings(mesh, left, false, found); }
 
 TriangleMesh scaled(TriangleMesh mesh, double factor) {
   for (auto& v : mesh.vertices) v *= factor;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mesh/cgal_cleanup.hpp"
+#include "mesh/crossings.hpp"
 #include "zomefab/mesh_order.hpp"
 
 namespace zomefab::detail {
@@ -111,7 +112,7 @@ std::size_t fill_voids(TriangleMesh& m, double* filled) {
 
 void remove_crossings(CutPiece& piece) {
   std::size_t left = 0;
-  repair_crossings(piece.mesh, &left);
+  repair_counted_crossings(piece.mesh, piece.self_intersections, &left);
   piece.repaired_self_intersections = piece.self_intersections - std::min(left, piece.self_intersections);
   piece.self_intersections = left;
 }

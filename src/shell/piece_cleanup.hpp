@@ -36,8 +36,9 @@ std::vector<TriangleMesh> split_off_parts(TriangleMesh& m);
 std::size_t fill_voids(TriangleMesh& m, double* filled);
 
 // CGAL's self-intersection repair on a piece's crossing triangles (a few sub-voxel pairs, at
-// creases and where the snap met the mesher's merging): repair_crossings. Moves the repaired
-// count from self_intersections to repaired_self_intersections.
+// creases and where the snap met the mesher's merging): repair_crossings. `self_intersections`
+// must be the pairs just counted on the piece's mesh (the repair does not count them again).
+// Moves the repaired count from self_intersections to repaired_self_intersections.
 void remove_crossings(CutPiece& piece);
 
 // A piece the mesher left open, non-manifold or with slivers (where two sheets of the surface
