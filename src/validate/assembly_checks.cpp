@@ -180,8 +180,15 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
   }
   std::vector<std::string> nub_problems(nubs.size());
   std::map<std::string, std::unique_ptr<SurfaceDistance>> distance;
-  for (const NubTask& t : nubs)
-    if (!distance.count(t.piece->name)) distance[t.piece->name] = std::make_unique<SurfaceDistance>(*mesh_of[t.piece->name]);
+  {
+    // The trees side by side (a piece's takes ~0.1 s; they were 2.5 s of a 25-piece check).
+    std::vector<std::string> names;
+    for (const NubTask& t : nubs)
+      if (std::find(names.begin(), names.end(), t.piece->name) == names.end()) names.push_back(t.piece->name);
+    std::vector<std::unique_ptr<SurfaceDistance>> made(names.size());
+    tbb::parallel_for(std::size_t{0}, names.size(), [&](std::size_t k) { made[k] = std::make_unique<SurfaceDistance>(*mesh_of.at(names[k])); });
+    for (std::size_t k = 0; k < names.size(); ++k) distance[names[k]] = std::move(made[k]);
+  }
   tbb::parallel_for(std::size_t{0}, nubs.size(), [&](std::size_t k) {
     const ListedPeg& g = *nubs[k].peg;
     const SurfaceDistance& sd = *distance.at(nubs[k].piece->name);
@@ -288,10 +295,14 @@ AssemblyCheckCounts check_assembly(const Frame& f, const ListedAssembly& a, cons
   }
   // Each piece's box and ray tree once, for all the pairs it is in.
   std::map<std::string, std::pair<Eigen::AlignedBox3d, std::unique_ptr<SurfaceRaycaster>>> trees;
-  for (const std::string& n : placed) {
-    Eigen::AlignedBox3d box;
-    for (const auto& v : mesh_of.at(n)->vertices) box.extend(v);
-    trees[n] = {box, std::make_unique<SurfaceRaycaster>(*mesh_of.at(n))};
+  {
+    std::vector<std::pair<Eigen::AlignedBox3d, std::unique_ptr<SurfaceRaycaster>>> made(placed.size());
+    tbb::parallel_for(std::size_t{0}, placed.size(), [&](std::size_t k) {
+      const TriangleMesh& m = *mesh_of.at(placed[k]);
+      for (const auto& v : m.vertices) made[k].first.extend(v);
+      made[k].second = std::make_unique<SurfaceRaycaster>(m);
+    });
+    for (std::size_t k = 0; k < placed.size(); ++k) trees[placed[k]] = std::move(made[k]);
   }
   std::vector<std::string> sweep_problems(sweep_pairs.size());
   tbb::parallel_for(std::size_t{0}, sweep_pairs.size(), [&](std::size_t k) {
