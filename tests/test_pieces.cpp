@@ -114,6 +114,48 @@ TEST(Pieces, EllipsoidInFourPiecesAddsUpToTheShell) {
   EXPECT_LE(cut->seam_hausdorff_mm, o.voxel_mm + o.kerf_mm);
 }
 
+TEST(Pieces, AJoinedCutTakesTheBandFromTheCacheAndGivesTheSamePieces) {
+  // Four sectors, then sectors 0 and 1 joined (the build's joining of interlocked pieces): the
+  // second cut with the first's band gives what a cut of its own gives; another voxel is not
+  // taken from the cache.
+  const TriangleMesh m = test::make_ellipsoid({0.3, 0.2, 0.1}, {40, 35, 30}, 4);
+  PieceCutOptions o;
+  o.thickness_mm = 2.5;
+  o.voxel_mm = 0.5;
+  o.kerf_mm = 0.2;
+  const std::vector<int> four = sector_labels(m, true);
+  std::vector<int> three = four;
+  for (int& l : three) l = l == 0 ? 0 : l - 1;  // 0 and 1 as one, 2 -> 1, 3 -> 2
+  CutBandCache cache;
+  auto first = cut_pieces(m, four, 4, o, &cache);
+  ASSERT_TRUE(first) << first.error().message;
+  EXPECT_FALSE(first->band_reused);
+  EXPECT_TRUE(cache.holds_band());
+  auto joined = cut_pieces(m, three, 3, o, &cache);
+  ASSERT_TRUE(joined) << joined.error().message;
+  EXPECT_TRUE(joined->band_reused);
+  EXPECT_EQ(cache.reuses(), 1u);
+  auto alone = cut_pieces(m, three, 3, o);
+  ASSERT_TRUE(alone) << alone.error().message;
+  EXPECT_FALSE(alone->band_reused);
+  ASSERT_EQ(joined->pieces.size(), alone->pieces.size());
+  ASSERT_EQ(joined->pieces.size(), 3u);
+  for (std::size_t i = 0; i < alone->pieces.size(); ++i) {
+    EXPECT_EQ(joined->pieces[i].mesh.vertices, alone->pieces[i].mesh.vertices);
+    EXPECT_EQ(joined->pieces[i].mesh.triangles, alone->pieces[i].mesh.triangles);
+  }
+  EXPECT_EQ(joined->shell_volume_mm3, alone->shell_volume_mm3);
+  EXPECT_EQ(joined->outer_hausdorff_mm, alone->outer_hausdorff_mm);
+  PieceCutOptions coarser = o;
+  coarser.voxel_mm = 0.6;
+  auto other = cut_pieces(m, three, 3, coarser, &cache);
+  ASSERT_TRUE(other) << other.error().message;
+  EXPECT_FALSE(other->band_reused);
+  EXPECT_EQ(cache.reuses(), 1u);
+  cache.clear();
+  EXPECT_FALSE(cache.holds_band());
+}
+
 TEST(Pieces, NeighboursKeepTheKerfAndDoNotOverlap) {
   const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, {50, 40, 35}, 5);
   PieceCutOptions o;

@@ -6,6 +6,7 @@
 // runs straight through the thickness). src/shell/cut_pieces.cpp is its only translation unit.
 #pragma once
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -124,11 +125,36 @@ struct CutResult {
   struct Seconds {
     double band = 0, other_label = 0, fields = 0, meshing = 0, shell = 0, hausdorff = 0;
   } seconds;
+  bool band_reused = false;  // the band came from a CutBandCache
 };
 
-// `outer_mm` closed and outward; `triangle_label[t]` in [0, labels) for each triangle.
+// A cut's distance band (with its thin-feature shift), kept for another cut of the same surface
+// at the same voxel, thickness and min_feature: a build's joining of interlocked pieces cuts the
+// shell again with fewer labels, and the band does not depend on the labels (a quarter to a
+// third of a cut; the joined cuts were 19-56 s of the piece-heavy models' builds at 400 mm). It
+// holds the band's voxels until cleared.
+class CutBandCache {
+ public:
+  CutBandCache();
+  ~CutBandCache();
+  CutBandCache(const CutBandCache&) = delete;
+  CutBandCache& operator=(const CutBandCache&) = delete;
+  void clear();
+  bool holds_band() const;
+  std::size_t reuses() const { return reuses_; }  // cuts that used the band as it was
+  struct Impl;
+
+ private:
+  friend Result<CutResult> cut_pieces(const TriangleMesh&, const std::vector<int>&, int, const PieceCutOptions&, CutBandCache*);
+  std::unique_ptr<Impl> impl_;
+  std::size_t reuses_ = 0;
+};
+
+// `outer_mm` closed and outward; `triangle_label[t]` in [0, labels) for each triangle. With
+// `band_cache`, the band is taken from it when it was made for this surface and these options,
+// else made and left in it; the pieces are the same either way.
 Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int>& triangle_label, int labels,
-                             const PieceCutOptions& options = {});
+                             const PieceCutOptions& options = {}, CutBandCache* band_cache = nullptr);
 
 // The voxel a model of this largest extent is cut at by default (voxel_mm = 0) before any
 // memory limit: 0.5 mm up to 650 mm, 1/1300 of the extent above (0.77 mm at 1 m: the band of a

@@ -114,6 +114,7 @@ struct BuildJobResult {
     int pieces = 0;             // pieces the joined cut gave (0: it failed)
     int pieces_as_before = 0;   // of which the same solid as before, vertex for vertex
     double cut_seconds = 0, plan_seconds = 0;
+    bool band_reused = false;   // the cut took the first cut's band (CutBandCache)
     int unplaced_before = 0, unplaced_after = -1;  // -1: no plan (the cut failed)
     bool kept = false;
   };

@@ -83,7 +83,7 @@ namespace {
 nlohmann::json joining_rounds_json(const std::vector<BuildJobResult::JoiningRound>& rounds) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& r : rounds)
-    a.push_back({{"pairs", r.pairs}, {"pieces", r.pieces}, {"pieces_as_before", r.pieces_as_before}, {"cut_seconds", r.cut_seconds},
+    a.push_back({{"pairs", r.pairs}, {"pieces", r.pieces}, {"pieces_as_before", r.pieces_as_before}, {"band_reused", r.band_reused}, {"cut_seconds", r.cut_seconds},
                  {"plan_seconds", r.plan_seconds}, {"unplaced_before", r.unplaced_before}, {"unplaced_after", r.unplaced_after}, {"kept", r.kept}});
   return a;
 }
@@ -211,7 +211,9 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   co.max_voxels = *voxel_budget;
   co.progress = progress;
   say(fmt::format("cutting {} pieces from the shell", out.partition.pieces));
-  auto cut = cut_pieces(out.partition_mesh, out.partition.triangle_label, out.partition.pieces, co);
+  // The band is kept for the cuts after the first (a second cut, joinings: the same shell).
+  CutBandCache band_cache;
+  auto cut = cut_pieces(out.partition_mesh, out.partition.triangle_label, out.partition.pieces, co, &band_cache);
   if (!cut) return cut.error();
   out.cut = std::move(*cut);
   const double t_cut = since(t2), mem_cut = peak_memory_mb();
@@ -248,7 +250,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   // directions; the second cut is kept when it places more pieces.
   // The unions of pieces and pegs, kept for the second cut's and the joinings' plans (most of
   // their pieces are cut as before): up to 512 MB, and an eighth of the build's memory limit,
-  // which the cut was sized to (its band is gone by now).
+  // which the cut was sized to (of the cut only its band is left, for the cuts after it).
   FuseCache fuse_cache(static_cast<std::size_t>(std::min(512.0, build_memory_limit_mb(o) / 8) * 1e6));
   SweepTestCache sweep_cache;  // the sweep tests, by the solids' contents (sweep_cache.hpp)
   auto plan = plan_assembly(out.frame.frame, solids, up, o.connect, o.max_direction_changes, progress_fn, {}, {}, fuse_cache, sweep_cache);
@@ -274,7 +276,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       co.label_rank[label] = rank[static_cast<std::size_t>(i)];
       preferred.push_back(plan->connectors[static_cast<std::size_t>(i)].direction_index);
     }
-    auto recut = cut_pieces(out.partition_mesh, out.partition.triangle_label, out.partition.pieces, co);
+    auto recut = cut_pieces(out.partition_mesh, out.partition.triangle_label, out.partition.pieces, co, &band_cache);
     // The leaning cut must give the same pieces, each one closed solid, and place more of them;
     // otherwise the first cut stands and the report says why.
     std::string recut_failed;
@@ -360,8 +362,9 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     jr.pairs = static_cast<int>(joined.size());
     jr.unplaced_before = static_cast<int>(plan->order.unplaced.size());
     const auto t_joined_cut = Clock::now();
-    auto recut = cut_pieces(out.partition_mesh, merged.triangle_label, merged.pieces, jo);
+    auto recut = cut_pieces(out.partition_mesh, merged.triangle_label, merged.pieces, jo, &band_cache);
     jr.cut_seconds = since(t_joined_cut);
+    jr.band_reused = recut && recut->band_reused;
     if (recut) {
       std::set<std::uint64_t> before;
       for (const CutPiece& c : out.cut.pieces) before.insert(mesh_content_name(c.mesh));
@@ -427,6 +430,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       break;
     }
   }
+  band_cache.clear();  // no cut after this
   std::vector<PieceConnectors>* connectors = &plan->connectors;
   solids = std::move(plan->solids);
   out.order = plan->order;

@@ -439,8 +439,22 @@ double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& 
   return h;
 }
 
+// What a cut keeps of its band for the next (pieces.hpp, CutBandCache).
+struct CutBandCache::Impl {
+  TriangleMesh outer;  // the surface it was made for (the band's index mesh points into it)
+  double h = 0, t = 0, min_feature_mm = 0;
+  detail::DistanceBand band;
+  detail::ThinFeatures thin;
+  std::vector<char> moved, sealed;  // per triangle of `outer`, as cut_pieces uses them
+};
+
+CutBandCache::CutBandCache() = default;
+CutBandCache::~CutBandCache() = default;
+void CutBandCache::clear() { impl_.reset(); }
+bool CutBandCache::holds_band() const { return impl_ != nullptr; }
+
 Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int>& triangle_label, int labels,
-                             const PieceCutOptions& options) {
+                             const PieceCutOptions& options, CutBandCache* band_cache) {
   const double t = options.thickness_mm, kerf = options.kerf_mm;
   if (!std::isfinite(t) || t <= 0)
     return make_error(ErrorCode::kInvalidArgument, "pieces: the thickness must be a positive number of millimetres (got " + fmt_mm(t) + ")");
@@ -487,29 +501,50 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       return d;
     };
     report(options.progress, "cut: band", 0);
-    detail::DistanceBand band = detail::make_distance_band(outer_mm, h, std::ceil(t / h) + 3, 2);
-    if (!band.dist) return make_error(ErrorCode::kInvalidMesh, "pieces: the mesh gave an empty volume (not closed at " + fmt_mm(h) + " mm voxels?)");
-    if (options.min_feature_mm > 0) {
-      const ThinFeatures thin = thin_feature_shift(outer_mm, options.min_feature_mm);
-      for (std::size_t f = 0; f < outer_mm.triangles.size(); ++f)
-        for (int k : outer_mm.triangles[f])
-          if (thin.vertex_shift_mm[static_cast<std::size_t>(k)] != 0) moved[f] = 1;
-      out.thin_wall_triangles = thin.wall_triangles;
-      out.thin_gap_triangles = thin.gap_triangles;
-      out.thin_wall_area_mm2 = thin.wall_area_mm2;
-      out.thin_gap_area_mm2 = thin.gap_area_mm2;
-      if (thin.wall_triangles + thin.gap_triangles > 0) shift_thin_features(band, thin.vertex_shift_mm);
-    }
-    {
+    // The band, its thin-feature shift and its sealed triangles depend on the surface, the
+    // voxel, the thickness and min_feature only: a cache holding them for the same four is used
+    // as it is (a joining's cut of the same shell with fewer labels).
+    std::unique_ptr<CutBandCache::Impl> made;
+    const CutBandCache::Impl* held = band_cache ? band_cache->impl_.get() : nullptr;
+    if (held && !(held->h == h && held->t == t && held->min_feature_mm == options.min_feature_mm && held->outer.vertices == outer_mm.vertices &&
+                  held->outer.triangles == outer_mm.triangles))
+      held = nullptr;
+    if (held) {
+      ++band_cache->reuses_;
+      out.band_reused = true;
+    } else {
+      made = std::make_unique<CutBandCache::Impl>();
+      CutBandCache::Impl& b = *made;
+      b.outer = outer_mm;  // the band's index mesh points into this copy
+      b.h = h, b.t = t, b.min_feature_mm = options.min_feature_mm;
+      b.moved.assign(outer_mm.triangles.size(), 0);
+      b.sealed.assign(outer_mm.triangles.size(), 0);
+      b.band = detail::make_distance_band(b.outer, h, std::ceil(t / h) + 3, 2);
+      if (!b.band.dist) return make_error(ErrorCode::kInvalidMesh, "pieces: the mesh gave an empty volume (not closed at " + fmt_mm(h) + " mm voxels?)");
+      if (options.min_feature_mm > 0) {
+        b.thin = thin_feature_shift(outer_mm, options.min_feature_mm);
+        for (std::size_t f = 0; f < outer_mm.triangles.size(); ++f)
+          for (int k : outer_mm.triangles[f])
+            if (b.thin.vertex_shift_mm[static_cast<std::size_t>(k)] != 0) b.moved[f] = 1;
+        if (b.thin.wall_triangles + b.thin.gap_triangles > 0) shift_thin_features(b.band, b.thin.vertex_shift_mm);
+      }
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, outer_mm.triangles.size()), [&](const tbb::blocked_range<std::size_t>& r) {
-        const detail::FieldSampler field(*band.dist);
+        const detail::FieldSampler field(*b.band.dist);
         for (std::size_t f = r.begin(); f != r.end(); ++f) {
           Eigen::Vector3d c = Eigen::Vector3d::Zero();
           for (int k : outer_mm.triangles[f]) c += outer_mm.vertices[static_cast<std::size_t>(k)] / 3;
-          sealed[f] = std::abs(field(c)) > 2 * h;
+          b.sealed[f] = std::abs(field(c)) > 2 * h;
         }
       });
+      held = made.get();
     }
+    const detail::DistanceBand& band = held->band;
+    moved = held->moved;
+    sealed = held->sealed;
+    out.thin_wall_triangles = held->thin.wall_triangles;
+    out.thin_gap_triangles = held->thin.gap_triangles;
+    out.thin_wall_area_mm2 = held->thin.wall_area_mm2;
+    out.thin_gap_area_mm2 = held->thin.gap_area_mm2;
     out.seconds.band = lap();
     report(options.progress, "cut: other labels", 0);
     out.stored_voxels = static_cast<std::size_t>(band.dist->tree().activeVoxelCount());
@@ -853,6 +888,7 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       }
     }
     hausdorff_start = clock;
+    if (band_cache && made) band_cache->impl_ = std::move(made);
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::kInvalidArgument, "pieces: out of memory; use larger voxels than " + fmt_mm(h) + " mm");
   } catch (const std::exception& e) {
