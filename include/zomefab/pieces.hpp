@@ -141,6 +141,7 @@ class CutBandCache {
   CutBandCache& operator=(const CutBandCache&) = delete;
   void clear();
   bool holds_band() const;
+  std::size_t bytes() const;  // what the band held takes (its grids and the surface's copy)
   std::size_t reuses() const { return reuses_; }  // cuts that used the band as it was
   struct Impl;
 

@@ -217,6 +217,9 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   if (!cut) return cut.error();
   out.cut = std::move(*cut);
   const double t_cut = since(t2), mem_cut = peak_memory_mb();
+  // Held through the first plan (spot at 400 mm: +0.29 GB on the build's peak), so only while it
+  // takes at most an eighth of the build's memory limit.
+  if (static_cast<double>(band_cache.bytes()) > build_memory_limit_mb(o) * 1e6 / 8) band_cache.clear();
 
   // Connectors (connect.hpp): every piece's direction and pegs, fused with the piece by an exact
   // boolean; then the order the pieces go on, checked by sweeping each one in.
@@ -256,6 +259,8 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   auto plan = plan_assembly(out.frame.frame, solids, up, o.connect, o.max_direction_changes, progress_fn, {}, {}, fuse_cache, sweep_cache);
   double earlier_place = 0, earlier_fuse = 0, earlier_order = 0;
   if (!plan) return plan.error();
+  // No cut after this one when nothing is left over to cut again for.
+  if (plan->order.complete() || (!o.lean_cuts && plan->interlocked.empty())) band_cache.clear();
   if (!plan->order.complete() && o.lean_cuts) {
     say(fmt::format("{} piece(s) have no place in the order: cutting again along their motion", plan->order.unplaced.size()));
     const auto t_recut = Clock::now();

@@ -452,6 +452,11 @@ CutBandCache::CutBandCache() = default;
 CutBandCache::~CutBandCache() = default;
 void CutBandCache::clear() { impl_.reset(); }
 bool CutBandCache::holds_band() const { return impl_ != nullptr; }
+std::size_t CutBandCache::bytes() const {
+  if (!impl_ || !impl_->band.dist) return 0;
+  return static_cast<std::size_t>(impl_->band.dist->memUsage() + impl_->band.closest->memUsage()) +
+         impl_->outer.vertices.size() * sizeof(Eigen::Vector3d) + impl_->outer.triangles.size() * (sizeof(std::array<int, 3>) + 2);
+}
 
 Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int>& triangle_label, int labels,
                              const PieceCutOptions& options, CutBandCache* band_cache) {
