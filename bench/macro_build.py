@@ -154,16 +154,20 @@ def verdict(row, group, size):
 
 
 def table(rows):
-    head = ("| model | height (mm) | cube | balls | pieces | voxel (mm) | frame | partition | cut | pegs+order | orientation | write | "
+    # "engraving+recuts": the build's time outside its stage columns: the engraving of the pieces'
+    # numbers, the cuts of the joinings of interlocked pieces and of a second cut (their plans are
+    # in pegs+order), and the few steps between stages.
+    head = ("| model | height (mm) | cube | balls | pieces | voxel (mm) | frame | partition | cut | pegs+order | engraving+recuts | orientation | write | "
             "plates+report | validate+rest | wall (s) | peak (MB) | target |")
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for group, name, size, cube, row in rows:
         if "build_s" not in row:
-            lines.append(f"| {name} | {size} | {cube} | | | | | | | | | | | | {row['wall_s']:.1f} | {row['peak_mb']:.0f} | "
+            lines.append(f"| {name} | {size} | {cube} | | | | | | | | | | | | | {row['wall_s']:.1f} | {row['peak_mb']:.0f} | "
                          f"{verdict(row, group, size)}: {row['error'][:120]} |")
             continue
+        recuts = row["build_s"] - sum(row[k] for k in ("frame_s", "partition_s", "cut_s", "connect_s", "orientation_s", "write_s"))
         lines.append(f"| {name} | {size} | {cube} | {row['balls']} | {row['pieces']} | {row['voxel_mm']:.2f} | {row['frame_s']:.1f} | "
-                     f"{row['partition_s']:.1f} | {row['cut_s']:.1f} | {row['connect_s']:.1f} | {row['orientation_s']:.1f} | {row['write_s']:.1f} | "
+                     f"{row['partition_s']:.1f} | {row['cut_s']:.1f} | {row['connect_s']:.1f} | {recuts:.1f} | {row['orientation_s']:.1f} | {row['write_s']:.1f} | "
                      f"{row['fab_s']:.1f} | {row['rest_s']:.1f} | {row['wall_s']:.1f} | {row['peak_mb']:.0f} | {verdict(row, group, size)} |")
     return "\n".join(lines)
 
@@ -190,12 +194,16 @@ def main():
     ap.add_argument("--json", help="also write every run's figures (with the cut's and frame's parts) here")
     ap.add_argument("--timeout", type=float, default=3600, help="seconds a build may take before it is stopped")
     ap.add_argument("--sizes", help="the scale set's heights to run, e.g. 300,600,1000 (default: all four)")
+    ap.add_argument("--from-json", help="no builds: the table of the runs saved with --json (their --set as given here)")
     ap.add_argument("extra", nargs="*", help="further options for every build (after --)")
     a = ap.parse_args()
     rows = []
     started = time.strftime("%Y-%m-%d")
     sizes = [int(x) for x in a.sizes.split(",")] if a.sizes else None
-    for group, name, size, cube in runs_of(a.sets or ["bust", "scale"], sizes):
+    if a.from_json:
+        with open(a.from_json) as f:
+            rows = [(r.pop("set"), r.pop("model"), r.pop("height_mm"), r.pop("cube"), r) for r in json.load(f)]
+    for group, name, size, cube in ([] if a.from_json else runs_of(a.sets or ["bust", "scale"], sizes)):
         row = timed(a.binary, model_path(name), size, cube, a.extra, a.timeout)
         rows.append((group, name, size, cube, row))
         print(f"{name} {size} mm {cube}: exit {row['exit']}, {row['wall_s']:.1f} s, {row['peak_mb']:.0f} MB"
