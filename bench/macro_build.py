@@ -201,8 +201,14 @@ def main():
     started = time.strftime("%Y-%m-%d")
     sizes = [int(x) for x in a.sizes.split(",")] if a.sizes else None
     if a.from_json:
-        with open(a.from_json) as f:
-            rows = [(r.pop("set"), r.pop("model"), r.pop("height_mm"), r.pop("cube"), r) for r in json.load(f)]
+        try:
+            with open(a.from_json) as f:
+                saved = json.load(f)
+            if not isinstance(saved, list) or not saved:
+                raise ValueError("no runs in it")
+            rows = [(r.pop("set"), r.pop("model"), r.pop("height_mm"), r.pop("cube"), r) for r in saved]
+        except (OSError, ValueError, KeyError, TypeError, AttributeError) as e:
+            sys.exit(f"macro_build: {a.from_json} is not a run saved with --json: {e}")
     for group, name, size, cube in ([] if a.from_json else runs_of(a.sets or ["bust", "scale"], sizes)):
         row = timed(a.binary, model_path(name), size, cube, a.extra, a.timeout)
         rows.append((group, name, size, cube, row))

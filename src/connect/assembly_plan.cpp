@@ -148,7 +148,8 @@ class Blocking {
     for (std::size_t k = 0; k < todo.size(); ++k) cache_.store(todo[k], hit[k] != 0);
     tests_ += todo.size();
   }
-  bool blocked(int i, int d, int j, bool exact) const { return *cache_.find(key({i, d, j}, exact)); }
+  // After run() on the same test (value() throws when that was not done: a bug, not an input).
+  bool blocked(int i, int d, int j, bool exact) const { return cache_.find(key({i, d, j}, exact)).value(); }
   // The exact relation for the directions in `pcs` and its order (the subassemblies' pieces
   // going on together).
   // `rank` (when given) orders the pieces free to go instead of their height along `up`.
