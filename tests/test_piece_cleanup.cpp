@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "shapes.hpp"
 #include "mesh/cgal_self_intersect.hpp"
@@ -98,12 +99,13 @@ TEST(PieceCleanup, RemoveCrossingsWithTheSnapsCountRepairsAsACountedRepair) {
   // The spiked sphere: CGAL's repair removes the spike. Told the pairs counted, the repair
   // does what repair_crossings does after its own count.
   const TriangleMesh spiked = test::make_spiked_sphere();
-  const std::optional<std::size_t> found = count_self_intersections(spiked, nullptr);
+  std::vector<std::array<int, 2>> pairs;
+  const std::optional<std::size_t> found = crossing_pairs(spiked, pairs);
   ASSERT_TRUE(found.has_value());
   ASSERT_GT(*found, 0u);
   TriangleMesh counted = spiked, own = spiked;
   std::size_t left_counted = 99, left_own = 99;
-  EXPECT_EQ(repair_counted_crossings(counted, *found, &left_counted), *found);
+  EXPECT_EQ(repair_counted_crossings(counted, pairs, &left_counted), *found);
   EXPECT_EQ(repair_crossings(own, &left_own), *found);
   EXPECT_EQ(left_counted, 0u);
   EXPECT_EQ(left_own, 0u);
@@ -112,10 +114,48 @@ TEST(PieceCleanup, RemoveCrossingsWithTheSnapsCountRepairsAsACountedRepair) {
   CutPiece piece;
   piece.mesh = spiked;
   piece.self_intersections = *found;
-  detail::remove_crossings(piece);
+  detail::remove_crossings(piece, pairs);
   EXPECT_EQ(piece.self_intersections, 0u);
   EXPECT_EQ(piece.repaired_self_intersections, *found);
   EXPECT_EQ(piece.mesh.triangles, own.triangles);
+}
+
+TEST(PieceCleanup, CrossingPairsAreTheCountsPairsInTriangleOrder) {
+  const TriangleMesh spiked = test::make_spiked_sphere();
+  std::vector<SelfIntersection> examples;
+  const std::optional<std::size_t> counted = count_self_intersections(spiked, &examples, std::numeric_limits<std::size_t>::max());
+  std::vector<std::array<int, 2>> pairs;
+  const std::optional<std::size_t> found = crossing_pairs(spiked, pairs);
+  ASSERT_TRUE(counted && found);
+  EXPECT_EQ(*found, *counted);
+  ASSERT_EQ(pairs.size(), examples.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    EXPECT_LT(pairs[i][0], pairs[i][1]);
+    EXPECT_EQ(pairs[i], examples[i].triangles);
+  }
+  EXPECT_TRUE(std::is_sorted(pairs.begin(), pairs.end()));
+  pairs.push_back({0, 1});  // emptied first
+  EXPECT_EQ(crossing_pairs(test::make_box({0, 0, 0}, {1, 1, 1}), pairs), 0u);
+  EXPECT_TRUE(pairs.empty());
+}
+
+TEST(PieceCleanup, TheRepairToldTheCrossingTrianglesGivesTheWholeMeshRepair) {
+  const TriangleMesh spiked = test::make_spiked_sphere();
+  std::vector<std::array<int, 2>> pairs;
+  ASSERT_GT(crossing_pairs(spiked, pairs).value_or(0), 0u);
+  std::vector<int> crossing;
+  for (const auto& p : pairs) crossing.insert(crossing.end(), p.begin(), p.end());
+  TriangleMesh among = spiked, whole = spiked;
+  ASSERT_TRUE(remove_self_intersections_among(among, crossing));
+  ASSERT_TRUE(remove_self_intersections(whole));
+  EXPECT_EQ(among.vertices, whole.vertices);
+  EXPECT_EQ(among.triangles, whole.triangles);
+  EXPECT_EQ(count_self_intersections(among, nullptr), 0u);
+  // Told none of them, it looks at nothing: the crossings stay (hence repair_crossings' check
+  // afterwards and its whole-mesh fallback).
+  TriangleMesh none = spiked;
+  ASSERT_TRUE(remove_self_intersections_among(none, {}));
+  EXPECT_EQ(count_self_intersections(none, nullptr), pairs.size());
 }
 
 }  // namespace

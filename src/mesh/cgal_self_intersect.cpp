@@ -79,6 +79,37 @@ std::optional<std::size_t> count_self_intersections(const TriangleMesh& mesh, st
   return pairs.size();
 }
 
+std::optional<std::size_t> crossing_pairs(const TriangleMesh& mesh, std::vector<std::array<int, 2>>& pairs) {
+  pairs.clear();
+  Mesh sm;
+  std::vector<int> triangle_of_face;
+  if (!cgal::to_surface_mesh(mesh, sm, &triangle_of_face)) return std::nullopt;
+  std::vector<std::pair<Face, Face>> faces;
+  PMP::self_intersections(sm, std::back_inserter(faces));
+  for (const auto& [a, b] : faces) {
+    if (a == b) continue;  // a zero-area face (see count_self_intersections)
+    const int ta = triangle_of_face[a.idx()], tb = triangle_of_face[b.idx()];
+    pairs.push_back({std::min(ta, tb), std::max(ta, tb)});
+  }
+  std::sort(pairs.begin(), pairs.end());
+  return pairs.size();
+}
+
+bool remove_self_intersections_among(TriangleMesh& mesh, const std::vector<int>& triangles) {
+  Mesh sm;
+  std::vector<int> triangle_of_face;
+  if (!cgal::to_surface_mesh(mesh, sm, &triangle_of_face)) return false;
+  std::vector<int> face_of_triangle(mesh.triangles.size(), -1);
+  for (std::size_t f = 0; f < triangle_of_face.size(); ++f)
+    if (triangle_of_face[f] >= 0) face_of_triangle[static_cast<std::size_t>(triangle_of_face[f])] = static_cast<int>(f);
+  std::vector<Face> range;
+  for (int t : triangles)
+    if (t >= 0 && static_cast<std::size_t>(t) < face_of_triangle.size() && face_of_triangle[static_cast<std::size_t>(t)] >= 0)
+      range.emplace_back(static_cast<Mesh::size_type>(face_of_triangle[static_cast<std::size_t>(t)]));
+  PMP::experimental::remove_self_intersections(range, sm);
+  return cgal::from_surface_mesh(sm, mesh);
+}
+
 bool remove_self_intersections(TriangleMesh& mesh) {
   Mesh sm;
   if (!cgal::to_surface_mesh(mesh, sm)) return false;

@@ -2,7 +2,9 @@
 // counted (private to the library; build_job, the cut).
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <vector>
 
 #include "zomefab/mesh.hpp"
 
@@ -16,10 +18,10 @@ namespace zomefab {
 // Earlier stages keep repair_crossings: the cut's checks and the booleans want no sliver.
 std::size_t repair_crossings_keeping_slivers(TriangleMesh& mesh, std::size_t* left = nullptr);
 
-// repair_crossings of a mesh whose crossing pairs were just counted (`found`, by
-// count_self_intersections on the mesh as it is): the repair's own first count, a whole pass
-// over the mesh, is not made again (the cut's pieces, counted by the snap: a fifth of the
-// cut's meshing time on max-planck at 400 mm).
-std::size_t repair_counted_crossings(TriangleMesh& mesh, std::size_t found, std::size_t* left = nullptr);
+// repair_crossings of a mesh whose crossing pairs were just counted (`pairs`, as crossing_pairs
+// gives them on the mesh as it is): the repair's own first count, a whole pass over the mesh,
+// is not made again (the cut's pieces, counted by the snap: a fifth of the cut's meshing time on
+// max-planck at 400 mm).
+std::size_t repair_counted_crossings(TriangleMesh& mesh, const std::vector<std::array<int, 2>>& pairs, std::size_t* left = nullptr);
 
 }  // namespace zomefab

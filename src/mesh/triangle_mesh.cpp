@@ -70,28 +70,42 @@ std::string repair_summary(const RepairReport& r) {
 
 namespace {
 // `counted`: the mesh's crossing pairs as just counted (the count is then not made again).
-std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left, bool keep_slivers, std::optional<std::size_t> counted = std::nullopt) {
-  const std::optional<std::size_t> found = counted ? counted : count_self_intersections(mesh, nullptr);
+// CGAL's repair is told the crossing triangles first (remove_self_intersections_among: the same
+// result as the whole-mesh repair, a tenth to a thirtieth of its time on spot's pieces at 400 mm);
+// when what it gives does not hold, the whole-mesh repair runs as before.
+std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left, bool keep_slivers,
+                             const std::vector<std::array<int, 2>>* counted = nullptr) {
+  std::vector<std::array<int, 2>> pairs;
+  const std::optional<std::size_t> found = counted ? std::optional<std::size_t>(counted->size()) : crossing_pairs(mesh, pairs);
   if (left) *left = found.value_or(0);
   if (!found || *found == 0) return found.value_or(0);
-  TriangleMesh fixed = mesh;
-  if (!remove_self_intersections(fixed)) return *found;
-  MeshReport r = analyze_mesh(fixed);
-  bool flat_left = false;  // an exactly flat triangle CGAL's remove_degenerate_faces could not remove
-  if (r.degenerate_triangles > 0) {
-    flat_left = !remove_degenerate_triangles(fixed);
-    r = analyze_mesh(fixed);
-  }
-  if (r.degenerate_triangles > 0 && remove_almost_degenerate_triangles(fixed)) r = analyze_mesh(fixed);
-  // With keep_slivers, slivers that are not exactly flat but that CGAL could not collapse or
-  // flip are kept when nothing crosses (see crossings.hpp).
-  if (flat_left || (!keep_slivers && r.degenerate_triangles > 0) || !r.closed() || !r.manifold() || !r.consistently_oriented() ||
-      r.components != analyze_mesh(mesh).components)
+  std::vector<int> crossing;
+  for (const auto& pair : counted ? *counted : pairs) crossing.insert(crossing.end(), pair.begin(), pair.end());
+  const std::size_t components = analyze_mesh(mesh).components;
+  // The repaired mesh, checked: no flat triangle, closed, manifold, oriented, as many parts, nothing crossing.
+  const auto holds = [&](TriangleMesh& fixed) {
+    MeshReport r = analyze_mesh(fixed);
+    bool flat_left = false;  // an exactly flat triangle CGAL's remove_degenerate_faces could not remove
+    if (r.degenerate_triangles > 0) {
+      flat_left = !remove_degenerate_triangles(fixed);
+      r = analyze_mesh(fixed);
+    }
+    if (r.degenerate_triangles > 0 && remove_almost_degenerate_triangles(fixed)) r = analyze_mesh(fixed);
+    // With keep_slivers, slivers that are not exactly flat but that CGAL could not collapse or
+    // flip are kept when nothing crosses (see crossings.hpp).
+    if (flat_left || (!keep_slivers && r.degenerate_triangles > 0) || !r.closed() || !r.manifold() || !r.consistently_oriented() ||
+        r.components != components)
+      return false;
+    const std::optional<std::size_t> after = count_self_intersections(fixed, nullptr);
+    return after && *after == 0;
+  };
+  for (const bool whole : {false, true}) {
+    TriangleMesh fixed = mesh;
+    if (!(whole ? remove_self_intersections(fixed) : remove_self_intersections_among(fixed, crossing)) || !holds(fixed)) continue;
+    mesh = std::move(fixed);
+    if (left) *left = 0;
     return *found;
-  const std::optional<std::size_t> after = count_self_intersections(fixed, nullptr);
-  if (!after || *after > 0) return *found;
-  mesh = std::move(fixed);
-  if (left) *left = 0;
+  }
   return *found;
 }
 }  // namespace
@@ -100,7 +114,9 @@ std::size_t repair_crossings(TriangleMesh& mesh, std::size_t* left) { return rep
 
 std::size_t repair_crossings_keeping_slivers(TriangleMesh& mesh, std::size_t* left) { return repair_crossings(mesh, left, true); }
 
-std::size_t repair_counted_crossings(TriangleMesh& mesh, std::size_t found, std::size_t* left) { return repair_crossings(mesh, left, false, found); }
+std::size_t repair_counted_crossings(TriangleMesh& mesh, const std::vector<std::array<int, 2>>& pairs, std::size_t* left) {
+  return repair_crossings(mesh, left, false, &pairs);
+}
 
 TriangleMesh scaled(TriangleMesh mesh, double factor) {
   for (auto& v : mesh.vertices) v *= factor;

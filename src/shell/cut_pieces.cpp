@@ -282,6 +282,7 @@ void shift_thin_features(detail::DistanceBand& band, const std::vector<double>& 
 struct SnapResult {
   std::size_t moved = 0;                      // vertices snapped
   std::optional<std::size_t> crossing_pairs;  // left after the undo (when asked for and countable)
+  std::vector<std::array<int, 2>> pairs;      // those pairs (crossing_pairs), on the mesh as it is left
 };
 SnapResult snap_to_input(TriangleMesh& m, const detail::DistanceBand& band, const openvdb::BoolTree& keep, const std::vector<char>& moved,
                          bool undo_crossings) {
@@ -400,13 +401,13 @@ SnapResult snap_to_input(TriangleMesh& m, const detail::DistanceBand& band, cons
   SnapResult out;
   for (int round = 0;; ++round) {
     if (!undo_crossings) break;
-    std::vector<SelfIntersection> pairs;
-    const std::optional<std::size_t> crossing = count_self_intersections(m, &pairs, std::numeric_limits<std::size_t>::max());
+    std::vector<std::array<int, 2>>& pairs = out.pairs;
+    const std::optional<std::size_t> crossing = crossing_pairs(m, pairs);
     out.crossing_pairs = crossing;
     if (!crossing || pairs.empty() || round == 8) break;
     std::size_t undone = 0;
-    for (const SelfIntersection& pair : pairs)
-      for (int f : pair.triangles)
+    for (const auto& pair : pairs)
+      for (int f : pair)
         for (int v : m.triangles[static_cast<std::size_t>(f)])
           for (std::size_t j = start[static_cast<std::size_t>(v)]; j < start[static_cast<std::size_t>(v) + 1]; ++j)
             for (int w : m.triangles[static_cast<std::size_t>(around[j])]) {
@@ -717,15 +718,17 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       // before the snap: 4 pairs in 2 of its 19 pieces; none at adaptivity 0): counted (by the
       // snap when it runs) and reported.
       std::optional<std::size_t> crossing;
+      std::vector<std::array<int, 2>> pairs;
       if (options.snap_to_input) {
-        const SnapResult snap = snap_to_input(p.mesh, band, *no_merge, moved, true);
+        SnapResult snap = snap_to_input(p.mesh, band, *no_merge, moved, true);
         p.snapped_vertices = snap.moved;
         crossing = snap.crossing_pairs;
+        pairs = std::move(snap.pairs);
       } else {
-        crossing = count_self_intersections(p.mesh, nullptr);
+        crossing = crossing_pairs(p.mesh, pairs);
       }
       p.self_intersections = crossing.value_or(0);
-      if (p.self_intersections > 0) remove_crossings(p);
+      if (p.self_intersections > 0) remove_crossings(p, pairs);
       report = analyze_mesh(p.mesh);
       p.components = report.components;
       p.closed_manifold = report.closed() && report.manifold() && report.consistently_oriented() && report.degenerate_triangles == 0;

@@ -110,10 +110,10 @@ std::size_t fill_voids(TriangleMesh& m, double* filled) {
   return voids;
 }
 
-void remove_crossings(CutPiece& piece) {
+void remove_crossings(CutPiece& piece, const std::vector<std::array<int, 2>>& pairs) {
   std::size_t left = 0;
-  repair_counted_crossings(piece.mesh, piece.self_intersections, &left);
-  piece.repaired_self_intersections = piece.self_intersections - std::min(left, piece.self_intersections);
+  repair_counted_crossings(piece.mesh, pairs, &left);
+  piece.repaired_self_intersections = pairs.size() - std::min(left, pairs.size());
   piece.self_intersections = left;
 }
 

@@ -36,10 +36,11 @@ std::vector<TriangleMesh> split_off_parts(TriangleMesh& m);
 std::size_t fill_voids(TriangleMesh& m, double* filled);
 
 // CGAL's self-intersection repair on a piece's crossing triangles (a few sub-voxel pairs, at
-// creases and where the snap met the mesher's merging): repair_crossings. `self_intersections`
-// must be the pairs just counted on the piece's mesh (the repair does not count them again).
-// Moves the repaired count from self_intersections to repaired_self_intersections.
-void remove_crossings(CutPiece& piece);
+// creases and where the snap met the mesher's merging): repair_crossings. `pairs` must be the
+// crossing pairs just counted on the piece's mesh (crossing_pairs; the repair does not count
+// them again, and CGAL's repair is told their triangles). Sets self_intersections to the pairs
+// left and repaired_self_intersections to those removed.
+void remove_crossings(CutPiece& piece, const std::vector<std::array<int, 2>>& pairs);
 
 // A piece the mesher left open, non-manifold or with slivers (where two sheets of the surface
 // pass through one voxel): the mesh repair's small steps, else an alpha wrap at one voxel. Kept
