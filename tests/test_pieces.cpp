@@ -156,6 +156,56 @@ TEST(Pieces, AJoinedCutTakesTheBandFromTheCacheAndGivesTheSamePieces) {
   EXPECT_FALSE(cache.holds_band());
 }
 
+TEST(Pieces, AJoinedCutTakesTheLabelsFarFromTheJoinFromTheCache) {
+  // Four slabs along x (a 120 mm ellipsoid), then the first two joined: the last two slabs are
+  // more than a mask's reach (two leaves of 8 voxels) from the seam that goes, so their fields
+  // and masks come out as before and their pieces are taken from the first cut; every piece
+  // equals the one a cut of its own gives, and so do the shell and the Hausdorff measures.
+  const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, {60, 25, 20}, 4);
+  PieceCutOptions o;
+  o.thickness_mm = 2.5;
+  o.voxel_mm = 0.5;
+  o.kerf_mm = 0.2;
+  std::vector<int> four(m.triangles.size()), three(m.triangles.size());
+  for (std::size_t f = 0; f < four.size(); ++f) {
+    const double x = centroid(m, f).x();
+    four[f] = x < -30 ? 0 : x < 0 ? 1 : x < 30 ? 2 : 3;
+    three[f] = std::max(0, four[f] - 1);
+  }
+  CutBandCache cache;
+  auto first = cut_pieces(m, four, 4, o, &cache);
+  ASSERT_TRUE(first) << first.error().message;
+  EXPECT_EQ(first->labels_reused, 0);
+  const std::size_t held = cache.bytes();
+  auto joined = cut_pieces(m, three, 3, o, &cache);
+  ASSERT_TRUE(joined) << joined.error().message;
+  EXPECT_EQ(joined->labels_reused, 2);
+  auto alone = cut_pieces(m, three, 3, o);
+  ASSERT_TRUE(alone) << alone.error().message;
+  EXPECT_EQ(alone->labels_reused, 0);
+  ASSERT_EQ(joined->pieces.size(), 3u);
+  ASSERT_EQ(alone->pieces.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(joined->pieces[i].label, static_cast<int>(i));
+    EXPECT_EQ(joined->pieces[i].mesh.vertices, alone->pieces[i].mesh.vertices);
+    EXPECT_EQ(joined->pieces[i].mesh.triangles, alone->pieces[i].mesh.triangles);
+    EXPECT_EQ(joined->pieces[i].outer_area_mm2, alone->pieces[i].outer_area_mm2);
+    EXPECT_EQ(joined->pieces[i].snapped_vertices, alone->pieces[i].snapped_vertices);
+  }
+  EXPECT_EQ(joined->shell_volume_mm3, alone->shell_volume_mm3);
+  EXPECT_EQ(joined->outer_hausdorff_mm, alone->outer_hausdorff_mm);
+  EXPECT_EQ(joined->outer_hausdorff_at, alone->outer_hausdorff_at);
+  EXPECT_EQ(joined->thin_feature_hausdorff_mm, alone->thin_feature_hausdorff_mm);
+  // The cache holds the last cut's pieces with the band: the joined cut's three, not the first four.
+  EXPECT_GT(held, 0u);
+  EXPECT_LT(cache.bytes(), held);
+  // The same labels again: all three taken.
+  auto again = cut_pieces(m, three, 3, o, &cache);
+  ASSERT_TRUE(again) << again.error().message;
+  EXPECT_EQ(again->labels_reused, 3);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(again->pieces[i].mesh.vertices, alone->pieces[i].mesh.vertices);
+}
+
 TEST(Pieces, NeighboursKeepTheKerfAndDoNotOverlap) {
   const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, {50, 40, 35}, 5);
   PieceCutOptions o;

@@ -126,6 +126,8 @@ struct CutResult {
     double band = 0, other_label = 0, fields = 0, meshing = 0, shell = 0, hausdorff = 0;
   } seconds;
   bool band_reused = false;  // the band came from a CutBandCache
+  // Labels whose field came out as in the CutBandCache's last cut: their pieces taken as made there.
+  int labels_reused = 0;
 };
 
 // A cut's distance band (with its thin-feature shift), kept for another cut of the same surface

@@ -115,6 +115,7 @@ struct BuildJobResult {
     int pieces_as_before = 0;   // of which the same solid as before, vertex for vertex
     double cut_seconds = 0, plan_seconds = 0;
     bool band_reused = false;   // the cut took the first cut's band (CutBandCache)
+    int labels_reused = 0;      // labels whose pieces it took from the cut before (same field and mask)
     int unplaced_before = 0, unplaced_after = -1;  // -1: no plan (the cut failed)
     bool kept = false;
   };

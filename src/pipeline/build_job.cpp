@@ -83,7 +83,7 @@ namespace {
 nlohmann::json joining_rounds_json(const std::vector<BuildJobResult::JoiningRound>& rounds) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& r : rounds)
-    a.push_back({{"pairs", r.pairs}, {"pieces", r.pieces}, {"pieces_as_before", r.pieces_as_before}, {"band_reused", r.band_reused}, {"cut_seconds", r.cut_seconds},
+    a.push_back({{"pairs", r.pairs}, {"pieces", r.pieces}, {"pieces_as_before", r.pieces_as_before}, {"band_reused", r.band_reused}, {"labels_reused", r.labels_reused}, {"cut_seconds", r.cut_seconds},
                  {"plan_seconds", r.plan_seconds}, {"unplaced_before", r.unplaced_before}, {"unplaced_after", r.unplaced_after}, {"kept", r.kept}});
   return a;
 }
@@ -370,6 +370,7 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     auto recut = cut_pieces(out.partition_mesh, merged.triangle_label, merged.pieces, jo, &band_cache);
     jr.cut_seconds = since(t_joined_cut);
     jr.band_reused = recut && recut->band_reused;
+    jr.labels_reused = recut ? recut->labels_reused : 0;
     if (recut) {
       std::set<std::uint64_t> before;
       for (const CutPiece& c : out.cut.pieces) before.insert(mesh_content_name(c.mesh));

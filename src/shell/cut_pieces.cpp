@@ -37,7 +37,9 @@
 #include <map>
 #include <numeric>
 #include <optional>
+#include <cstring>
 #include <new>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -441,12 +443,89 @@ double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& 
 }
 
 // What a cut keeps of its band for the next (pieces.hpp, CutBandCache).
+namespace {
+// A piece's largest distance to the input (its vertices on the outer face), as the Hausdorff
+// measure finds it: the worst distance and vertex, and the largest one to a moved thin feature.
+struct PieceToInput {
+  double worst = 0;
+  std::size_t at = 0;
+  double thin = 0;
+};
+// What one label's field gave: its pieces (each finished) and their distances to the input.
+struct MeshedLabel {
+  std::vector<CutPiece> pieces;
+  std::vector<PieceToInput> to_input;  // per piece, once measured
+  bool without_volume = false;
+  std::size_t split_off = 0;
+  std::uint64_t key = 0;  // label_field_key
+  bool reused = false;
+};
+
+// splitmix64's finaliser: the words of a label's field mixed into one key.
+struct FieldHash {
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  void add(std::uint64_t x) {
+    x += 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    h ^= x ^ (x >> 31);
+  }
+  void add(const openvdb::Coord& c) {
+    add(static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.x())) << 32 | static_cast<std::uint32_t>(c.y()));
+    add(static_cast<std::uint32_t>(c.z()));
+  }
+};
+
+// Everything a label's pieces are made from besides the band: its field (every active voxel and
+// value), the no-merge mask in and around the field's leaves (the mesher's adaptivity and the
+// snap read it), its outer area, and the options that act on meshing and finishing. Two cuts of
+// the same band giving a label the same key give it the same pieces.
+std::uint64_t label_field_key(const openvdb::FloatGrid& grid, const openvdb::BoolTree& no_merge, bool several_labels, double outer_area,
+                              const PieceCutOptions& o) {
+  FieldHash k;
+  std::set<openvdb::Coord> mask_leaves;
+  for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) {
+    k.add(leaf->origin());
+    for (auto it = leaf->cbeginValueOn(); it; ++it) {
+      float v = *it;
+      std::uint32_t bits;
+      std::memcpy(&bits, &v, sizeof bits);
+      k.add(static_cast<std::uint64_t>(it.pos()) << 32 | bits);
+    }
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) mask_leaves.insert(leaf->origin().offsetBy(8 * dx, 8 * dy, 8 * dz));
+  }
+  for (const openvdb::Coord& c : mask_leaves) {
+    if (const auto* m = no_merge.probeConstLeaf(c)) {
+      k.add(c);
+      for (auto w = m->getValueMask().beginOn(); w; ++w) k.add(w.pos());
+    } else if (no_merge.isValueOn(c)) {
+      k.add(c);
+      k.add(~0ULL);  // an active tile
+    }
+  }
+  std::uint64_t area_bits, adaptivity_bits;
+  std::memcpy(&area_bits, &outer_area, sizeof area_bits);
+  const double adaptivity = o.adaptivity;
+  std::memcpy(&adaptivity_bits, &adaptivity, sizeof adaptivity_bits);
+  k.add(area_bits);
+  k.add(adaptivity_bits);
+  k.add((several_labels ? 1u : 0u) | (o.snap_to_input ? 2u : 0u));
+  return k.h;
+}
+}  // namespace
+
 struct CutBandCache::Impl {
   TriangleMesh outer;  // the surface it was made for (the band's index mesh points into it)
   double h = 0, t = 0, min_feature_mm = 0;
   detail::DistanceBand band;
   detail::ThinFeatures thin;
   std::vector<char> moved, sealed;  // per triangle of `outer`, as cut_pieces uses them
+  // The last cut's labels by label_field_key: a joining's cut takes the pieces of every label
+  // whose field and mask came out as before (13 of max-planck's 18 at 400 mm) instead of meshing,
+  // finishing and measuring them again.
+  std::unordered_map<std::uint64_t, MeshedLabel> labels;
 };
 
 CutBandCache::CutBandCache() = default;
@@ -455,8 +534,11 @@ void CutBandCache::clear() { impl_.reset(); }
 bool CutBandCache::holds_band() const { return impl_ != nullptr; }
 std::size_t CutBandCache::bytes() const {
   if (!impl_ || !impl_->band.dist) return 0;
+  std::size_t pieces = 0;
+  for (const auto& [key, label] : impl_->labels)
+    for (const CutPiece& p : label.pieces) pieces += p.mesh.vertices.size() * sizeof(Eigen::Vector3d) + p.mesh.triangles.size() * sizeof(std::array<int, 3>);
   return static_cast<std::size_t>(impl_->band.dist->memUsage() + impl_->band.closest->memUsage()) +
-         impl_->outer.vertices.size() * sizeof(Eigen::Vector3d) + impl_->outer.triangles.size() * (sizeof(std::array<int, 3>) + 2);
+         impl_->outer.vertices.size() * sizeof(Eigen::Vector3d) + impl_->outer.triangles.size() * (sizeof(std::array<int, 3>) + 2) + pieces;
 }
 
 Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int>& triangle_label, int labels,
@@ -544,6 +626,9 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       });
       held = made.get();
     }
+    // Where this cut's labels are kept for the next one (and the last cut's looked up).
+    CutBandCache::Impl* store = made ? made.get() : band_cache ? band_cache->impl_.get() : nullptr;
+    if (!band_cache) store = nullptr;
     const detail::DistanceBand& band = held->band;
     moved = held->moved;
     sealed = held->sealed;
@@ -766,21 +851,27 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     };
     // The labels are meshed side by side (each from its own grid), their pieces then listed in
     // label order: the same pieces, in the same order, as one label after another.
-    struct Meshed {
-      std::vector<CutPiece> pieces;
-      bool without_volume = false;
-      std::size_t split_off = 0;
-    };
-    std::vector<Meshed> meshed(static_cast<std::size_t>(labels));
+    std::vector<MeshedLabel> meshed(static_cast<std::size_t>(labels));
     std::atomic<int> labels_done{0};
     const int labels_used = static_cast<int>(std::count(used.begin(), used.end(), 1));
     tbb::parallel_for(0, labels, 1, [&](int l) {
       if (!used[static_cast<std::size_t>(l)]) return;
-      Meshed& result = meshed[static_cast<std::size_t>(l)];
+      MeshedLabel& result = meshed[static_cast<std::size_t>(l)];
       CutPiece piece;
       piece.label = l;
       piece.outer_area_mm2 = patch_area[static_cast<std::size_t>(l)];
       const openvdb::FloatGrid& grid = *grids[static_cast<std::size_t>(l)];
+      if (store) {
+        result.key = label_field_key(grid, *no_merge, several_labels, piece.outer_area_mm2, options);
+        if (const auto it = store->labels.find(result.key); it != store->labels.end()) {
+          result = it->second;
+          result.reused = true;
+          for (CutPiece& p : result.pieces) p.label = l;
+          grids[static_cast<std::size_t>(l)] = nullptr;
+          report(options.progress, "cut: pieces", static_cast<double>(++labels_done) / labels_used);
+          return;
+        }
+      }
       piece.mesh = detail::mesh_level_set(grid, 0.0, options.adaptivity, nullptr, no_merge);
       grids[static_cast<std::size_t>(l)] = nullptr;
       // Specks: below a cube of one voxel edge... times 8 (a 2-voxel cube).
@@ -819,14 +910,21 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       result.pieces = std::move(parts);
       report(options.progress, "cut: pieces", static_cast<double>(++labels_done) / labels_used);
     });
+    // Each piece's label and part, for the Hausdorff measure (kept with a reused label).
+    std::vector<std::pair<int, std::size_t>> origin;
     for (int l = 0; l < labels; ++l) {
-      Meshed& m = meshed[static_cast<std::size_t>(l)];
+      MeshedLabel& m = meshed[static_cast<std::size_t>(l)];
       if (m.without_volume) {
         ++out.labels_without_volume;
         out.area_without_volume_mm2 += patch_area[static_cast<std::size_t>(l)];
       }
       out.parts_split_off += m.split_off;
-      for (CutPiece& part : m.pieces) out.pieces.push_back(std::move(part));
+      out.labels_reused += m.reused ? 1 : 0;
+      for (std::size_t k = 0; k < m.pieces.size(); ++k) {
+        out.pieces.push_back(std::move(m.pieces[k]));
+        origin.emplace_back(l, k);
+      }
+      m.pieces.clear();
     }
 
     out.seconds.meshing = lap();
@@ -857,7 +955,19 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     // upper bound on the true distance, from real triangles).
     {
       using Worst = std::pair<double, std::size_t>;  // distance, vertex
-      for (const CutPiece& piece : out.pieces) {
+      for (std::size_t pi = 0; pi < out.pieces.size(); ++pi) {
+        const CutPiece& piece = out.pieces[pi];
+        MeshedLabel& from = meshed[static_cast<std::size_t>(origin[pi].first)];
+        if (from.reused) {  // measured by the cut it was made in
+          const PieceToInput& d = from.to_input[origin[pi].second];
+          out.thin_feature_hausdorff_mm = std::max(out.thin_feature_hausdorff_mm, d.thin);
+          if (d.worst > out.outer_hausdorff_mm) {
+            out.outer_hausdorff_mm = d.worst;
+            out.outer_hausdorff_at = piece.mesh.vertices[d.at];
+            out.outer_hausdorff_on_input = false;
+          }
+          continue;
+        }
         tbb::combinable<Worst> w([] { return Worst{0.0, 0}; });
         tbb::combinable<double> thin([] { return 0.0; });
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, piece.mesh.vertices.size()), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -887,7 +997,10 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
           }
         });
         const Worst piece_worst = w.combine([](const Worst& a, const Worst& b) { return std::max(a, b); });
-        out.thin_feature_hausdorff_mm = std::max(out.thin_feature_hausdorff_mm, thin.combine([](double a, double b) { return std::max(a, b); }));
+        const double piece_thin = thin.combine([](double a, double b) { return std::max(a, b); });
+        from.to_input.resize(std::max(from.to_input.size(), origin[pi].second + 1));
+        from.to_input[origin[pi].second] = {piece_worst.first, piece_worst.second, piece_thin};
+        out.thin_feature_hausdorff_mm = std::max(out.thin_feature_hausdorff_mm, piece_thin);
         if (piece_worst.first > out.outer_hausdorff_mm) {
           out.outer_hausdorff_mm = piece_worst.first;
           out.outer_hausdorff_at = piece.mesh.vertices[piece_worst.second];
@@ -896,6 +1009,17 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
       }
     }
     hausdorff_start = clock;
+    // This cut's labels, for the next cut of the band (the last cut's are let go).
+    if (store) {
+      std::unordered_map<std::uint64_t, MeshedLabel> keep;
+      for (std::size_t pi = 0; pi < out.pieces.size(); ++pi) meshed[static_cast<std::size_t>(origin[pi].first)].pieces.push_back(out.pieces[pi]);
+      for (MeshedLabel& m : meshed)
+        if (m.key != 0 && (m.without_volume || !m.pieces.empty())) {
+          m.reused = false;
+          keep[m.key] = std::move(m);
+        }
+      store->labels = std::move(keep);
+    }
     if (band_cache && made) band_cache->impl_ = std::move(made);
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::kInvalidArgument, "pieces: out of memory; use larger voxels than " + fmt_mm(h) + " mm");
