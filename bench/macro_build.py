@@ -89,6 +89,10 @@ def run_one(binary, model, size, cube, extra, timeout):
             "connect_s": t["pegs"] + t["fuse"] + t["order"], "orientation_s": t["orientation"], "write_s": t["write"],
             "build_s": t["total"], "fab_s": r["fabrication"]["timing_s"]["total"],
             "cut_parts_s": b["cut_timing_s"], "frame_parts_s": r["timing_s"],
+            # Kept in --json only: every stage apart, the peak after each of the first stages,
+            # and the joinings (their cuts, the labels they took from the cut before).
+            "build_parts_s": t, "peak_parts_mb": b.get("peak_memory_mb", {}),
+            "joining_rounds": b.get("connectors", {}).get("joining_rounds", []),
         })
         row["rest_s"] = wall - row["build_s"] - row["fab_s"]
     shutil.rmtree(out, ignore_errors=True)
