@@ -134,7 +134,10 @@ struct CutResult {
 // at the same voxel, thickness and min_feature: a build's joining of interlocked pieces cuts the
 // shell again with fewer labels, and the band does not depend on the labels (a quarter to a
 // third of a cut; the joined cuts were 19-56 s of the piece-heavy models' builds at 400 mm). It
-// holds the band's voxels until cleared.
+// also keeps the last cut's pieces by label, keyed by the label's field and no-merge mask: a
+// label of the next cut whose key comes out the same takes its pieces as they were (a label away
+// from the pair joined; cut_pieces' labels_reused). It holds the band's voxels and those pieces
+// until cleared.
 class CutBandCache {
  public:
   CutBandCache();
@@ -143,7 +146,7 @@ class CutBandCache {
   CutBandCache& operator=(const CutBandCache&) = delete;
   void clear();
   bool holds_band() const;
-  std::size_t bytes() const;  // what the band held takes (its grids and the surface's copy)
+  std::size_t bytes() const;  // what it holds takes (the band's grids, the surface's copy, the pieces)
   std::size_t reuses() const { return reuses_; }  // cuts that used the band as it was
   struct Impl;
 

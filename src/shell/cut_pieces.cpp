@@ -523,7 +523,7 @@ struct CutBandCache::Impl {
   detail::ThinFeatures thin;
   std::vector<char> moved, sealed;  // per triangle of `outer`, as cut_pieces uses them
   // The last cut's labels by label_field_key: a joining's cut takes the pieces of every label
-  // whose field and mask came out as before (13 of max-planck's 18 at 400 mm) instead of meshing,
+  // whose field and mask came out as before (12 of max-planck's 18 at 400 mm) instead of meshing,
   // finishing and measuring them again.
   std::unordered_map<std::uint64_t, MeshedLabel> labels;
 };
