@@ -178,9 +178,12 @@ def table(rows):
 
 def write_section(path, key, heading, text):
     """Replaces the part of the Markdown file `path` between `<!-- KEY:begin -->` and
-    `<!-- KEY:end -->` with `text`, or appends it under `heading` when the markers are not there."""
-    with open(path) as f:
-        doc = f.read()
+    `<!-- KEY:end -->` with `text`, or appends it under `heading` when the markers are not there
+    (a file not there yet is started)."""
+    doc = ""
+    if os.path.exists(path):
+        with open(path) as f:
+            doc = f.read()
     begin, end = f"<!-- {key}:begin -->", f"<!-- {key}:end -->"
     if begin in doc and end in doc:
         doc = doc[: doc.index(begin) + len(begin)] + "\n" + text + doc[doc.index(end):]
