@@ -30,6 +30,15 @@ std::vector<int> sector_labels(const TriangleMesh& m, bool four) {
   return l;
 }
 
+// A 2.5 mm shell at 0.5 mm voxels with a 0.2 mm kerf: the cut the sector and slab tests use.
+PieceCutOptions thin_shell_options() {
+  PieceCutOptions o;
+  o.thickness_mm = 2.5;
+  o.voxel_mm = 0.5;
+  o.kerf_mm = 0.2;
+  return o;
+}
+
 // A box with every face cut into squares of about `step` (shared corners merged): closed,
 // outward, fine enough that labels by triangle centroid follow a plane.
 TriangleMesh make_grid_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double step) {
@@ -82,10 +91,7 @@ void expect_solid(const CutPiece& p) {
 TEST(Pieces, EllipsoidInFourPiecesAddsUpToTheShell) {
   const Eigen::Vector3d radii(60, 50, 40);
   const TriangleMesh m = test::make_ellipsoid({0.3, 0.2, 0.1}, radii, 5);
-  PieceCutOptions o;
-  o.thickness_mm = 2.5;
-  o.voxel_mm = 0.5;
-  o.kerf_mm = 0.2;
+  const PieceCutOptions o = thin_shell_options();
   auto cut = cut_pieces(m, sector_labels(m, true), 4, o);
   ASSERT_TRUE(cut) << cut.error().message;
   ASSERT_EQ(cut->pieces.size(), 4u);
@@ -119,10 +125,7 @@ TEST(Pieces, AJoinedCutTakesTheBandFromTheCacheAndGivesTheSamePieces) {
   // second cut with the first's band gives what a cut of its own gives; another voxel is not
   // taken from the cache.
   const TriangleMesh m = test::make_ellipsoid({0.3, 0.2, 0.1}, {40, 35, 30}, 4);
-  PieceCutOptions o;
-  o.thickness_mm = 2.5;
-  o.voxel_mm = 0.5;
-  o.kerf_mm = 0.2;
+  const PieceCutOptions o = thin_shell_options();
   const std::vector<int> four = sector_labels(m, true);
   std::vector<int> three = four;
   for (int& l : three) l = l == 0 ? 0 : l - 1;  // 0 and 1 as one, 2 -> 1, 3 -> 2
@@ -162,10 +165,7 @@ TEST(Pieces, AJoinedCutTakesTheLabelsFarFromTheJoinFromTheCache) {
   // and masks come out as before and their pieces are taken from the first cut; every piece
   // equals the one a cut of its own gives, and so do the shell and the Hausdorff measures.
   const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, {60, 25, 20}, 4);
-  PieceCutOptions o;
-  o.thickness_mm = 2.5;
-  o.voxel_mm = 0.5;
-  o.kerf_mm = 0.2;
+  const PieceCutOptions o = thin_shell_options();
   std::vector<int> four(m.triangles.size()), three(m.triangles.size());
   for (std::size_t f = 0; f < four.size(); ++f) {
     const double x = centroid(m, f).x();

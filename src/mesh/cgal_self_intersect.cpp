@@ -51,6 +51,15 @@ Eigen::Vector3d meeting_point(const Mesh& sm, Face a, Face b) {
   for (const auto& p : corners) sum += Eigen::Vector3d(p.x(), p.y(), p.z());
   return sum / static_cast<double>(corners.size());
 }
+// CGAL's crossing face pairs of `mesh` (converted into `sm`), without the (f, f) of a zero-area
+// face: that is a degeneracy, not an intersection. Nothing when it is not a halfedge mesh.
+std::optional<std::vector<std::pair<Face, Face>>> face_pairs(const TriangleMesh& mesh, Mesh& sm, std::vector<int>& triangle_of_face) {
+  if (!cgal::to_surface_mesh(mesh, sm, &triangle_of_face)) return std::nullopt;
+  std::vector<std::pair<Face, Face>> pairs;
+  PMP::self_intersections(sm, std::back_inserter(pairs));
+  std::erase_if(pairs, [](const std::pair<Face, Face>& p) { return p.first == p.second; });
+  return pairs;
+}
 }  // namespace
 
 std::optional<std::size_t> count_self_intersections(const TriangleMesh& mesh, std::vector<SelfIntersection>* examples,
@@ -58,11 +67,9 @@ std::optional<std::size_t> count_self_intersections(const TriangleMesh& mesh, st
   if (examples) examples->clear();
   Mesh sm;
   std::vector<int> triangle_of_face;
-  if (!cgal::to_surface_mesh(mesh, sm, &triangle_of_face)) return std::nullopt;
-  std::vector<std::pair<Face, Face>> pairs;
-  PMP::self_intersections(sm, std::back_inserter(pairs));
-  // A zero-area face comes as the pair (f, f): that is a degeneracy, not an intersection.
-  std::erase_if(pairs, [](const std::pair<Face, Face>& p) { return p.first == p.second; });
+  const auto found = face_pairs(mesh, sm, triangle_of_face);
+  if (!found) return std::nullopt;
+  const std::vector<std::pair<Face, Face>>& pairs = *found;
   if (examples) {
     std::vector<std::pair<std::array<int, 2>, std::pair<Face, Face>>> indexed;
     indexed.reserve(pairs.size());
@@ -83,11 +90,9 @@ std::optional<std::size_t> crossing_pairs(const TriangleMesh& mesh, std::vector<
   pairs.clear();
   Mesh sm;
   std::vector<int> triangle_of_face;
-  if (!cgal::to_surface_mesh(mesh, sm, &triangle_of_face)) return std::nullopt;
-  std::vector<std::pair<Face, Face>> faces;
-  PMP::self_intersections(sm, std::back_inserter(faces));
-  for (const auto& [a, b] : faces) {
-    if (a == b) continue;  // a zero-area face (see count_self_intersections)
+  const auto faces = face_pairs(mesh, sm, triangle_of_face);
+  if (!faces) return std::nullopt;
+  for (const auto& [a, b] : *faces) {
     const int ta = triangle_of_face[a.idx()], tb = triangle_of_face[b.idx()];
     pairs.push_back({std::min(ta, tb), std::max(ta, tb)});
   }
