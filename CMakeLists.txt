@@ -31,6 +31,16 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MAXFLOW REQUIRED IMPORTED_TARGET maxflow)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)  # the tests read the 3MF back
 pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
+# The programs' allocator (not the library's: a program chooses its own): gperftools' tcmalloc.
+# glibc's malloc slows down as a build's heap fragments around what it keeps (the cut's band, the
+# caches): rocker-arm at 400 mm spent 18 % of its CPU samples in malloc and free, the peg stage
+# 29 -> 44 s once the band was kept; with tcmalloc the build takes 0.84 of the time
+# (docs/benchmarks.md). Linked past --as-needed: nothing calls it by name, it replaces malloc.
+pkg_check_modules(TCMALLOC REQUIRED libtcmalloc_minimal)
+find_library(TCMALLOC_LIBRARY NAMES ${TCMALLOC_LIBRARIES} HINTS ${TCMALLOC_LIBRARY_DIRS} REQUIRED)
+function(zomefab_use_tcmalloc target)
+  target_link_libraries(${target} PRIVATE "-Wl,--push-state,--no-as-needed" ${TCMALLOC_LIBRARY} "-Wl,--pop-state")
+endfunction()
 
 # libFuzzer targets for the readers of untrusted input (fuzz/, scripts/fuzz.sh): clang only, in a
 # build folder of their own. Off by default: the normal build and CI neither need nor see them.

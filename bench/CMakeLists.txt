@@ -1,5 +1,6 @@
 add_executable(zomefab_bench bench_main.cpp bench_anneal.cpp bench_graph_cut.cpp bench_boolean.cpp bench_simplify.cpp)
 target_link_libraries(zomefab_bench PRIVATE zomefab_core benchmark::benchmark)
+zomefab_use_tcmalloc(zomefab_bench)
 target_compile_definitions(zomefab_bench PRIVATE ZOMEFAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 
 # The generated models of the robustness corpus (scripts/corpus.py --generated).

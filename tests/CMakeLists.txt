@@ -43,6 +43,7 @@ add_executable(zomefab_tests
 )
 target_include_directories(zomefab_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_tests PRIVATE zomefab_core GTest::gtest_main pugixml::pugixml PkgConfig::LIBZIP)
+zomefab_use_tcmalloc(zomefab_tests)
 target_compile_definitions(zomefab_tests PRIVATE
   ZOMEFAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   ZOMEFAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
