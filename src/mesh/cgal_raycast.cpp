@@ -2,9 +2,11 @@
 // the surface. One CGAL translation unit.
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Simple_cartesian.h>
 
+#include <boost/iterator/counting_iterator.hpp>
+
+#include <array>
 #include <limits>
 #include <vector>
 
@@ -16,24 +18,50 @@ namespace {
 using K = CGAL::Simple_cartesian<double>;
 using Point = K::Point_3;
 using Triangle = K::Triangle_3;
-using Iterator = std::vector<Triangle>::const_iterator;
-using Primitive = CGAL::AABB_triangle_primitive<K, Iterator>;
-using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+
+// The points and corners a tree's primitives index (the tree's shared data).
+struct Soup {
+  std::vector<Point> points;
+  std::vector<std::array<int, 3>> corners;
+};
+
+// A triangle by its index into a Soup: 4 bytes a primitive, the triangle made when a query asks
+// for it. CGAL's AABB_triangle_primitive over a vector of Triangle_3 held 72 bytes a triangle
+// for the copy and 8 for the iterator; with the tree's 64-byte nodes that was about 150 bytes
+// a triangle, half of the order search's memory at 600 mm (tcmalloc's heap sample of spot at
+// 600 mm: ray trees 1.68 of 3.38 GB). Its reference point is the first corner, as that
+// primitive's was, so the tree is built the same and answers the same.
+struct IndexedTriangle {
+  using Id = int;
+  using Point = K::Point_3;
+  using Datum = K::Triangle_3;
+  using Shared_data = const Soup*;
+  Id index = 0;
+  IndexedTriangle() = default;
+  explicit IndexedTriangle(int i) : index(i) {}
+  IndexedTriangle(boost::counting_iterator<int> it, const Soup*) : index(*it) {}
+  Id id() const { return index; }
+  Datum datum(const Soup* s) const {
+    const auto& c = s->corners[static_cast<std::size_t>(index)];
+    return Datum(s->points[static_cast<std::size_t>(c[0])], s->points[static_cast<std::size_t>(c[1])], s->points[static_cast<std::size_t>(c[2])]);
+  }
+  Point reference_point(const Soup* s) const { return s->points[static_cast<std::size_t>(s->corners[static_cast<std::size_t>(index)][0])]; }
+  static Shared_data construct_shared_data(const Soup* s) { return s; }
+};
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, IndexedTriangle>>;
 }  // namespace
 
 struct SurfaceRaycaster::Impl {
-  std::vector<Triangle> triangles;
+  Soup soup;  // the tree points into it: Impl is never moved (held by unique_ptr)
   Tree tree;
 };
 
 SurfaceRaycaster::SurfaceRaycaster(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
-  const auto P = [&](int i) {
-    const Eigen::Vector3d& v = mesh.vertices[static_cast<std::size_t>(i)];
-    return Point(v.x(), v.y(), v.z());
-  };
-  impl_->triangles.reserve(mesh.triangles.size());
-  for (const auto& t : mesh.triangles) impl_->triangles.emplace_back(P(t[0]), P(t[1]), P(t[2]));
-  impl_->tree.insert(impl_->triangles.begin(), impl_->triangles.end());
+  Soup& s = impl_->soup;
+  s.points.reserve(mesh.vertices.size());
+  for (const Eigen::Vector3d& v : mesh.vertices) s.points.emplace_back(v.x(), v.y(), v.z());
+  s.corners.assign(mesh.triangles.begin(), mesh.triangles.end());
+  impl_->tree.insert(boost::counting_iterator<int>(0), boost::counting_iterator<int>(static_cast<int>(s.corners.size())), &s);
   impl_->tree.build();
 }
 
@@ -48,12 +76,11 @@ std::optional<SurfaceRaycaster::Hit> SurfaceRaycaster::first_hit(const Eigen::Ve
   const Point* p = boost::get<Point>(&hit->first);
   if (!p) return std::nullopt;  // the ray runs inside a triangle's plane: no clean hit
   const Eigen::Vector3d q(p->x(), p->y(), p->z());
-  const Triangle& tri = *hit->second;
+  const int index = hit->second;
+  const Triangle tri = IndexedTriangle(index).datum(&impl_->soup);
   const K::Vector_3 n = CGAL::cross_product(tri[1] - tri[0], tri[2] - tri[0]);
   Eigen::Vector3d nn(n.x(), n.y(), n.z());
   if (nn.norm() > 0) nn.normalize();
-  // The primitive's id is its iterator into `triangles`, which follows the mesh's order.
-  const int index = static_cast<int>(hit->second - impl_->triangles.cbegin());
   return Hit{(q - o).dot(d), q, nn, index};
 }
 
