@@ -42,6 +42,9 @@ class SurfaceRaycaster {
     int triangle = -1;         // index of the triangle hit in the mesh given to the constructor
   };
   std::optional<Hit> first_hit(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir) const;
+  // The first hit among the triangles [first, end) only (one part of a mesh made of several
+  // concatenated, without a tree of its own).
+  std::optional<Hit> first_hit_among(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir, int first, int end) const;
 
  private:
   struct Impl;

@@ -13,6 +13,7 @@
 #include <memory>
 #include <set>
 #include <tuple>
+#include <optional>
 #include <unordered_map>
 
 #include "connect/fuse_cache.hpp"
@@ -80,13 +81,21 @@ Result<TriangleMesh> fuse_whole(const FuseInput& in, const PegPlanner& planner, 
 
 // A mesh with what the sweep tests need of it, named by its content: the same triangles give
 // the same name, so a test is run once however often a piece goes back to a solid it had.
+// A bare piece is the caller's mesh, which outlives the search (`borrowed`); a solid is copied,
+// since the search replaces the plan's solids as it keeps changes.
 struct Swept {
-  TriangleMesh mesh;
+  std::optional<TriangleMesh> copy;
+  const TriangleMesh* mesh = nullptr;
   Eigen::AlignedBox3d box;
   std::unique_ptr<SurfaceRaycaster> rays;
   int stride = 1;  // for sampled tests
   std::uint64_t name = 0;
-  Swept(const TriangleMesh& m, int samples) : mesh(m), rays(std::make_unique<SurfaceRaycaster>(m)) {
+  enum Hold { kCopy, kBorrow };
+  Swept(const Swept&) = delete;  // `mesh` may point into `copy`
+  Swept& operator=(const Swept&) = delete;
+  Swept(const TriangleMesh& m, int samples, Hold hold = kCopy) : rays(std::make_unique<SurfaceRaycaster>(m)) {
+    if (hold == kCopy) copy = m;
+    mesh = copy ? &*copy : &m;
     for (const auto& v : m.vertices) box.extend(v);
     stride = std::max<int>(1, static_cast<int>(m.vertices.size()) / std::max(1, samples));
     name = mesh_content_name(m);
@@ -106,7 +115,7 @@ class Blocking {
            SweepTestCache& cache)
       : frame_(frame), samples_(samples), bare_(bare.size()), solid_(solids.size()), cache_(cache) {
     tbb::parallel_for(std::size_t{0}, bare.size(), [&](std::size_t i) {
-      bare_[i] = std::make_shared<const Swept>(bare[i], samples);
+      bare_[i] = std::make_shared<const Swept>(bare[i], samples, Swept::kBorrow);
       solid_[i] = bare_[i]->name == mesh_content_name(solids[i]) ? bare_[i] : std::make_shared<const Swept>(solids[i], samples);
     });
   }
@@ -143,7 +152,7 @@ class Blocking {
     tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t k) {
       const Swept& m = *meshes[k].first;
       const Swept& s = *meshes[k].second;
-      hit[k] = sweep_blocked(m.mesh, m.box, *m.rays, dir(todo[k].dir), s.mesh, s.box, *s.rays, exact ? 1 : std::max(m.stride, s.stride), true).rays > 0;
+      hit[k] = sweep_blocked(*m.mesh, m.box, *m.rays, dir(todo[k].dir), *s.mesh, s.box, *s.rays, exact ? 1 : std::max(m.stride, s.stride), true).rays > 0;
     });
     for (std::size_t k = 0; k < todo.size(); ++k) cache_.store(todo[k], hit[k] != 0);
     tests_ += todo.size();

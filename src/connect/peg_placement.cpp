@@ -47,11 +47,13 @@ TriangleMesh peg_solid(const Frame& frame, const Peg& g, const PegShapeOptions& 
 struct AllPieces {
   TriangleMesh mesh;                // every piece, one mesh
   std::vector<int> piece_of_triangle;
+  std::vector<int> first_triangle;  // piece p's triangles are [first_triangle[p], first_triangle[p + 1])
 };
 
 AllPieces concatenate(const std::vector<TriangleMesh>& pieces) {
   AllPieces all;
   for (std::size_t p = 0; p < pieces.size(); ++p) {
+    all.first_triangle.push_back(static_cast<int>(all.mesh.triangles.size()));
     const int base = static_cast<int>(all.mesh.vertices.size());
     all.mesh.vertices.insert(all.mesh.vertices.end(), pieces[p].vertices.begin(), pieces[p].vertices.end());
     for (const auto& t : pieces[p].triangles) {
@@ -59,6 +61,7 @@ AllPieces concatenate(const std::vector<TriangleMesh>& pieces) {
       all.piece_of_triangle.push_back(static_cast<int>(p));
     }
   }
+  all.first_triangle.push_back(static_cast<int>(all.mesh.triangles.size()));
   return all;
 }
 
@@ -85,15 +88,16 @@ struct Context {
   const std::vector<TriangleMesh>& pieces;
   const ConnectOptions& o;
   AllPieces all;
+  // One tree for every piece: a ray within one piece asks it for that piece's triangles only
+  // (first_hit_among), where a tree per piece held the triangles twice.
   SurfaceRaycaster all_rays;
-  std::vector<SurfaceRaycaster> piece_rays;
   std::vector<TriangleBoxes> piece_triangles;  // for the pegs' test against neighbours
   CollisionIndex frame_parts;
   std::vector<std::uint64_t> used;  // per ball: holes taken by struts
   std::vector<std::vector<int>> struts_of_ball;
   Context(const Frame& f, const std::vector<TriangleMesh>& p, const ConnectOptions& opt)
       : frame(f), pieces(p), o(opt), all(concatenate(p)), all_rays(all.mesh), frame_parts(24.0, opt.frame_clearance_mm) {
-    for (const auto& m : p) piece_rays.emplace_back(m), piece_triangles.emplace_back(m);
+    for (const auto& m : p) piece_triangles.emplace_back(m);
     const int nb = static_cast<int>(f.balls.size());
     for (int i = 0; i < nb; ++i) frame_parts.insert(i, ball_shape(f, i));
     for (int s = 0; s < static_cast<int>(f.struts.size()); ++s) frame_parts.insert(nb + s, strut_shape(f, s));
@@ -139,9 +143,9 @@ std::optional<Peg> try_peg(const Context& cx, int piece, int ball, int hole_inde
   // stop short of the shell on one side or break through it on the other, so each corner of the
   // boss's last ring gets its own height: sink_mm into the shell where its own line meets it
   // (less where the shell is thin).
-  const SurfaceRaycaster& own = cx.piece_rays[static_cast<std::size_t>(piece)];
+  const int own_first = cx.all.first_triangle[static_cast<std::size_t>(piece)], own_end = cx.all.first_triangle[static_cast<std::size_t>(piece) + 1];
   const auto exit_at = [&](const Eigen::Vector3d& origin, double entry_t) -> std::optional<double> {
-    const auto exit = own.first_hit(origin + (entry_t + 1e-4) * u, u);
+    const auto exit = cx.all_rays.first_hit_among(origin + (entry_t + 1e-4) * u, u, own_first, own_end);
     if (!exit || exit->normal.dot(u) <= 0) return std::nullopt;
     return entry_t + 1e-4 + exit->t;
   };

@@ -69,19 +69,30 @@ SurfaceRaycaster::~SurfaceRaycaster() = default;
 SurfaceRaycaster::SurfaceRaycaster(SurfaceRaycaster&&) noexcept = default;
 SurfaceRaycaster& SurfaceRaycaster::operator=(SurfaceRaycaster&&) noexcept = default;
 
-std::optional<SurfaceRaycaster::Hit> SurfaceRaycaster::first_hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const {
+namespace {
+template <class Skip>
+std::optional<SurfaceRaycaster::Hit> first_hit_of(const Tree& tree, const Soup& soup, const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Skip& skip) {
   const K::Ray_3 ray(Point(o.x(), o.y(), o.z()), K::Vector_3(d.x(), d.y(), d.z()));
-  const auto hit = impl_->tree.first_intersection(ray);
+  const auto hit = tree.first_intersection(ray, skip);
   if (!hit) return std::nullopt;
   const Point* p = boost::get<Point>(&hit->first);
   if (!p) return std::nullopt;  // the ray runs inside a triangle's plane: no clean hit
   const Eigen::Vector3d q(p->x(), p->y(), p->z());
   const int index = hit->second;
-  const Triangle tri = IndexedTriangle(index).datum(&impl_->soup);
+  const Triangle tri = IndexedTriangle(index).datum(&soup);
   const K::Vector_3 n = CGAL::cross_product(tri[1] - tri[0], tri[2] - tri[0]);
   Eigen::Vector3d nn(n.x(), n.y(), n.z());
   if (nn.norm() > 0) nn.normalize();
-  return Hit{(q - o).dot(d), q, nn, index};
+  return SurfaceRaycaster::Hit{(q - o).dot(d), q, nn, index};
+}
+}  // namespace
+
+std::optional<SurfaceRaycaster::Hit> SurfaceRaycaster::first_hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d) const {
+  return first_hit_of(impl_->tree, impl_->soup, o, d, [](int) { return false; });
+}
+
+std::optional<SurfaceRaycaster::Hit> SurfaceRaycaster::first_hit_among(const Eigen::Vector3d& o, const Eigen::Vector3d& d, int first, int end) const {
+  return first_hit_of(impl_->tree, impl_->soup, o, d, [first, end](int id) { return id < first || id >= end; });
 }
 
 }  // namespace zomefab
