@@ -237,6 +237,36 @@ TEST(Partition, RaycastHitNamesTheTriangleHit) {
   }
 }
 
+// Two boxes in one mesh, one behind the other along x: a ray from inside the first meets its
+// far wall at x = 10; asked for the second box's triangles only, the same ray meets the second
+// box's near wall at x = 20; asked for a range holding neither, nothing.
+TEST(Partition, RaycastAmongSomeTrianglesSeesOnlyThose) {
+  TriangleMesh m = test::make_box({0, 0, 0}, {10, 10, 10});
+  const int first_end = static_cast<int>(m.triangles.size());
+  const TriangleMesh b = test::make_box({20, 0, 0}, {30, 10, 10});
+  const int base = static_cast<int>(m.vertices.size());
+  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (const auto& t : b.triangles) m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  const int all = static_cast<int>(m.triangles.size());
+  const SurfaceRaycaster rays(m);
+  const Eigen::Vector3d o(5, 4.3, 5.7), x(1, 0, 0);
+  const auto near = rays.first_hit(o, x);
+  ASSERT_TRUE(near);
+  EXPECT_NEAR(near->point.x(), 10, 1e-12);
+  EXPECT_LT(near->triangle, first_end);
+  const auto own = rays.first_hit_among(o, x, 0, first_end);
+  ASSERT_TRUE(own);
+  EXPECT_EQ(own->triangle, near->triangle);
+  const auto second = rays.first_hit_among(o, x, first_end, all);
+  ASSERT_TRUE(second);
+  EXPECT_NEAR(second->point.x(), 20, 1e-12);
+  EXPECT_NEAR(second->t, 15, 1e-12);
+  EXPECT_GE(second->triangle, first_end);
+  EXPECT_NEAR(second->normal.x(), -1, 1e-12);  // the second box's outward normal there
+  EXPECT_FALSE(rays.first_hit_among(o, x, 0, 0));
+  EXPECT_FALSE(rays.first_hit_among(o, -x, first_end, all));  // behind the ray
+}
+
 TEST(Partition, ModelLargerThanThePrinterYieldsPiecesThatFit) {
   const Eigen::Vector3d r(300, 200, 150);  // 600 × 400 × 300 mm
   const TriangleMesh m = test::make_ellipsoid({0, 0, 0}, r, 4);
