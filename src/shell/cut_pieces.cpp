@@ -655,18 +655,23 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     band_origin = band.origin;
 
     // Per voxel: its own label's value and (near a cut) the value of the label across it.
+    // 20 bytes, held for every band voxel at once (the voxel by its offset in its leaf, each
+    // leaf's list reserved to its voxel count): with its coordinate and a growing vector it was
+    // 32 bytes and up to twice that, 1.1 of the 2.4 GB at the peak of spot at 600 mm.
     struct Value {
-      openvdb::Coord ijk;
       int l1, l2;
       float v1, v2;
+      std::uint16_t offset;  // in the leaf (FloatLeaf::offsetToGlobalCoord)
       bool at_cut;  // within two voxels of either side of the cut: meshed without merging
     };
+    static_assert(sizeof(Value) == 20);
     std::vector<const FloatLeaf*> leaves;
     dist.getNodes(leaves);
     std::vector<std::vector<Value>> values(leaves.size());
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves.size()), [&](const tbb::blocked_range<std::size_t>& range) {
       openvdb::tree::ValueAccessor<const Int32Tree, false> cacc(closest), oacc(other);
       for (std::size_t li = range.begin(); li != range.end(); ++li) {
+        values[li].reserve(leaves[li]->onVoxelCount());
         for (auto it = leaves[li]->cbeginValueOn(); it; ++it) {
           const openvdb::Coord ijk = it.getCoord();
           const openvdb::Int32 k1 = cacc.getValue(ijk);
@@ -742,8 +747,8 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
           }
           if (l2 >= 0) r2 = kerf - r1;
           const bool at_cut = l2 >= 0 && r1 > -2 * h && r1 < kerf + 2 * h && s < 2 * h;
-          values[li].push_back({ijk, l1, l2, static_cast<float>(std::min(3 * h, std::max(s, r1))),
-                                static_cast<float>(std::min(3 * h, std::max(s, r2))), at_cut});
+          values[li].push_back({l1, l2, static_cast<float>(std::min(3 * h, std::max(s, r1))),
+                                static_cast<float>(std::min(3 * h, std::max(s, r2))), static_cast<std::uint16_t>(it.pos()), at_cut});
         }
       }
     });
@@ -763,13 +768,14 @@ Result<CutResult> cut_pieces(const TriangleMesh& outer_mm, const std::vector<int
     auto no_merge = std::make_shared<openvdb::BoolTree>(false);
     {
       openvdb::tree::ValueAccessor<openvdb::BoolTree> macc(*no_merge);
-      for (auto& leaf_values : values) {
-        for (const Value& v : leaf_values) {
-          acc[static_cast<std::size_t>(v.l1)].setValue(v.ijk, v.v1);
-          if (v.l2 >= 0) acc[static_cast<std::size_t>(v.l2)].setValue(v.ijk, v.v2);
-          if (v.at_cut) macc.setValueOn(v.ijk, true);
+      for (std::size_t li = 0; li < values.size(); ++li) {
+        for (const Value& v : values[li]) {
+          const openvdb::Coord ijk = leaves[li]->offsetToGlobalCoord(v.offset);
+          acc[static_cast<std::size_t>(v.l1)].setValue(ijk, v.v1);
+          if (v.l2 >= 0) acc[static_cast<std::size_t>(v.l2)].setValue(ijk, v.v2);
+          if (v.at_cut) macc.setValueOn(ijk, true);
         }
-        leaf_values = {};
+        values[li] = {};
       }
     }
     openvdb::tools::dilateActiveValues(*no_merge, 1, openvdb::tools::NN_FACE_EDGE_VERTEX);
