@@ -87,17 +87,25 @@ struct Context {
   const Frame& frame;
   const std::vector<TriangleMesh>& pieces;
   const ConnectOptions& o;
-  AllPieces all;
-  // One tree for every piece: a ray within one piece asks it for that piece's triangles only
-  // (first_hit_among), where a tree per piece held the triangles twice.
-  SurfaceRaycaster all_rays;
-  std::vector<TriangleBoxes> piece_triangles;  // for the pegs' test against neighbours
+  // What the candidate pegs are tested with, in PegPlanner's constructor only: dropped at its
+  // end, since the planner lives through the order search, where these were a third of the
+  // build's peak (spot at 1 m: 1.4 of 4.5 GB in tcmalloc's heap sample).
+  struct Queries {
+    AllPieces all;
+    // One tree for every piece: a ray within one piece asks it for that piece's triangles only
+    // (first_hit_among), where a tree per piece held the triangles twice.
+    SurfaceRaycaster all_rays;
+    std::vector<TriangleBoxes> piece_triangles;  // for the pegs' test against neighbours
+    explicit Queries(const std::vector<TriangleMesh>& p) : all(concatenate(p)), all_rays(all.mesh) {
+      for (const auto& m : p) piece_triangles.emplace_back(m);
+    }
+  };
+  std::unique_ptr<const Queries> q;
   CollisionIndex frame_parts;
   std::vector<std::uint64_t> used;  // per ball: holes taken by struts
   std::vector<std::vector<int>> struts_of_ball;
   Context(const Frame& f, const std::vector<TriangleMesh>& p, const ConnectOptions& opt)
-      : frame(f), pieces(p), o(opt), all(concatenate(p)), all_rays(all.mesh), frame_parts(24.0, opt.frame_clearance_mm) {
-    for (const auto& m : p) piece_triangles.emplace_back(m);
+      : frame(f), pieces(p), o(opt), q(std::make_unique<const Queries>(p)), frame_parts(24.0, opt.frame_clearance_mm) {
     const int nb = static_cast<int>(f.balls.size());
     for (int i = 0; i < nb; ++i) frame_parts.insert(i, ball_shape(f, i));
     for (int s = 0; s < static_cast<int>(f.struts.size()); ++s) frame_parts.insert(nb + s, strut_shape(f, s));
@@ -129,8 +137,8 @@ std::optional<Peg> try_peg(const Context& cx, int piece, int ball, int hole_inde
   const Eigen::Vector3d u = cx.frame.transform.direction_to_mm(h.unit);
   const HoleSection sec = hole_section(h.color);
   const PegShapeOptions& shape = cx.o.shape;
-  const auto first = cx.all_rays.first_hit(c, u);
-  if (!first || cx.all.piece_of_triangle[static_cast<std::size_t>(first->triangle)] != piece) return no(kOtherPiece);
+  const auto first = cx.q->all_rays.first_hit(c, u);
+  if (!first || cx.q->all.piece_of_triangle[static_cast<std::size_t>(first->triangle)] != piece) return no(kOtherPiece);
   if (first->normal.dot(u) >= 0) return no(kFromInside);  // met from inside: the ball is not under this piece
   const double cosine = -first->normal.dot(u);
   if (cosine < std::cos(cx.o.max_landing_angle_deg * kPi / 180)) return no(kGrazing);
@@ -143,9 +151,9 @@ std::optional<Peg> try_peg(const Context& cx, int piece, int ball, int hole_inde
   // stop short of the shell on one side or break through it on the other, so each corner of the
   // boss's last ring gets its own height: sink_mm into the shell where its own line meets it
   // (less where the shell is thin).
-  const int own_first = cx.all.first_triangle[static_cast<std::size_t>(piece)], own_end = cx.all.first_triangle[static_cast<std::size_t>(piece) + 1];
+  const int own_first = cx.q->all.first_triangle[static_cast<std::size_t>(piece)], own_end = cx.q->all.first_triangle[static_cast<std::size_t>(piece) + 1];
   const auto exit_at = [&](const Eigen::Vector3d& origin, double entry_t) -> std::optional<double> {
-    const auto exit = cx.all_rays.first_hit_among(origin + (entry_t + 1e-4) * u, u, own_first, own_end);
+    const auto exit = cx.q->all_rays.first_hit_among(origin + (entry_t + 1e-4) * u, u, own_first, own_end);
     if (!exit || exit->normal.dot(u) <= 0) return std::nullopt;
     return entry_t + 1e-4 + exit->t;
   };
@@ -157,8 +165,8 @@ std::optional<Peg> try_peg(const Context& cx, int piece, int ball, int hole_inde
   for (std::size_t k = probe.vertices.size() - corners; k < probe.vertices.size(); ++k) {
     const Eigen::Vector3d& v = probe.vertices[k];
     const Eigen::Vector3d origin = v - (v - c).dot(u) * u;  // the corner's line, from the ball's plane
-    const auto hit = cx.all_rays.first_hit(origin, u);
-    if (!hit || cx.all.piece_of_triangle[static_cast<std::size_t>(hit->triangle)] != piece || hit->normal.dot(u) >= 0) return no(kRim);
+    const auto hit = cx.q->all_rays.first_hit(origin, u);
+    if (!hit || cx.q->all.piece_of_triangle[static_cast<std::size_t>(hit->triangle)] != piece || hit->normal.dot(u) >= 0) return no(kRim);
     const auto out = exit_at(origin, hit->t);
     if (!out) return no(kRimWall);
     const double cos_k = std::max(0.2, -hit->normal.dot(u));
@@ -195,7 +203,7 @@ std::optional<Peg> try_peg(const Context& cx, int piece, int ball, int hole_inde
   const TriangleMesh solid = peg_solid(cx.frame, peg, shape);
   const Eigen::AlignedBox3d box = bounds(solid);
   for (std::size_t q = 0; q < cx.pieces.size(); ++q)
-    if (static_cast<int>(q) != piece && cx.piece_triangles[q].bounds().intersects(box) && cx.piece_triangles[q].meets(solid)) return no(kNeighbour);
+    if (static_cast<int>(q) != piece && cx.q->piece_triangles[q].bounds().intersects(box) && cx.q->piece_triangles[q].meets(solid)) return no(kNeighbour);
   return peg;
 }
 
@@ -312,9 +320,9 @@ PegPlanner::PegPlanner(const Frame& frame, const std::vector<TriangleMesh>& piec
     tbb::parallel_for(0, nb, [&](int b) {
       for (const Hole& h : holes()) {
         if ((cx.used[static_cast<std::size_t>(b)] >> h.index) & 1) continue;
-        const auto hit = cx.all_rays.first_hit(frame.ball_mm(b), frame.transform.direction_to_mm(h.unit));
+        const auto hit = cx.q->all_rays.first_hit(frame.ball_mm(b), frame.transform.direction_to_mm(h.unit));
         if (!hit) continue;
-        const int piece = cx.all.piece_of_triangle[static_cast<std::size_t>(hit->triangle)];
+        const int piece = cx.q->all.piece_of_triangle[static_cast<std::size_t>(hit->triangle)];
         if (auto peg = try_peg(cx, piece, b, h.index)) per_ball[static_cast<std::size_t>(b)].emplace_back(piece, *peg);
       }
     });
@@ -322,6 +330,7 @@ PegPlanner::PegPlanner(const Frame& frame, const std::vector<TriangleMesh>& piec
       for (const auto& [piece, p] : per_ball[static_cast<std::size_t>(b)])
         m.fits[static_cast<std::size_t>(piece)][static_cast<std::size_t>(p.hole)].push_back(p);
   }
+  m.cx.q.reset();  // no peg is tested after this (Context::Queries)
   // Which directions let each piece come in without touching the frame (sampled vertices).
   m.sweep_free.assign(static_cast<std::size_t>(n), std::vector<char>(kHoleCount, 0));
   tbb::parallel_for(0, kHoleCount, [&](int d) {
