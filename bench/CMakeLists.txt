@@ -10,3 +10,7 @@ target_link_libraries(zomefab_shapes PRIVATE zomefab_core OpenVDB::openvdb TBB::
 # The generated corpus models must come out closed, manifold and usable (one part each but the two-part pair and plinth) (the program
 # says which is not and exits 1): a winding slip in a primitive is caught here, not in a corpus run.
 add_test(NAME CorpusShapes.GeneratedModelsAreUsable COMMAND zomefab_shapes ${CMAKE_CURRENT_BINARY_DIR}/generated_shapes)
+
+# What a build holds live as it grows (bench/heap_profile.sh; docs/benchmarks.md has what it found).
+add_library(zomefab_heap_sampler SHARED heap_sampler.cpp)
+target_link_libraries(zomefab_heap_sampler PRIVATE ${TCMALLOC_LIBRARY})
