@@ -78,8 +78,8 @@ struct BuildJobOptions {
   bool lean_cuts = false;
   SeamOptions seams;              // refinement and seam smoothing (max_edge_mm 0, rounds 0: off)
   // Memory the build may use, MB; 0 = 85 % of the machine's physical memory. The cut's band
-  // (kCutBytesPerVoxel per band voxel; the largest user up to 1 m, not at 2 m, where the order
-  // search held more: docs/design.md) is sized to it before any work is done: a model whose band
+  // (kCutBytesPerVoxel per band voxel; the largest user up to 1 m; at 2 m, with older code, the
+  // order search held more: docs/design.md) is sized to it before any work is done: a model whose band
   // cannot fit at the requested voxel is refused up front with the voxel that fits.
   double max_memory_mb = 0;
 };
