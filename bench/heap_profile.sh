@@ -6,6 +6,7 @@
 #   bench/heap_profile.sh OUT_PREFIX build/zomefab build data/spot.obj --height 600 -o /tmp/x --no-estimate -q
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+(($# >= 2)) || { echo "usage: bench/heap_profile.sh OUT_PREFIX PROGRAM [ARGS...]" >&2; exit 2; }
 prefix="$1"; shift
 sampler="$here/build/bench/libzomefab_heap_sampler.so"
 [[ -f "$sampler" ]] || { echo "heap_profile: $sampler is not built (ninja -C build)" >&2; exit 2; }

@@ -11,9 +11,9 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <tuple>
-#include <optional>
 #include <unordered_map>
 
 #include "connect/fuse_cache.hpp"
@@ -81,7 +81,7 @@ Result<TriangleMesh> fuse_whole(const FuseInput& in, const PegPlanner& planner, 
 
 // A mesh with what the sweep tests need of it, named by its content: the same triangles give
 // the same name, so a test is run once however often a piece goes back to a solid it had.
-// A bare piece is the caller's mesh, which outlives the search (`borrowed`); a solid is copied,
+// A bare piece is the caller's mesh, which outlives the search (kBorrow); a solid is copied,
 // since the search replaces the plan's solids as it keeps changes.
 struct Swept {
   std::optional<TriangleMesh> copy;
