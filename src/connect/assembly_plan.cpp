@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -93,12 +94,12 @@ struct Swept {
   enum Hold { kCopy, kBorrow };
   Swept(const Swept&) = delete;  // `mesh` may point into `copy`
   Swept& operator=(const Swept&) = delete;
-  Swept(const TriangleMesh& m, int samples, Hold hold = kCopy) : rays(std::make_unique<SurfaceRaycaster>(m)) {
+  // `content` is m's mesh_content_name.
+  Swept(const TriangleMesh& m, std::uint64_t content, int samples, Hold hold = kCopy) : rays(std::make_unique<SurfaceRaycaster>(m)), name(content) {
     if (hold == kCopy) copy = m;
     mesh = copy ? &*copy : &m;
     for (const auto& v : m.vertices) box.extend(v);
     stride = std::max<int>(1, static_cast<int>(m.vertices.size()) / std::max(1, samples));
-    name = mesh_content_name(m);
   }
 };
 
@@ -114,9 +115,11 @@ class Blocking {
   Blocking(const std::vector<TriangleMesh>& bare, const std::vector<TriangleMesh>& solids, const Frame& frame, int samples,
            SweepTestCache& cache)
       : frame_(frame), samples_(samples), bare_(bare.size()), solid_(solids.size()), cache_(cache) {
+    for (int d = 0; d < kHoleCount; ++d) holes_[static_cast<std::size_t>(d)] = push_direction(frame, d);
     tbb::parallel_for(std::size_t{0}, bare.size(), [&](std::size_t i) {
-      bare_[i] = std::make_shared<const Swept>(bare[i], samples, Swept::kBorrow);
-      solid_[i] = bare_[i]->name == mesh_content_name(solids[i]) ? bare_[i] : std::make_shared<const Swept>(solids[i], samples);
+      bare_[i] = std::make_shared<const Swept>(bare[i], mesh_content_name(bare[i]), samples, Swept::kBorrow);
+      const std::uint64_t name = mesh_content_name(solids[i]);
+      solid_[i] = bare_[i]->name == name ? bare_[i] : std::make_shared<const Swept>(solids[i], name, samples);
     });
   }
   // What solid_changed replaced, for restore.
@@ -128,12 +131,13 @@ class Blocking {
     Entries out{solid_[up]};
     const std::uint64_t name = mesh_content_name(m);
     if (name == solid_[up]->name) return out;
-    solid_[up] = name == bare_[up]->name ? bare_[up] : std::make_shared<const Swept>(m, samples_);
+    solid_[up] = name == bare_[up]->name ? bare_[up] : std::make_shared<const Swept>(m, name, samples_);
     return out;
   }
   // Undoes solid_changed(p, ...): p's old solid back.
   void restore(int p, Entries kept) { solid_[static_cast<std::size_t>(p)] = std::move(kept.old); }
-  Eigen::Vector3d dir(int d) const { return push_direction(frame_, d); }
+  // The searches ask for a hole's direction in every box test (n^2 per order at 2 m): kept.
+  Eigen::Vector3d dir(int d) const { return d >= 0 && d < kHoleCount ? holes_[static_cast<std::size_t>(d)] : push_direction(frame_, d); }
   // Whether i's box (bare, or with its pegs) swept along hole d meets j's (with its pegs).
   bool meet(int i, int d, int j, bool exact = false) const {
     return swept_boxes_meet((exact ? solid_ : bare_)[static_cast<std::size_t>(i)]->box, dir(d), solid_[static_cast<std::size_t>(j)]->box);
@@ -194,6 +198,7 @@ class Blocking {
     return {mover(std::get<0>(t), exact)->name, solid_[static_cast<std::size_t>(std::get<2>(t))]->name, std::get<1>(t), exact};
   }
   const Frame& frame_;
+  std::array<Eigen::Vector3d, kHoleCount> holes_;
   int samples_;
   std::vector<std::shared_ptr<const Swept>> bare_, solid_;
   SweepTestCache& cache_;
@@ -318,6 +323,9 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
   while (!plan.order.complete() && plan.direction_changes < max_direction_changes) {
     if (progress) progress("order", static_cast<double>(plan.order.order.size()) / n);
     const std::vector<int> unplaced = plan.order.unplaced;
+    std::vector<char> is_unplaced(static_cast<std::size_t>(n), 0);
+    for (int p : unplaced) is_unplaced[static_cast<std::size_t>(p)] = 1;
+    const auto both_unplaced = [&](int a, int b) { return is_unplaced[static_cast<std::size_t>(a)] && is_unplaced[static_cast<std::size_t>(b)]; };
     const std::vector<std::pair<int, int>> before_now = plan.order.before;
     std::vector<int> sub_of(static_cast<std::size_t>(n), -1);  // the subassembly a piece is in
     for (std::size_t k = 0; k < plan.order.subassemblies.size(); ++k)
@@ -326,37 +334,36 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
     // The unplaced pieces now in each one's way (exact).
     std::map<int, int> now;
     for (const auto& [a, b] : plan.order.before)
-      if (std::count(unplaced.begin(), unplaced.end(), a) && std::count(unplaced.begin(), unplaced.end(), b)) ++now[a];
+      if (both_unplaced(a, b)) ++now[a];
     // Candidate changes, screened with sampled sweeps of the bare piece.
     struct Candidate {
       int piece, dir, blockers;
     };
     std::vector<std::tuple<int, int, int>> tests;
+    struct Change {
+      int piece, dir;
+      std::size_t first, end;  // its tests
+    };
+    std::vector<Change> changes;
     for (int p : unplaced) {
       if (!single(p)) continue;  // a subassembly's pieces keep their common direction
       const PieceConnectors& pc = plan.connectors[static_cast<std::size_t>(p)];
       for (int d : pc.alternatives) {
         if (d == pc.direction_index || tried.count({p, d})) continue;
+        const std::size_t first = tests.size();
         for (int q : unplaced)
           if (q != p && plan.connectors[static_cast<std::size_t>(q)].direction_index >= 0 && blocking.meet(p, d, q)) tests.emplace_back(p, d, q);
+        changes.push_back({p, d, first, tests.size()});
       }
     }
     blocking.run(tests, false);
     std::vector<Candidate> cands;
-    for (int p : unplaced) {
-      if (!single(p)) continue;
-      const PieceConnectors& pc = plan.connectors[static_cast<std::size_t>(p)];
-      for (int d : pc.alternatives) {
-        if (d == pc.direction_index || tried.count({p, d})) continue;
-        int blockers = 0;
-        for (int q : unplaced)
-          if (q != p && plan.connectors[static_cast<std::size_t>(q)].direction_index >= 0 && blocking.meet(p, d, q) &&
-              blocking.blocked(p, d, q, false))
-            ++blockers;
-        // As many in its way as now can still break a cycle (another piece in the way instead of
-        // the one on the cycle): the exact order decides.
-        if (blockers <= now[p]) cands.push_back({p, d, blockers - now[p]});
-      }
+    for (const Change& c : changes) {
+      int blockers = 0;
+      for (std::size_t k = c.first; k < c.end; ++k) blockers += blocking.blocked(c.piece, c.dir, std::get<2>(tests[k]), false);
+      // As many in its way as now can still break a cycle (another piece in the way instead of
+      // the one on the cycle): the exact order decides.
+      if (blockers <= now[c.piece]) cands.push_back({c.piece, c.dir, blockers - now[c.piece]});
     }
     std::stable_sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.blockers < b.blockers; });
     if (std::getenv("ZOMEFAB_DEBUG_ORDER")) {
@@ -471,7 +478,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
     const auto node = [&](int p) { return single(p) ? p : n + sub_of[static_cast<std::size_t>(p)]; };
     std::set<std::pair<int, int>> node_before;
     for (const auto& [a, b] : before_now)
-      if (node(a) != node(b) && std::count(unplaced.begin(), unplaced.end(), a) && std::count(unplaced.begin(), unplaced.end(), b))
+      if (node(a) != node(b) && both_unplaced(a, b))
         node_before.insert({node(a), node(b)});
     const auto directions_of = [&](int p) {
       const PieceConnectors& pc = plan.connectors[static_cast<std::size_t>(p)];
@@ -558,9 +565,9 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
     std::vector<int> sub_of(static_cast<std::size_t>(n), -1);
     for (std::size_t k = 0; k < plan.order.subassemblies.size(); ++k)
       for (int p : plan.order.subassemblies[k].pieces) sub_of[static_cast<std::size_t>(p)] = static_cast<int>(k);
-    // Whether the pieces `moving` (a piece, or a subassembly's), along hole d, pass every piece
-    // still there but themselves (exact sweeps).
-    const auto free_along = [&](const std::vector<int>& moving, int d) {
+    // The pieces still there but `moving` (a piece, or a subassembly's) that stand in its way
+    // along hole d (exact sweeps); it is free to go when there are none.
+    const auto blockers = [&](const std::vector<int>& moving, int d) {
       std::vector<std::tuple<int, int, int>> tests;
       for (int p : moving)
         for (int q = 0; q < n; ++q)
@@ -568,10 +575,22 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
               plan.connectors[static_cast<std::size_t>(q)].direction_index >= 0 && blocking.meet(p, d, q, true))
             tests.emplace_back(p, d, q);
       blocking.run(tests, true);
+      std::vector<int> by;
       for (const auto& [p, dd, q] : tests)
-        if (blocking.blocked(p, dd, q, true)) return false;
-      return true;
+        if (blocking.blocked(p, dd, q, true)) by.push_back(q);
+      return by;
     };
+    const auto free_along = [&](const std::vector<int>& moving, int d) { return blockers(moving, d).empty(); };
+    // Step 1 below asks every piece left whether it can go as it is, once for each piece taken:
+    // n^2 box tests each time (at 2 m, 1,200 pieces, most of the build's time). While no solid,
+    // direction or subassembly changes (steps 2-4 run only when step 1 took none), the pieces in
+    // a piece's way only leave: its blockers are found once and then checked against `gone`.
+    struct Waiting {
+      int epoch = -1, dir = -1;
+      std::vector<int> by;
+    };
+    std::vector<Waiting> waiting(static_cast<std::size_t>(n));
+    int epoch = 0;
     const auto members = [&](int p) {
       return sub_of[static_cast<std::size_t>(p)] < 0 ? std::vector<int>{p} : plan.order.subassemblies[static_cast<std::size_t>(sub_of[static_cast<std::size_t>(p)])].pieces;
     };
@@ -607,11 +626,17 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
       if (progress) progress("order", static_cast<double>(n - static_cast<int>(rest.size())) / n);
       bool took = false;
       // 1. As it is.
-      for (int p : rest)
-        if (plan.connectors[static_cast<std::size_t>(p)].direction_index >= 0 && free_along(members(p), plan.connectors[static_cast<std::size_t>(p)].direction_index)) {
+      for (int p : rest) {
+        const int d = plan.connectors[static_cast<std::size_t>(p)].direction_index;
+        if (d < 0) continue;
+        Waiting& w = waiting[static_cast<std::size_t>(p)];
+        if (w.epoch != epoch || w.dir != d) w = {epoch, d, blockers(members(p), d)};
+        if (std::all_of(w.by.begin(), w.by.end(), [&](int q) { return gone[static_cast<std::size_t>(q)] != 0; })) {
           take(p), took = true;
           break;
         }
+      }
+      if (!took) ++epoch;  // steps 2-4 may change solids, directions and subassemblies
       // 2. Another direction, pegs chosen anew (a glued piece: another direction).
       for (std::size_t k = 0; !took && k < rest.size(); ++k) {
         const int p = rest[k];
