@@ -31,6 +31,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MAXFLOW REQUIRED IMPORTED_TARGET maxflow)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)  # the tests read the 3MF back
 pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)  # meshes named by content (fuse_cache.hpp)
 # The programs' allocator (not the library's: a program chooses its own): gperftools' tcmalloc.
 # glibc's malloc slows down as a build's heap fragments around what it keeps (the cut's band, the
 # caches): rocker-arm at 400 mm spent 18 % of its CPU samples in malloc and free, the peg stage

@@ -12,7 +12,7 @@ packages=(
   libopenvdb-dev libtbb-dev libblosc-dev zlib1g-dev libboost-iostreams-dev
   libmaxflow-dev libeigen3-dev libzip-dev lib3mf-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libpugixml-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libgoogle-perftools-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libgoogle-perftools-dev libxxhash-dev
   prusa-slicer
   chromium libjs-three
 )

@@ -83,5 +83,5 @@ target_include_directories(zomefab_core
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(zomefab_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
-  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb OpenVDB::openvdb PkgConfig::MAXFLOW PkgConfig::LIB3MF ZLIB::ZLIB)
+  PRIVATE CGAL::CGAL pugixml::pugixml TBB::tbb OpenVDB::openvdb PkgConfig::MAXFLOW PkgConfig::LIB3MF PkgConfig::XXHASH ZLIB::ZLIB)
 target_compile_options(zomefab_core PRIVATE -Wall -Wextra)

@@ -1,6 +1,9 @@
 // FuseCache (fuse_cache.hpp): unions of pieces and pegs, by name.
 #include "connect/fuse_cache.hpp"
 
+#include <xxhash.h>
+
+#include <array>
 #include <cstring>
 
 namespace zomefab {
@@ -19,17 +22,14 @@ std::size_t bytes_of(const Result<TriangleMesh>& r) {
 }  // namespace
 
 std::uint64_t mesh_content_name(const TriangleMesh& m) {
-  // FNV-1a over the vertices' bits, the triangles and the two counts.
-  std::uint64_t h = 1469598103934665603ull;
-  const auto mix = [&h](const void* data, std::size_t bytes) {
-    const auto* c = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ c[i]) * 1099511628211ull;
-  };
-  for (const auto& v : m.vertices) mix(v.data(), 3 * sizeof(double));
-  for (const auto& t : m.triangles) mix(t.data(), 3 * sizeof(int));
-  const std::size_t sizes[2] = {m.vertices.size(), m.triangles.size()};
-  mix(sizes, sizeof sizes);
-  return h;
+  // XXH3 over the vertices' bits, then the triangles, then the two counts. The order search names
+  // every solid it tries (max-planck at 1 m: 12,896 trials, a fused piece some MB each); a
+  // byte-at-a-time FNV-1a took 6 % of that build's CPU samples, all on the search's one thread.
+  static_assert(sizeof(Eigen::Vector3d) == 3 * sizeof(double) && sizeof(std::array<int, 3>) == 3 * sizeof(int));
+  std::uint64_t h = XXH3_64bits(m.vertices.data(), m.vertices.size() * sizeof(Eigen::Vector3d));
+  h = XXH3_64bits_withSeed(m.triangles.data(), m.triangles.size() * sizeof(std::array<int, 3>), h);
+  const std::uint64_t sizes[2] = {m.vertices.size(), m.triangles.size()};
+  return XXH3_64bits_withSeed(sizes, sizeof sizes, h);
 }
 
 std::string FuseCache::key(std::uint64_t piece, const std::vector<Peg>& pegs) {

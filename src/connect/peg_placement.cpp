@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <numeric>
 
 #include "connect/sweep_grid.hpp"
@@ -260,6 +261,10 @@ struct PegPlanner::Impl {
   std::vector<std::vector<std::vector<Peg>>> fits;
   // sweep_free[piece][hole]: the piece can come in along that direction without touching the frame.
   std::vector<std::vector<char>> sweep_free;
+  // The frame seen along each hole's direction, at the options' clearance: built once, since
+  // glue_only sweeps all 62 for every piece it is asked about (at 1 m, building them per call
+  // was 3 % of a build's CPU samples).
+  std::vector<std::unique_ptr<const FrameSweepGrid>> hole_grids;
   std::vector<double> area;
   Impl(const Frame& f, const std::vector<TriangleMesh>& p, const ConnectOptions& o) : cx(f, p, o) {}
 
@@ -333,11 +338,10 @@ PegPlanner::PegPlanner(const Frame& frame, const std::vector<TriangleMesh>& piec
   m.cx.q.reset();  // no peg is tested after this (Context::Queries)
   // Which directions let each piece come in without touching the frame (sampled vertices).
   m.sweep_free.assign(static_cast<std::size_t>(n), std::vector<char>(kHoleCount, 0));
+  m.hole_grids.resize(kHoleCount);
   tbb::parallel_for(0, kHoleCount, [&](int d) {
-    bool any = false;
-    for (int p = 0; p < n; ++p) any = any || !m.fits[static_cast<std::size_t>(p)][static_cast<std::size_t>(d)].empty();
-    if (!any) return;
-    const FrameSweepGrid grid(frame, frame.transform.direction_to_mm(hole(d).unit), o.frame_clearance_mm);
+    m.hole_grids[static_cast<std::size_t>(d)] = std::make_unique<const FrameSweepGrid>(frame, frame.transform.direction_to_mm(hole(d).unit), o.frame_clearance_mm);
+    const FrameSweepGrid& grid = *m.hole_grids[static_cast<std::size_t>(d)];
     for (int p = 0; p < n; ++p) {
       const auto& f = m.fits[static_cast<std::size_t>(p)][static_cast<std::size_t>(d)];
       if (f.empty()) continue;
@@ -454,7 +458,7 @@ PieceConnectors PegPlanner::glue_only(int piece) const {
   std::vector<std::pair<double, int>> free;
   for (int d = 0; d < kHoleCount; ++d) {
     const Eigen::Vector3d dir = m.cx.frame.transform.direction_to_mm(hole(d).unit);
-    if (!sweep_frame_hits(m.cx.frame, mesh, dir, {}, m.cx.o.frame_clearance_mm, stride).empty()) continue;
+    if (!m.hole_grids[static_cast<std::size_t>(d)]->hits(mesh, {}, stride).empty()) continue;
     free.emplace_back(-dir.dot(out), d);
   }
   if (free.empty()) {
