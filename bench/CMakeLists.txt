@@ -1,5 +1,6 @@
-add_executable(zomefab_bench bench_main.cpp bench_anneal.cpp bench_graph_cut.cpp bench_boolean.cpp bench_simplify.cpp)
+add_executable(zomefab_bench bench_main.cpp bench_anneal.cpp bench_graph_cut.cpp bench_boolean.cpp bench_simplify.cpp bench_queries.cpp)
 target_link_libraries(zomefab_bench PRIVATE zomefab_core benchmark::benchmark)
+target_include_directories(zomefab_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)  # connect/fuse_cache.hpp
 zomefab_use_tcmalloc(zomefab_bench)
 target_compile_definitions(zomefab_bench PRIVATE ZOMEFAB_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 
