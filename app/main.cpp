@@ -215,7 +215,7 @@ int run_frame(FrameArgs& a) {
   progress.done();
   if (!result) return fail(result.error());
 
-  auto written = write_folder(a.out, a.force, result->files, false, [&](std::string_view s) { progress.stage(s); });
+  auto written = write_folder(a.out, a.force, std::move(result->files), false, [&](std::string_view s) { progress.stage(s); });
   if (!written) return fail(written.error());
   for (const auto& w : result->model.read_warnings) fmt::print(stderr, "zomefab: warning: {}\n", w);
 
@@ -338,9 +338,10 @@ int run_build(BuildArgs& b) {
     progress.done();
     if (!r) return r.error();
     fab = std::move(*r);
-    return fab->files;
+    return std::move(fab->files);  // written, then freed (write_folder)
   };
-  auto written = write_folder(a.out, a.force, result->files, true, [&](std::string_view s) { progress.stage(s); }, fabricate, progress.fn());
+  release_meshes(*result);
+  auto written = write_folder(a.out, a.force, std::move(result->files), true, [&](std::string_view s) { progress.stage(s); }, fabricate, progress.fn());
   progress.done();
   if (!written) return fail(written.error());
   if (fab && !fab->estimate_skipped.empty()) fmt::print(stderr, "zomefab: warning: no print estimates: {}\n", fab->estimate_skipped);
@@ -379,9 +380,9 @@ int run_estimate(EstimateArgs& e) {
     progress.done();
     if (!r) return r.error();
     fab = std::move(*r);
-    return fab->files;
+    return std::move(fab->files);  // written, then freed (write_folder)
   };
-  auto written = write_folder(e.dir, true, *files, true, [&](std::string_view s) { progress.stage(s); }, fabricate, progress.fn());
+  auto written = write_folder(e.dir, true, std::move(*files), true, [&](std::string_view s) { progress.stage(s); }, fabricate, progress.fn());
   progress.done();
   if (!written) return fail(written.error());
   if (fab && !fab->estimate_skipped.empty()) fmt::print(stderr, "zomefab: warning: no print estimates: {}\n", fab->estimate_skipped);
@@ -408,7 +409,7 @@ int run_coupon(const CouponArgs& a) {
     return fail(make_error(ErrorCode::kIo, fmt::format("output folder {} exists; use --force to replace it", a.out)));
   auto result = run_coupon_job(options);
   if (!result) return fail(result.error());
-  auto written = write_folder(a.out, a.force, result->files, false);
+  auto written = write_folder(a.out, a.force, std::move(result->files), false);
   if (!written) return fail(written.error());
   if (!a.quiet) {
     const auto& c = options.clearances_mm;

@@ -83,7 +83,7 @@ std::string fabrication_summary(const FabricationResult& result);
 // `progress` is passed to the validation.
 using StagedStep = std::function<Result<std::vector<std::pair<std::string, std::string>>>(const std::filesystem::path& staging)>;
 Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path& dir, bool replace,
-                                                     const std::vector<std::pair<std::string, std::string>>& files, bool validate,
+                                                     std::vector<std::pair<std::string, std::string>> files, bool validate,
                                                      const std::function<void(std::string_view)>& stage, const StagedStep& before_commit,
                                                      const ProgressFn& progress = {});
 

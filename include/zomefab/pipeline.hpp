@@ -139,10 +139,16 @@ std::string build_summary(const BuildJobResult& result, const BuildJobOptions& o
 // Writes `files` into a staging folder beside `dir` and moves it into place (replacing an
 // existing folder only with `replace`); with `validate`, the staged folder is first checked as
 // `zomefab validate` checks it, and a folder that fails is not written (kInternal: the
-// problems, one per line). The validator's report when it ran.
+// problems, one per line). The validator's report when it ran. Each file's bytes are freed once
+// written (pass them with std::move): at 2 m they are GBs the validation need not sit beside.
 Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path& dir, bool replace,
-                                                     const std::vector<std::pair<std::string, std::string>>& files, bool validate,
+                                                     std::vector<std::pair<std::string, std::string>> files, bool validate,
                                                      const std::function<void(std::string_view)>& stage = {});
+
+// Drops what a finished build holds beside its files (the pieces' meshes, the partition's
+// surface), keeping the pieces' names and figures: what `files` says is all a caller writes.
+// At 2 m these were GBs held through the writing and the validation.
+void release_meshes(BuildJobResult& result);
 
 // Peak resident memory of this process so far, MB.
 double peak_memory_mb();

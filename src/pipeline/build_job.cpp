@@ -73,6 +73,12 @@ std::string build_summary(const BuildJobResult& result, const BuildJobOptions& o
   return s;
 }
 
+void release_meshes(BuildJobResult& r) {
+  for (PrintedPiece& p : r.pieces) p.assembled = {}, p.printed = {};
+  r.partition_mesh = {};
+  r.partition.triangle_label = {};
+}
+
 double build_memory_limit_mb(const BuildJobOptions& o) {
   if (o.max_memory_mb > 0) return o.max_memory_mb;
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);

@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -13,13 +14,13 @@
 namespace zomefab {
 
 Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path& dir, bool replace,
-                                                     const std::vector<std::pair<std::string, std::string>>& files, bool validate,
+                                                     std::vector<std::pair<std::string, std::string>> files, bool validate,
                                                      const std::function<void(std::string_view)>& stage) {
-  return write_folder(dir, replace, files, validate, stage, {});
+  return write_folder(dir, replace, std::move(files), validate, stage, {});
 }
 
 Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path& dir, bool replace,
-                                                     const std::vector<std::pair<std::string, std::string>>& files, bool validate,
+                                                     std::vector<std::pair<std::string, std::string>> files, bool validate,
                                                      const std::function<void(std::string_view)>& stage, const StagedStep& before_commit,
                                                      const ProgressFn& progress) {
   const auto say = [&](const std::string& s) {
@@ -28,8 +29,10 @@ Result<std::optional<ValidationReport>> write_folder(const std::filesystem::path
   say("writing " + dir.string());
   auto out = StagedOutput::begin(dir, replace);
   if (!out) return out.error();
-  for (const auto& [name, text] : files)
+  for (auto& [name, text] : files) {
     if (Status st = out->write(name, text); !st) return st.error();
+    std::string().swap(text);
+  }
   if (before_commit) {
     auto more = before_commit(out->staging());
     if (!more) return more.error();
