@@ -385,10 +385,11 @@ TEST(Cli, AnInterruptedBuildLeavesTheOldFolderAndNoPartialOne) {
 }
 
 TEST(Cli, AModelTooBigForTheMemoryIsRefusedBeforeAnyWork) {
-  // Spot at 400 mm: about 2.2e7 band voxels of 0.5 mm (2.2 GB at 100 bytes each); with 500 MB
+  // Spot at 400 mm: about 1.4e7 band voxels of 0.5 mm (1.4 GB at 100 bytes each); with 500 MB
   // the cut cannot hold it, so build refuses at once with the voxel that fits, and no folder.
   // That is for a voxel size given; by default (voxel 0) the cut would coarsen to fit (not run
-  // here: a whole build), unless no voxel up to half the shell fits: 100 MB.
+  // here: a whole build), unless the rest of the build (1,000 bytes a mm² of surface, 0.32 GB
+  // here) does not fit whatever the voxel: 100 MB.
   const fs::path d = temp_dir("memory");
   const CliRun r = run("build " + kSpot + " --height 400 --voxel 0.5 --max-memory 500 -o " + (d / "out").string());
   EXPECT_EQ(r.code, 2) << r.out;
@@ -397,7 +398,14 @@ TEST(Cli, AModelTooBigForTheMemoryIsRefusedBeforeAnyWork) {
   EXPECT_FALSE(fs::exists(d / "out"));
   const CliRun none = run("build " + kSpot + " --height 400 --max-memory 100 -o " + (d / "out").string());
   EXPECT_EQ(none.code, 2) << none.out;
-  EXPECT_NE(none.out.find("not even 1.25 mm voxels"), std::string::npos) << none.out;
+  EXPECT_NE(none.out.find("whatever the voxel"), std::string::npos) << none.out;
+  EXPECT_NE(none.out.find("a smaller size or more memory"), std::string::npos) << none.out;
+  EXPECT_FALSE(fs::exists(d / "out"));
+  // 450 MB: the surface's 0.32 GB fits, and leaves 1.3e6 band voxels, fewer than the 1.6e6 of the
+  // coarsest voxel (1.25 mm, half the shell).
+  const CliRun coarsest = run("build " + kSpot + " --height 400 --max-memory 450 -o " + (d / "out").string());
+  EXPECT_EQ(coarsest.code, 2) << coarsest.out;
+  EXPECT_NE(coarsest.out.find("not even 1.25 mm voxels"), std::string::npos) << coarsest.out;
   EXPECT_FALSE(fs::exists(d / "out"));
   fs::remove_all(d);
 }

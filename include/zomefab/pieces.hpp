@@ -179,5 +179,10 @@ double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& 
 // taken as 100. Not measured again here.
 double piece_band_voxels(double area_mm2, double thickness_mm, double voxel_mm);
 constexpr double kCutBytesPerVoxel = 100;
+// What a build holds beside the band, per mm² of the model's surface (the refined surface, the
+// pieces and their fused solids, the order search's ray trees and caches): it does not shrink
+// with a coarser voxel. Fitted with the band term to the builds' peaks at 300 mm to 2 m
+// (docs/benchmarks.md, issue 12), rounded up.
+constexpr double kBuildBytesPerSurfaceMm2 = 1000;
 
 }  // namespace zomefab

@@ -77,10 +77,11 @@ struct BuildJobOptions {
   // pieces in two components and the pieces 1.17 % short of the shell (docs/design.md).
   bool lean_cuts = false;
   SeamOptions seams;              // refinement and seam smoothing (max_edge_mm 0, rounds 0: off)
-  // Memory the build may use, MB; 0 = 85 % of the machine's physical memory. The cut's band
-  // (kCutBytesPerVoxel per band voxel; the largest user up to 1 m; at 2 m, with older code, the
-  // order search held more: docs/design.md) is sized to it before any work is done: a model whose band
-  // cannot fit at the requested voxel is refused up front with the voxel that fits.
+  // Memory the build may use, MB; 0 = 85 % of the machine's physical memory. Checked before any
+  // work is done against a model of the build's peak (pieces.hpp: kCutBytesPerVoxel per band
+  // voxel and kBuildBytesPerSurfaceMm2 per mm² of surface): a model that cannot fit at the
+  // requested voxel is refused up front with the voxel that fits, one whose surface alone does
+  // not fit is refused whatever the voxel.
   double max_memory_mb = 0;
 };
 

@@ -94,18 +94,21 @@ nlohmann::json joining_rounds_json(const std::vector<BuildJobResult::JoiningRoun
   return a;
 }
 
-// Before minutes of frame and partition work: the cut's band at the requested voxel must fit
-// the memory limit (and the cut's own voxel limit). The surface area is the input's, scaled (a
-// repair changes it by little). Returns the voxel budget for the cut; `note` says when voxel 0
-// (the default) will cut coarser than 0.5 mm to fit.
+// Before minutes of frame and partition work: the build must fit the memory limit. What it holds
+// at its peak is modelled as the cut's band (kCutBytesPerVoxel a band voxel) and what grows with
+// the surface whatever the voxel (kBuildBytesPerSurfaceMm2: the refined surface, the pieces and
+// their solids, ray trees and caches through the order search); the band's share must also stay
+// under the cut's own voxel limit. The surface area is the input's, scaled (a repair changes it
+// by little). Returns the voxel budget for the cut; `note` says when voxel 0 (the default) will
+// cut coarser than the voxel the size calls for, to fit.
 Result<double> cut_voxel_budget(const BuildJobOptions& o, double thickness, std::string& note) {
   const double limit_mb = build_memory_limit_mb(o);
-  const double budget = std::min(o.cut.max_voxels, limit_mb * 1e6 / kCutBytesPerVoxel);
+  const double band_only = std::min(o.cut.max_voxels, limit_mb * 1e6 / kCutBytesPerVoxel);
   Result<TriangleMesh> mesh = read_mesh(o.frame.model);
   if (!mesh) return mesh.error();  // the frame job says it again, with its own context
   const MeshReport r = analyze_mesh(*mesh);
   Result<double> scale = scale_factor(r, o.frame.scale);
-  if (!scale || r.has_nan) return budget;  // the frame job refuses it with the reason
+  if (!scale || r.has_nan) return band_only;  // the frame job refuses it with the reason
   double area = 0;
   for (const auto& t : mesh->triangles) {
     const auto& v = mesh->vertices;
@@ -114,6 +117,14 @@ Result<double> cut_voxel_budget(const BuildJobOptions& o, double thickness, std:
     area += 0.5 * (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]).norm();
   }
   area *= *scale * *scale;
+  const char* whose = o.max_memory_mb > 0 ? ", --max-memory" : ": 85 % of this machine's";
+  const double surface_mb = kBuildBytesPerSurfaceMm2 * area / 1e6;
+  if (surface_mb >= limit_mb)
+    return make_error(ErrorCode::kInvalidArgument,
+                      fmt::format("the shell's {:.2f} m² needs about {:.1f} GB whatever the voxel (the pieces, their solids and the order search; "
+                                  "{:.0f} bytes a mm² of surface), more than the {:.1f} GB of memory the build may use{}: a smaller size or more memory",
+                                  area / 1e6, surface_mb / 1e3, kBuildBytesPerSurfaceMm2, limit_mb / 1e3, whose));
+  const double budget = std::min(o.cut.max_voxels, (limit_mb - surface_mb) * 1e6 / kCutBytesPerVoxel);
   Eigen::AlignedBox3d box;
   for (const auto& v : mesh->vertices) box.extend(v);
   const double extent = mesh->vertices.empty() ? 0.0 : box.sizes().maxCoeff() * *scale;
@@ -128,9 +139,9 @@ Result<double> cut_voxel_budget(const BuildJobOptions& o, double thickness, std:
                        area / 1e6, h, voxels, budget, fits);
     return budget;
   }
-  const std::string need = fmt::format("the shell's {:.2f} m² at {:.2f} mm voxels is about {:.3g} voxels, {:.1f} GB; the limit is {:.3g} voxels ({:.1f} GB of memory{})",
-                                       area / 1e6, h, voxels, voxels * kCutBytesPerVoxel / 1e9, budget, limit_mb / 1e3,
-                                       o.max_memory_mb > 0 ? ", --max-memory" : ": 85 % of this machine's");
+  const std::string need = fmt::format("the shell's {:.2f} m² at {:.2f} mm voxels is about {:.3g} voxels, {:.1f} GB, and {:.1f} GB more for the rest of the "
+                                       "build; the limit is {:.3g} voxels ({:.1f} GB of memory{})",
+                                       area / 1e6, h, voxels, voxels * kCutBytesPerVoxel / 1e9, surface_mb / 1e3, budget, limit_mb / 1e3, whose);
   if (!can)
     return make_error(ErrorCode::kInvalidArgument, need + fmt::format("; not even {:.2f} mm voxels (half the shell) fit: a smaller size, a thinner shell or more memory", thickness / 2));
   return make_error(ErrorCode::kInvalidArgument, need + fmt::format("; use --voxel {:.2f} (or --voxel 0 to choose)", std::ceil(fits * 100) / 100));
