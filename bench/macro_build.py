@@ -68,7 +68,11 @@ def run_one(binary, model, size, cube, extra, timeout):
     folder = os.path.join(out, "build")
     cmd = [binary, "build", model, "--height", str(size), "--cube", cube, "-o", folder, "--no-estimate", "-q"] + extra
     t0 = time.monotonic()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    # A build that fails its own validation writes nothing; its staged folder is copied here
+    # (ZOMEFAB_DEBUG_FAILED_FOLDER), so its row still has the stages' times.
+    failed = os.path.join(out, "failed")
+    env = dict(os.environ, ZOMEFAB_DEBUG_FAILED_FOLDER=failed)
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
     try:
         _, err = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
@@ -78,6 +82,8 @@ def run_one(binary, model, size, cube, extra, timeout):
     wall = time.monotonic() - t0
     row = {"exit": proc.returncode, "wall_s": wall, "error": err.strip().splitlines()[-1] if err.strip() else ""}
     rep = os.path.join(folder, "report.json")
+    if not os.path.exists(rep) and os.path.exists(os.path.join(failed, "report.json")):
+        rep = os.path.join(failed, "report.json")
     if os.path.exists(rep):
         with open(rep) as f:
             r = json.load(f)
@@ -145,7 +151,7 @@ def commit():
 def verdict(row, group, size):
     goal = TARGETS.get(group) or TARGETS.get(size)
     if row["exit"] != 0:
-        return f"exit {row['exit']}"
+        return f"exit {row['exit']}" + (f": {row['error'][:160]}" if "build_s" in row else "")
     if not goal:
         return ""
     secs, mb = goal

@@ -2,6 +2,7 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -77,7 +78,10 @@ LabelPlacement place_label(const TriangleMesh& piece, const SurfaceDistance& sd,
     const double d = sd.unsigned_distance(centroid[t]);
     inner[t] = std::abs(d - thickness) <= 0.35 && sd.inside(centroid[t]) ? 1 : d < 0.35 ? 2 : 0;  // 2: the outer face
   });
-  PointGrid edges(4.0), face(4.0);
+  // The edges are asked for the nearest within 3 reaches: a cell of a reach keeps that to 7³
+  // cells (4 mm cells were 19³ lookups a candidate, most of the engraving's time at 2 m); the
+  // nearest is the same whatever the cells. The face's disc (summed in cell order) keeps 4 mm.
+  PointGrid edges(std::max(4.0, reach)), face(4.0);
   // The label keeps away from the cut faces and the pegs (neither inner nor outer face).
   for (std::size_t t = 0; t < nt; ++t)
     if (inner[t] == 1)
