@@ -622,11 +622,13 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   out.summary.shell_volume_mm3 = out.cut.shell_volume_mm3;
   out.summary.outer_hausdorff_mm = out.cut.outer_hausdorff_mm;
   // What the cuts take from the shell: the kerf itself, and the mesher rounding the cut's edges
-  // where it meets the outer and inner surfaces (measured: about 0.3 mm³ per mm of seam at
-  // 0.5 mm voxels; it grows with the voxel's square). More, smaller pieces (the coverable
-  // constraint) made the rounding matter: spot at 250 mm, -1.06 % of the shell with the kerf
-  // alone.
-  const double rounding_mm2 = 0.3 * std::pow(out.cut.voxel_mm / 0.5, 2);
+  // where it meets the outer and inner surfaces, per mm of seam: 0.63 mm² and 1.3 h² more (h
+  // the voxel, mm), fitted to what the cut left short at 0.5, 0.75, 1.0 and 1.25 mm voxels
+  // (spot at 400 mm: 0.95, 1.34, 1.90, 2.65 mm²; max-planck at 340 and 400 mm 0.98, 0.97, at 1 m
+  // 1.43; spot at 2 m, 1.25 mm voxels, 2.65). The model before, 0.3 (h / 0.5)², fitted at 0.5 mm
+  // only, left 0.65-0.78 mm² a mm of seam unexplained: spot at 2 m (2,455 pieces, 274 m of
+  // seams) failed the 1 % check at -1.08 %. More, smaller pieces make the rounding matter.
+  const double rounding_mm2 = 0.63 + 1.3 * out.cut.voxel_mm * out.cut.voxel_mm;
   out.summary.kerf_volume_mm3 = (co.kerf_mm * thickness + rounding_mm2) * out.partition.seam_length_mm;
   for (const PrintedPiece& p : out.pieces) out.summary.pegs_volume_mm3 += p.pegs_volume_mm3;
 
