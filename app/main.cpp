@@ -464,7 +464,8 @@ int main(int argc, char** argv) {
     build->add_option("--voxel", ba.job.cut.voxel_mm, "Voxel of the shell's volume, mm (0, the default: 0.5 mm up to 650 mm, 1/1300 of the largest extent above, at most half the shell, and coarser where the shell would not fit the voxel and memory limits; a size given is used or refused)")
         ->capture_default_str();
     build->add_option("--max-memory", ba.job.max_memory_mb,
-                      "Memory the build may use, MB (0: 85 % of this machine's); a model whose shell does not fit at --voxel is refused before any work")
+                      "Memory the build may use, MB (0: 85 % of this machine's); the build's peak is modelled first (100 bytes a band voxel, 1,000 a mm² of "
+                      "surface), and a model that does not fit at --voxel (or at any voxel, or whatever the voxel) is refused before any work")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     build->add_option("--min-feature", ba.job.cut.min_feature_mm,

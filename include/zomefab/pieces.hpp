@@ -176,7 +176,8 @@ double auto_piece_voxel_mm(const TriangleMesh& outer_mm, const PieceCutOptions& 
 // The band voxels the cut stores for a surface of `area_mm2` (the estimate cut_pieces checks
 // against max_voxels), and the peak memory per stored voxel: about 96 bytes from issue 12's report
 // (max-planck at 1 m with --voxel 0 peaked at 6.7 GB, the cut then at its 7.0e7-voxel limit),
-// taken as 100. Not measured again here.
+// taken as 100; since the cut's memory changes its peaks are 62-82 bytes a voxel (spot and
+// max-planck, 300 mm to 1 m: docs/benchmarks.md), so 100 is kept as the margin.
 double piece_band_voxels(double area_mm2, double thickness_mm, double voxel_mm);
 constexpr double kCutBytesPerVoxel = 100;
 // What a build holds beside the band, per mm² of the model's surface (the refined surface, the

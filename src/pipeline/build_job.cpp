@@ -478,8 +478,10 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
   std::vector<LabelPlacement> labels(static_cast<std::size_t>(n));
   std::vector<std::size_t> solid_crossings(static_cast<std::size_t>(n), 0), solid_crossings_left(static_cast<std::size_t>(n), 0);
   const SurfaceDistance model_distance(mesh);
+  std::atomic<int> engraved_count{0};
   tbb::parallel_for(0, n, [&](int i) {
     const auto ui = static_cast<std::size_t>(i);
+    if (progress) progress("engraving", static_cast<double>(engraved_count++) / n);
     labels[ui] = place_label(solids[ui], model_distance, thickness, std::to_string(i + 1), (*connectors)[ui], out.frame.frame, o.label);
     auto engraved = engrave_label(solids[ui], labels[ui], o.label);
     if (std::getenv("ZOMEFAB_DEBUG_LABELS"))
