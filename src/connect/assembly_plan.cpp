@@ -582,7 +582,7 @@ Result<AssemblyPlan> plan_assembly(const Frame& frame, const std::vector<Triangl
     };
     const auto free_along = [&](const std::vector<int>& moving, int d) { return blockers(moving, d).empty(); };
     // Step 1 below asks every piece left whether it can go as it is, once for each piece taken:
-    // n^2 box tests each time (at 2 m, 1,200 pieces, most of the build's time). While no solid,
+    // n^2 box tests each time (spot at 2 m, 2,455 pieces: 20 minutes). While no solid,
     // direction or subassembly changes (steps 2-4 run only when step 1 took none), the pieces in
     // a piece's way only leave: its blockers are found once and then checked against `gone`.
     struct Waiting {
