@@ -47,6 +47,7 @@ add_library(zomefab_core STATIC
   io/three_mf.cpp
   io/assembly_io.cpp
   io/assembly_view.cpp
+  io/labeling_file.cpp
   validate/validate.cpp
   validate/assembly_checks.cpp
   validate/plate_checks.cpp

@@ -19,6 +19,7 @@ add_executable(zomefab_tests
   test_shell.cpp
   test_pieces.cpp
   test_graph_cut.cpp
+  test_labeling_file.cpp
   test_partition.cpp
   test_pieces_io.cpp
   test_peg_shape.cpp

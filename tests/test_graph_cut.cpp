@@ -572,3 +572,31 @@ TEST(GraphCutEdgeCases, EmptyAndTrivial) {
   EXPECT_EQ(z->label, (std::vector<int>{0, 1, 1}));
   EXPECT_EQ(z->iterations, 0);
 }
+
+TEST(GraphCutLabelOrder, ShuffledOrdersAreLocalOptimaAndRepeatable) {
+  // Each seed visits the labels in its own order: the result is still consistent and never
+  // worse than the start, the same seed gives the same labeling, and over many problems some
+  // seeds reach other local optima than the 0..k-1 order (what bench/graph_cut_real.py's
+  // restarts rely on), while none is ever below the brute-force optimum.
+  std::mt19937 rng(31);
+  int differ = 0;
+  for (int trial = 0; trial < 80; ++trial) {
+    auto pb = random_problem(rng, 8, 5, 0.5, trial % 2 == 0);
+    if (trial % 2) pb.label_cost = {4.0, 9.0, 2.0, 12.0, 6.0};
+    const auto base = alpha_expansion(pb, {.max_cycles = 100});
+    ASSERT_TRUE(base) << base.error().message;
+    const double optimum = brute_force(pb).energy;
+    for (unsigned long long seed : {1ull, 2ull, 3ull}) {
+      LabelingOptions o;
+      o.max_cycles = 100;
+      o.label_order_seed = seed;
+      const auto a = alpha_expansion(pb, o), b = alpha_expansion(pb, o);
+      ASSERT_TRUE(a && b);
+      expect_consistent(pb, *a);
+      EXPECT_EQ(a->label, b->label);
+      EXPECT_GE(a->energy, optimum - 1e-9);
+      differ += a->label != base->label;
+    }
+  }
+  EXPECT_GT(differ, 0);
+}

@@ -11,7 +11,8 @@
 // double and a move is only kept if it lowers the energy); with two labels and no label costs the
 // result is a global optimum; in general, without label costs and with data costs >= 0, the result
 // is within E_data(f*) + 2 E_smooth(f*) <= 2 E(f*) of the optimum f* (the Potts expansion bound).
-// Deterministic: labels are tried in the order 0..k-1 every cycle; ties keep the current label.
+// Deterministic: labels are tried in the order 0..k-1 every cycle (or in an order drawn from
+// LabelingOptions::label_order_seed); ties keep the current label.
 #pragma once
 #include <array>
 #include <utility>
@@ -56,6 +57,11 @@ struct LabelingOptions {
   // multiplied by this scale and rounded (the moves are then optimal up to the rounding; the
   // energy is still evaluated in double and never increases).
   double integer_scale = 0;
+  // 0: labels expanded in the order 0..k-1 every cycle. Otherwise each cycle visits them in an
+  // order shuffled by a 64-bit Mersenne Twister seeded with this (Fisher-Yates, the same on
+  // every platform): restarts with other orders reach other local optima, which is how
+  // bench/graph_cut_real.py looks for a lower energy than the build's one run finds.
+  unsigned long long label_order_seed = 0;
 };
 
 // Minimizes E by alpha-expansion. Errors (kInvalidArgument): sizes that disagree, a node with no

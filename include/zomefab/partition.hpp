@@ -10,6 +10,7 @@
 
 #include "zomefab/coverage.hpp"
 #include "zomefab/frame.hpp"
+#include "zomefab/graph_cut.hpp"
 #include "zomefab/mesh.hpp"
 #include "zomefab/printer.hpp"
 #include "zomefab/progress.hpp"
@@ -64,6 +65,9 @@ struct PartitionOptions {
   // other in the assembly order (spot at 300 mm: 19 pieces become 7, two of them interlock and
   // are glued into one without a peg; docs/results.md).
   bool join_pieces = false;
+  // Told the first graph cut's problem and its start just before it runs (the build dumps it
+  // when ZOMEFAB_DEBUG_GRAPH_CUT names a file; bench/graph_cut_real.py). Empty: not told.
+  std::function<void(const LabelingProblem& problem, const LabelingOptions& options)> on_graph_cut;
 };
 
 // One piece (label) of a partition.

@@ -28,6 +28,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <random>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -219,15 +220,24 @@ class Solver {
 
   // Runs cycles; returns (cycles run, moves kept) and fills the per-cycle energies.
   template <class Cap>
-  void run(int max_cycles, double scale, LabelingResult& out) {
+  void run(int max_cycles, double scale, unsigned long long order_seed, LabelingResult& out) {
     using G = maxflow::Graph<Cap, Cap, Cap>;
     // Without an error function libmaxflow prints and calls exit(1) when an allocation fails
     // (exit 1 means "validate found problems"); this one throws, and alpha_expansion reports it.
     G g(static_cast<int>(std::min<int64_t>(max_nodes_, 1 << 30)), static_cast<int>(std::min<int64_t>(max_arcs_, 1 << 29)), &maxflow_failed);
     out.cycle_energy.push_back(energy_);
+    std::vector<int> order(static_cast<size_t>(k_));
+    for (int a = 0; a < k_; ++a) order[static_cast<size_t>(a)] = a;
+    std::mt19937_64 rng(order_seed);
     for (int cycle = 0; cycle < max_cycles; ++cycle) {
       bool improved = false;
-      for (int a = 0; a < k_; ++a) {
+      if (order_seed != 0)
+        for (int i = k_ - 1; i > 0; --i) {
+          // Fisher-Yates with a draw of our own: std::uniform_int_distribution differs by library.
+          const auto j = static_cast<int>(rng() % static_cast<unsigned long long>(i + 1));
+          std::swap(order[static_cast<size_t>(i)], order[static_cast<size_t>(j)]);
+        }
+      for (int a : order) {
         if (!dirty_[a]) continue;
         if (expand<Cap>(g, a, scale)) {
           improved = true;
@@ -535,9 +545,9 @@ Result<LabelingResult> run_alpha_expansion(const LabelingProblem& problem, const
   LabelingResult out;
   Solver solver(problem, std::move(initial));
   if (options.integer_scale > 0)
-    solver.run<long long>(options.max_cycles, options.integer_scale, out);
+    solver.run<long long>(options.max_cycles, options.integer_scale, options.label_order_seed, out);
   else
-    solver.run<double>(options.max_cycles, 0.0, out);
+    solver.run<double>(options.max_cycles, 0.0, options.label_order_seed, out);
 
   out.label = solver.label();
   Energy e = energy_of(problem, out.label);

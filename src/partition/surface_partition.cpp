@@ -679,6 +679,7 @@ Result<SurfacePartition> partition_surface(const TriangleMesh& mesh, const std::
   if (o.label_cost > 0) p.label_cost.assign(landings.size(), o.label_cost);
 
   report(o.progress, "partition: graph cut", 0);
+  if (o.on_graph_cut) o.on_graph_cut(p, lo);
   auto r = alpha_expansion(p, lo);
   if (!r) return r.error();
   std::vector<int> label = r->label;  // landing per triangle

@@ -12,7 +12,9 @@
 #include <cstdlib>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <memory>
 #include <numeric>
 #include <set>
 #include <unordered_map>
@@ -24,6 +26,7 @@
 #include "zomefab/connect.hpp"
 #include "zomefab/mesh_order.hpp"
 #include "zomefab/coverage.hpp"
+#include "zomefab/labeling_file.hpp"
 #include "zomefab/pipeline.hpp"
 #include "zomefab/stl.hpp"
 
@@ -196,6 +199,17 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
     return sweep_frame_hits(zome, points, w, {}, frame_clearance).empty();
   };
   for (int h = 0; h < kHoleCount; ++h) po.frame_directions.push_back(push_direction(zome, h));
+  // The graph cut's problem as a file, for bench/graph_cut_real.py (docs/design.md, Diagnostics):
+  // written beside and renamed, so a watcher never reads half a file; the first cut only.
+  if (const char* path = std::getenv("ZOMEFAB_DEBUG_GRAPH_CUT")) {
+    po.on_graph_cut = [dump = std::string(path), done = std::make_shared<bool>(false)](const LabelingProblem& p, const LabelingOptions& lo) {
+      if (*done) return;
+      *done = true;
+      const std::string part = dump + ".part";
+      std::ofstream(part, std::ios::binary) << labeling_file_bytes(p, lo.initial);
+      std::rename(part.c_str(), dump.c_str());
+    };
+  }
   // Seams (seams.hpp): the partition runs on the model refined to short edges, then its seams
   // are smoothed; the cut follows that surface (out.partition_mesh).
   auto seamed = partition_with_smooth_seams(mesh, landings, po, o.seams);
