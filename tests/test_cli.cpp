@@ -197,6 +197,21 @@ TEST(Cli, BuildWritesPiecesThatValidate) {
     EXPECT_EQ(bad.code, 1) << bad.out;
     EXPECT_NE(bad.out.find("on its way in"), std::string::npos) << bad.out;
   }
+  // The plates are checked against the pieces' STLs as read (the validator reads each STL once):
+  // two STLs swapped, each plate's object is no longer its piece's solid.
+  {
+    const auto pieces_json = nlohmann::json::parse(slurp((d / "out" / "pieces.json").string()));
+    ASSERT_GE(pieces_json["pieces"].size(), 2u);
+    const std::string a = pieces_json["pieces"][0]["file"], b = pieces_json["pieces"][1]["file"];
+    fs::copy(d / "out", d / "swapped", fs::copy_options::recursive);
+    fs::rename(d / "swapped" / a, d / "swapped" / "tmp.stl");
+    fs::rename(d / "swapped" / b, d / "swapped" / a);
+    fs::rename(d / "swapped" / "tmp.stl", d / "swapped" / b);
+    const CliRun bad = run("validate " + (d / "swapped").string());
+    EXPECT_EQ(bad.code, 1) << bad.out;
+    for (const std::string name : {pieces_json["pieces"][0]["name"], pieces_json["pieces"][1]["name"]})
+      EXPECT_NE(bad.out.find(name + " is not the piece's solid"), std::string::npos) << bad.out;
+  }
   // Same input, options and seed: the same files, byte for byte (the 3MF and the views
   // included: both differed before lib3mf's UUIDs were numbered and the pieces' vertices
   // renumbered by their triangles). report.json and frame-report.json hold timings.

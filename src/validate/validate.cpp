@@ -218,6 +218,7 @@ struct PieceUnderTest {
   bool read = false;   // the STL was read and the orientation is a rotation: it can be placed
   bool solid = false;  // closed, manifold, oriented, outward: the solid tests are meaningful
   double volume = 0;
+  bool measured = false;  // `volume` is the STL's (the file was read and has triangles)
   TriangleMesh assembled;  // brought back into model millimetres
   double pegs_volume = 0;  // pieces.json: what its pegs add to the shell's share
   std::vector<int> peg_balls;  // assembly.json: the balls its pegs plug into
@@ -284,6 +285,7 @@ void check_piece_file(const std::filesystem::path& dir, const Eigen::Vector3d& b
     }
   }
   p.volume = r.signed_volume;
+  p.measured = true;
   if (!(p.listed_volume > 0))
     add("piece volumes", fmt::format("pieces.json lists volume_mm3 {} (not a positive volume)", p.listed_volume));
   else if (std::abs(r.signed_volume - p.listed_volume) > 0.005 * p.listed_volume)
@@ -391,7 +393,9 @@ void check_piece_frame(const Frame& f, PieceUnderTest& p, int& tested) {
 }
 
 // The pieces of DIR/pieces.json, checked file by file, pair by pair and against the frame.
-void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationReport& rep, const ProgressFn& progress) {
+// `stl_volumes` gets each STL's volume as read, by file (the plates' check compares with them).
+void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationReport& rep, const ProgressFn& progress,
+                  std::map<std::string, double>& stl_volumes) {
   const auto start = std::chrono::steady_clock::now();
   Problems problems(rep.problems, 50);
   const auto text = read_text_file(dir / "pieces.json");
@@ -506,6 +510,7 @@ void check_pieces(const std::filesystem::path& dir, const Frame& f, ValidationRe
   }
 
   for (const PieceUnderTest& p : pieces) {
+    if (p.measured) stl_volumes.emplace(p.file, p.volume);
     for (const auto& [kind, msg] : p.problems) problems.add(kind, msg);
     for (const auto& w : p.warnings) rep.warnings.push_back(w);
   }
@@ -601,8 +606,9 @@ Result<ValidationReport> validate_folder(const std::filesystem::path& dir, const
   for (const char* name : {"preview.ply", "report.json"})
     if (!fs::is_regular_file(dir / name, ec)) rep.problems.push_back(fmt::format("{} is missing", name));
   if (fs::exists(dir / "pieces.json", ec)) {
-    check_pieces(dir, f, rep, progress);
-    check_plates(dir, rep.problems, rep.warnings);
+    std::map<std::string, double> stl_volumes;
+    check_pieces(dir, f, rep, progress, stl_volumes);
+    check_plates(dir, stl_volumes, rep.problems, rep.warnings);
   }
   return rep;
 }
