@@ -110,11 +110,9 @@ Result<std::string> plate_3mf(const std::vector<std::pair<std::string, TriangleM
   PLib3MFModelWriter* raw_writer = nullptr;
   if (lib3mf_model_querywriter(model.get(), "3mf", &raw_writer) != LIB3MF_OK) return failed("make a writer");
   const Handle<PLib3MFModelWriter> writer(raw_writer);
-  ULONG64 size = 0;
-  if (lib3mf_writer_getstreamsize(writer.get(), &size) != LIB3MF_OK || size == 0) return failed("size the file");
-  std::string out(static_cast<std::size_t>(size), '\0');
-  if (lib3mf_writer_writetobuffer(writer.get(), reinterpret_cast<BYTE*>(out.data()), size) != LIB3MF_OK) return failed("write the file");
-  return out;
+  auto out = zomefab::lib3mf::write_to_memory(writer.get());
+  if (!out) return failed("write the file");
+  return std::move(*out);
 }
 
 Result<std::vector<std::pair<std::string, TriangleMesh>>> read_3mf_objects(const std::string& bytes) {

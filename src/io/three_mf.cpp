@@ -77,11 +77,7 @@ std::string assembled_3mf(const std::vector<PrintedPiece>& pieces) {
   PLib3MFModelWriter* raw_writer = nullptr;
   if (lib3mf_model_querywriter(model.get(), "3mf", &raw_writer) != LIB3MF_OK) return {};
   const Handle<PLib3MFModelWriter> writer(raw_writer);
-  ULONG64 size = 0;
-  if (lib3mf_writer_getstreamsize(writer.get(), &size) != LIB3MF_OK || size == 0) return {};
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  if (lib3mf_writer_writetobuffer(writer.get(), reinterpret_cast<BYTE*>(bytes.data()), size) != LIB3MF_OK) return {};
-  return bytes;
+  return zomefab::lib3mf::write_to_memory(writer.get()).value_or(std::string());
 }
 
 }  // namespace zomefab

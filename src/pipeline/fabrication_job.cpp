@@ -2,6 +2,7 @@
 // separate PrusaSlicer processes, `jobs` at a time, in a scratch folder that is removed after.
 #include <fmt/format.h>
 #include <stdlib.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <atomic>
@@ -148,14 +149,20 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
   // Plates: every piece as it prints (its STL), packed by its footprint.
   std::vector<TriangleMesh> printed;
   std::vector<Eigen::Vector2d> footprints;
-  for (const auto& piece : (*pieces_json)["pieces"]) {
-    const std::string name = piece.value("name", ""), file = piece.value("file", "");
-    auto mesh = read_mesh(dir / file);
-    if (!mesh) return make_error(mesh.error().code, fmt::format("{}: {}", file, mesh.error().message));
-    const Eigen::Vector3d size = size_of(*mesh);
-    footprints.emplace_back(size.x(), size.y());
-    printed.push_back(std::move(*mesh));
-    r.piece_names.push_back(name);
+  {
+    // Read side by side (4 s on one core at 1 m), reported in the pieces' order.
+    const auto& list = (*pieces_json)["pieces"];
+    std::vector<Result<TriangleMesh>> read(list.size(), make_error(ErrorCode::kIo, "not read"));
+    tbb::parallel_for(std::size_t{0}, list.size(), [&](std::size_t i) { read[i] = read_mesh(dir / list[i].value("file", "")); });
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string name = list[i].value("name", ""), file = list[i].value("file", "");
+      auto& mesh = read[i];
+      if (!mesh) return make_error(mesh.error().code, fmt::format("{}: {}", file, mesh.error().message));
+      const Eigen::Vector3d size = size_of(*mesh);
+      footprints.emplace_back(size.x(), size.y());
+      printed.push_back(std::move(*mesh));
+      r.piece_names.push_back(name);
+    }
   }
   r.plates = pack_plates(footprints, r.printer, options.plate_spacing_mm, options.plate_margin_mm);
   // Pieces against a lower bound: no piece's outer surface can be larger than half the surface
@@ -207,16 +214,18 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
                                 {"margin_mm", options.plate_margin_mm},
                                 {"plates", nlohmann::json::array()}};
   std::vector<std::vector<std::pair<std::string, TriangleMesh>>> plate_pieces(r.plates.size());
+  // Each plate's 3MF on its own (lib3mf, a model each; 6 s on one core at 1 m).
+  std::vector<Result<std::string>> plate_bytes(r.plates.size(), make_error(ErrorCode::kInternal, "not written"));
+  tbb::parallel_for(std::size_t{0}, r.plates.size(), [&](std::size_t p) {
+    for (const PlateItem& item : r.plates[p].items) plate_pieces[p].emplace_back(r.piece_names[item.piece], placed_on_plate(printed[item.piece], item));
+    plate_bytes[p] = plate_3mf(plate_pieces[p], plate_config);
+  });
   for (std::size_t p = 0; p < r.plates.size(); ++p) {
-    auto& placed = plate_pieces[p];
     nlohmann::json items = nlohmann::json::array();
-    for (const PlateItem& item : r.plates[p].items) {
-      placed.emplace_back(r.piece_names[item.piece], placed_on_plate(printed[item.piece], item));
+    for (const PlateItem& item : r.plates[p].items)
       items.push_back({{"name", r.piece_names[item.piece]}, {"x_mm", item.x}, {"y_mm", item.y}, {"turned", item.turned}});
-    }
-    auto bytes = plate_3mf(placed, plate_config);
-    if (!bytes) return bytes.error();
-    r.files.emplace_back(plate_file(static_cast<int>(p)), std::move(*bytes));
+    if (!plate_bytes[p]) return plate_bytes[p].error();
+    r.files.emplace_back(plate_file(static_cast<int>(p)), std::move(*plate_bytes[p]));
     plates_json["plates"].push_back({{"file", plate_file(static_cast<int>(p))}, {"pieces", items}});
   }
   say(fmt::format("{} pieces on {} plates", printed.size(), r.plates.size()));

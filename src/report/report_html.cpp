@@ -287,12 +287,17 @@ Result<std::vector<std::pair<std::string, std::string>>> report_files(const fs::
   };
   std::vector<Piece> pieces;
   int index = 0;
-  for (const auto& jp : (*pieces_j)["pieces"]) {
+  // The STLs read side by side (3 s on one core at 1 m), used in the pieces' order.
+  const auto& listed = (*pieces_j)["pieces"];
+  if (!listed.is_array()) return make_error(ErrorCode::kFormat, "pieces.json has no list of pieces");
+  std::vector<Result<TriangleMesh>> stls(listed.size(), make_error(ErrorCode::kIo, "not read"));
+  tbb::parallel_for(std::size_t{0}, stls.size(), [&](std::size_t i) { stls[i] = read_mesh(dir / listed[i].value("file", "")); });
+  for (const auto& jp : listed) {
     Piece p;
     p.name = jp.value("name", "");
     p.info = jp;
+    auto& stl = stls[static_cast<std::size_t>(index)];
     p.colour = piece_colour(index++);
-    auto stl = read_mesh(dir / jp.value("file", ""));
     if (!stl) return make_error(stl.error().code, fmt::format("{}: {}", jp.value("file", ""), stl.error().message));
     Eigen::Matrix3d R;
     Eigen::Vector3d t;
