@@ -4,6 +4,7 @@
 #include "zomefab/seams.hpp"
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -380,77 +381,135 @@ Result<SeamSmoothingResult> smooth_seams(TriangleMesh& mesh, const std::vector<i
   const TriangleMesh before = mesh;
   const SurfaceDistance surface(before);
   const double min_angle = o.min_angle_deg * M_PI / 180;
-  // The area each label would gain by the move under test (two labels around a seam vertex).
-  std::array<std::pair<int, double>, 2> gain{};
-  const auto acceptable = [&](int v, const Eigen::Vector3d& q, double& deviation) {
-    const Eigen::Vector3d keep = mesh.vertices[static_cast<std::size_t>(v)];
-    gain = {std::pair<int, double>{-1, 0.0}, std::pair<int, double>{-1, 0.0}};
+  // A move of v to q, judged on the mesh as it is (nothing written, so moves are judged side by
+  // side): whether its star stays within the normal, angle and deviation limits, the largest
+  // deviation, and the area each of the two labels around v would gain (the label-area limit is
+  // applied when the move is made, on the areas as they are then).
+  struct Trial {
+    Eigen::Vector3d q = Eigen::Vector3d::Zero();
+    bool ok = false;
+    double deviation = 0;
+    std::array<std::pair<int, double>, 2> gain{};
+  };
+  const auto judge = [&](int v, const Eigen::Vector3d& q) {
+    Trial r;
+    r.q = q;
+    r.gain = {std::pair<int, double>{-1, 0.0}, std::pair<int, double>{-1, 0.0}};
+    auto& gain = r.gain;
     for (int t : star[static_cast<std::size_t>(v)]) {
       const auto ts = static_cast<std::size_t>(t);
       auto& g = gain[0].first < 0 || gain[0].first == label[ts] ? gain[0] : gain[1];
       g.first = label[ts];
       g.second -= 0.5 * face_normal(corner(mesh, ts, 0), corner(mesh, ts, 1), corner(mesh, ts, 2)).norm();
     }
-    mesh.vertices[static_cast<std::size_t>(v)] = q;
-    bool ok = true;
-    deviation = 0;
+    const auto moved_corner = [&](std::size_t ts, int i) -> const Eigen::Vector3d& {
+      const int u = mesh.triangles[ts][static_cast<std::size_t>(i)];
+      return u == v ? q : mesh.vertices[static_cast<std::size_t>(u)];
+    };
+    r.ok = true;
     for (int t : star[static_cast<std::size_t>(v)]) {
       const auto ts = static_cast<std::size_t>(t);
-      const Eigen::Vector3d &a = corner(mesh, ts, 0), &b = corner(mesh, ts, 1), &c = corner(mesh, ts, 2);
+      const Eigen::Vector3d &a = moved_corner(ts, 0), &b = moved_corner(ts, 1), &c = moved_corner(ts, 2);
       const Eigen::Vector3d n = face_normal(a, b, c);
       (gain[0].first == label[ts] ? gain[0] : gain[1]).second += 0.5 * n.norm();
       if (!(n.norm() > 0) || n.normalized().dot(normal0[ts]) < 0.5) {
-        ok = false;
+        r.ok = false;
         break;
       }
       const double angle = smallest_angle(a, b, c);
-      if (angle < min_angle) {
-        // Allowed only where the triangle was already that thin and does not get thinner.
-        mesh.vertices[static_cast<std::size_t>(v)] = keep;
-        const double was = smallest_angle(corner(mesh, ts, 0), corner(mesh, ts, 1), corner(mesh, ts, 2));
-        mesh.vertices[static_cast<std::size_t>(v)] = q;
-        if (angle < was) {
-          ok = false;
-          break;
-        }
+      // Below the smallest angle only where the triangle was already that thin and does not get thinner.
+      if (angle < min_angle && angle < smallest_angle(corner(mesh, ts, 0), corner(mesh, ts, 1), corner(mesh, ts, 2))) {
+        r.ok = false;
+        break;
       }
       const Eigen::Vector3d samples[] = {(a + b + c) / 3, 0.5 * (a + b), 0.5 * (b + c), 0.5 * (c + a)};
-      for (const Eigen::Vector3d& s : samples) deviation = std::max(deviation, surface.unsigned_distance(s));
-      if (deviation > o.max_deviation_mm) {
-        ok = false;
+      for (const Eigen::Vector3d& s : samples) r.deviation = std::max(r.deviation, surface.unsigned_distance(s));
+      if (r.deviation > o.max_deviation_mm) {
+        r.ok = false;
         break;
       }
     }
-    for (const auto& [l, g] : gain)
-      if (ok && l >= 0 && g < 0 && area[static_cast<std::size_t>(l)] + g < o.min_label_area_mm2) ok = false;
-    mesh.vertices[static_cast<std::size_t>(v)] = keep;
-    return ok;
+    return r;
+  };
+  const auto areas_allow = [&](const Trial& r) {
+    for (const auto& [l, g] : r.gain)
+      if (l >= 0 && g < 0 && area[static_cast<std::size_t>(l)] + g < o.min_label_area_mm2) return false;
+    return true;
+  };
+  // The moves v tries, smallest step last: the point each step reaches on the surface (none once
+  // the step no longer moves it), judged in order until one passes the geometric limits (or all
+  // of them when `all`).
+  const auto trials_of = [&](int v, bool all) {
+    std::vector<Trial> out_trials;
+    const auto vs = static_cast<std::size_t>(v);
+    const Eigen::Vector3d p = mesh.vertices[vs];
+    const Eigen::Vector3d mid = 0.5 * (mesh.vertices[static_cast<std::size_t>(seam_next[vs][0])] + mesh.vertices[static_cast<std::size_t>(seam_next[vs][1])]);
+    for (double f = o.step; f > o.step / 8; f *= 0.5) {
+      const Eigen::Vector3d q = surface.closest_point(p + f * (mid - p));
+      if ((q - p).norm() < 1e-6) break;
+      out_trials.push_back(judge(v, q));
+      if (out_trials.back().ok && !all) break;
+    }
+    return out_trials;
   };
   std::vector<char> moved(nv, 0);
   // A vertex is tried again only when it or a seam neighbour moved in the last round.
   std::vector<int> moved_in(nv, 0);
+  const auto skipped = [&](std::size_t vs, int round) {
+    return round > 0 && moved_in[vs] < round && moved_in[static_cast<std::size_t>(seam_next[vs][0])] < round &&
+           moved_in[static_cast<std::size_t>(seam_next[vs][1])] < round;
+  };
+  // Gauss-Seidel in the order of `movable`, its moves judged ahead side by side in batches: a
+  // vertex takes the judgement made ahead unless a vertex of its star moved in the batch before
+  // its turn (then it is judged again, as a sequential pass would), and the label areas are
+  // checked on the areas of its turn; so the result is the sequential pass's, move for move.
+  // (The judging is the deviation's distance queries: 18 s on one core at max-planck 1 m.)
+  constexpr std::size_t kBatch = 256;
+  std::vector<int> moved_batch(nv, -1);
+  std::vector<std::vector<Trial>> ahead(kBatch);
+  std::vector<char> judged(kBatch, 0);
+  int batch_id = 0;
   for (int round = 0; round < o.rounds; ++round) {
     bool any = false;
-    for (int v : movable) {
-      const auto vs = static_cast<std::size_t>(v);
-      if (round > 0 && moved_in[vs] < round && moved_in[static_cast<std::size_t>(seam_next[vs][0])] < round &&
-          moved_in[static_cast<std::size_t>(seam_next[vs][1])] < round)
-        continue;
-      const Eigen::Vector3d p = mesh.vertices[vs];
-      const Eigen::Vector3d mid = 0.5 * (mesh.vertices[static_cast<std::size_t>(seam_next[vs][0])] + mesh.vertices[static_cast<std::size_t>(seam_next[vs][1])]);
-      for (double f = o.step; f > o.step / 8; f *= 0.5) {
-        const Eigen::Vector3d q = surface.closest_point(p + f * (mid - p));
-        if ((q - p).norm() < 1e-6) break;
-        double deviation = 0;
-        if (!acceptable(v, q, deviation)) continue;
-        mesh.vertices[vs] = q;
-        for (const auto& [l, g] : gain)
-          if (l >= 0) area[static_cast<std::size_t>(l)] += g;
-        moved_in[vs] = round + 1;
-        out.largest_deviation_mm = std::max(out.largest_deviation_mm, deviation);
-        moved[vs] = 1;
-        any = true;
-        break;
+    for (std::size_t b0 = 0; b0 < movable.size(); b0 += kBatch, ++batch_id) {
+      const std::size_t b1 = std::min(movable.size(), b0 + kBatch);
+      tbb::parallel_for(b0, b1, [&](std::size_t i) {
+        const auto vs = static_cast<std::size_t>(movable[i]);
+        judged[i - b0] = !skipped(vs, round);
+        if (judged[i - b0]) ahead[i - b0] = trials_of(movable[i], false);
+      });
+      for (std::size_t i = b0; i < b1; ++i) {
+        const int v = movable[i];
+        const auto vs = static_cast<std::size_t>(v);
+        if (skipped(vs, round)) continue;
+        bool stale = !judged[i - b0];
+        for (int t : star[vs])
+          for (int u : mesh.triangles[static_cast<std::size_t>(t)]) stale = stale || moved_batch[static_cast<std::size_t>(u)] == batch_id;
+        std::vector<Trial>& trials = ahead[i - b0];
+        if (stale) trials = trials_of(v, false);
+        // The first step that passes both limits; a step that passes the geometric ones only
+        // (the label would fall below its area) lets the smaller steps be tried.
+        for (std::size_t k = 0; k < trials.size(); ++k) {
+          if (!trials[k].ok) continue;
+          if (!areas_allow(trials[k])) {
+            if (k + 1 == trials.size()) {
+              // The steps after it were not judged ahead: judge them all now.
+              std::vector<Trial> rest = trials_of(v, true);
+              trials.insert(trials.end(), rest.begin() + static_cast<std::ptrdiff_t>(k + 1), rest.end());
+            }
+            continue;
+          }
+          const Trial& r = trials[k];
+          mesh.vertices[vs] = r.q;
+          for (const auto& [l, g] : r.gain)
+            if (l >= 0) area[static_cast<std::size_t>(l)] += g;
+          moved_in[vs] = round + 1;
+          moved_batch[vs] = batch_id;
+          out.largest_deviation_mm = std::max(out.largest_deviation_mm, r.deviation);
+          moved[vs] = 1;
+          any = true;
+          break;
+        }
       }
     }
     if (!any) break;
