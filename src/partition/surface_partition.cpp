@@ -1,4 +1,5 @@
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <set>
 
 #include "zomefab/graph_cut.hpp"
@@ -196,6 +198,11 @@ class Constrainer {
     if (!shrunk_) return true;
     const auto it = fit_cache_.find(tris);
     if (it != fit_cache_.end()) return it->second;
+    const bool ok = fits_printer_uncached(tris);
+    fit_cache_.emplace(tris, ok);
+    return ok;
+  }
+  bool fits_printer_uncached(const Tris& tris) const {
     bool ok = true;
     // No orientation fits when some extent exceeds the room's diagonal (a cheap reject).
     const TriangleMesh cloud = s_.patch(tris, false);
@@ -205,8 +212,38 @@ class Constrainer {
       ok = hi - lo <= room_diagonal_;
     }
     if (ok) ok = best_print_orientation(cloud, *shrunk_, s_.o.orientation).fits;
-    fit_cache_.emplace(tris, ok);
     return ok;
+  }
+
+  // Fills the caches fits() and orientation() read for these patches (each `others[k]` the
+  // neighbour `joins[k]` was made with), the searches side by side: first whether each join is
+  // coverable and fits, then the orientations of the joins that do and of their neighbours. What
+  // a cache holds already is kept (merge_small forces some entries), so the answers are the ones
+  // the calls would compute one by one. Patches are independent; the caches are written after.
+  void warm_merge_caches(const std::vector<Tris>& joins, const std::vector<const Tris*>& others) {
+    if (!shrunk_ || joins.size() < 2) return;
+    const std::size_t n = joins.size();
+    std::vector<std::optional<bool>> cover(n), fit(n);
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
+      if (!cover_cache_.count(joins[k])) cover[k] = coverable(joins[k]);
+      if (!fit_cache_.count(joins[k])) fit[k] = fits_printer_uncached(joins[k]);
+    });
+    for (std::size_t k = 0; k < n; ++k) {
+      if (cover[k]) cover_cache_.emplace(joins[k], *cover[k]);
+      if (fit[k]) fit_cache_.emplace(joins[k], *fit[k]);
+    }
+    std::vector<const Tris*> wanted;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!(cover_cache_.at(joins[k]) && fit_cache_.at(joins[k]))) continue;
+      for (const Tris* t : {&joins[k], others[k]})
+        if (!orient_cache_.count(*t) && std::find_if(wanted.begin(), wanted.end(), [&](const Tris* w) { return *w == *t; }) == wanted.end())
+          wanted.push_back(t);
+    }
+    std::vector<std::optional<PrintOrientation>> found(wanted.size());
+    tbb::parallel_for(std::size_t{0}, wanted.size(), [&](std::size_t k) {
+      found[k] = best_print_orientation(s_.patch(*wanted[k]), *shrunk_, s_.o.orientation);
+    });
+    for (std::size_t k = 0; k < wanted.size(); ++k) orient_cache_.emplace(*wanted[k], std::move(*found[k]));
   }
 
   // Whether the patch can slide on along one push: some direction w (the area-weighted mean
@@ -456,8 +493,21 @@ class Constrainer {
       Tris best_union;
       // A neighbour that stays coverable first; else one that only still fits the printer (a
       // small piece is worse than a piece that is harder to put on).
+      const std::map<int, double> seams = seams_from(s_, here->second, label_);
+      {
+        // The first pass's searches, side by side (8 s on one core at max-planck 1 m).
+        std::vector<Tris> joins;
+        std::vector<const Tris*> others;
+        for (const auto& [m, len] : seams) {
+          const Tris& other = pieces.at(m);
+          joins.emplace_back();
+          std::merge(here->second.begin(), here->second.end(), other.begin(), other.end(), std::back_inserter(joins.back()));
+          others.push_back(&other);
+        }
+        warm_merge_caches(joins, others);
+      }
       for (int pass = 0; pass < 2 && best < 0; ++pass)
-        for (const auto& [m, len] : seams_from(s_, here->second, label_)) {
+        for (const auto& [m, len] : seams) {
           const Tris& other = pieces.at(m);
           Tris joined;
           std::merge(here->second.begin(), here->second.end(), other.begin(), other.end(), std::back_inserter(joined));
