@@ -1,9 +1,11 @@
 #include "zomefab/cube_lattice.hpp"
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 #include <map>
@@ -180,27 +182,44 @@ Result<CubeLatticeResult> cube_lattice_frame(const TriangleMesh& mesh, const Sur
   GVec3 best_offset{};
   int tried = 0;
   const int total = per_rotation * static_cast<int>(options.rotations.size());
-  for (std::size_t r = 0; r < options.rotations.size(); ++r) {
-    const Eigen::Matrix3d& rot = options.rotations[r];
-    for (int n = 0; n < per_rotation; ++n) {
-      Eigen::Vector3d origin;
+  // Candidate c: rotation c / per_rotation, translation c % per_rotation.
+  const auto origin_of = [&](int c, GVec3& offset) -> Eigen::Vector3d {
+    const Eigen::Matrix3d& rot = options.rotations[static_cast<std::size_t>(c / per_rotation)];
+    const int n = c % per_rotation;
+    if (exact) {
+      offset = options.exact_offsets[static_cast<std::size_t>(n)];
+      return *options.base_origin_mm + rot * (kMmPerUnit * offset.to_double());
+    }
+    offset = GVec3{};
+    const Eigen::Vector3d frac(n / (steps * steps), (n / steps) % steps, n % steps);
+    return bbox.min() + rot * (edge_mm / steps * frac);
+  };
+  // The candidates are filled side by side, a chunk at a time (the region's queries are const;
+  // cheburashka at 400 mm spent 21 s on one core here), and compared in their order: the first
+  // with the most balls wins, as in one pass.
+  constexpr int kChunk = 32;
+  std::vector<Candidate> chunk(static_cast<std::size_t>(kChunk));
+  std::atomic<int> filled{0};
+  for (int c0 = 0; c0 < total; c0 += kChunk) {
+    const int c1 = std::min(total, c0 + kChunk);
+    tbb::parallel_for(c0, c1, [&](int c) {
       GVec3 offset{};
-      if (exact) {
-        offset = options.exact_offsets[static_cast<std::size_t>(n)];
-        origin = *options.base_origin_mm + rot * (kMmPerUnit * offset.to_double());
-      } else {
-        const Eigen::Vector3d frac(n / (steps * steps), (n / steps) % steps, n % steps);
-        origin = bbox.min() + rot * (edge_mm / steps * frac);
-      }
-      Candidate cand = fill(region, options, rot, origin, edge_mm, bbox, parts);
+      const Eigen::Vector3d origin = origin_of(c, offset);
+      chunk[static_cast<std::size_t>(c - c0)] =
+          fill(region, options, options.rotations[static_cast<std::size_t>(c / per_rotation)], origin, edge_mm, bbox, parts);
+      report(progress, "cube lattice", static_cast<double>(++filled) / total);
+    });
+    for (int c = c0; c < c1; ++c) {
+      Candidate& cand = chunk[static_cast<std::size_t>(c - c0)];
       ++tried;
       if (cand.balls > best.balls) {
+        GVec3 offset{};
+        const Eigen::Vector3d origin = origin_of(c, offset);
         best = std::move(cand);
         best_origin = exact ? *options.base_origin_mm : origin;
         best_offset = offset;
-        best_rotation = static_cast<int>(r);
+        best_rotation = c / per_rotation;
       }
-      report(progress, "cube lattice", static_cast<double>(tried) / total);
     }
   }
   if (best.cubes.empty())
