@@ -17,6 +17,7 @@ import argparse
 import json
 import os
 import platform
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -41,7 +42,7 @@ def dump(binary, model, height, path, timeout):
     if proc.poll() is None:
         proc.kill()
     err = proc.communicate()[1]
-    subprocess.run(["rm", "-rf", out])
+    shutil.rmtree(out, ignore_errors=True)
     if not os.path.exists(path):
         print(f"graph_cut_real: {os.path.basename(model)}: no problem dumped ({err.strip().splitlines()[-1] if err.strip() else 'no message'})",
               file=sys.stderr)

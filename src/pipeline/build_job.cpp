@@ -206,8 +206,11 @@ Result<BuildJobResult> run_build_job(const BuildJobOptions& o, const ProgressFn&
       if (*done) return;
       *done = true;
       const std::string part = dump + ".part";
-      std::ofstream(part, std::ios::binary) << labeling_file_bytes(p, lo.initial);
-      std::rename(part.c_str(), dump.c_str());
+      std::ofstream out(part, std::ios::binary);
+      out << labeling_file_bytes(p, lo.initial);
+      out.close();
+      if (!out || std::rename(part.c_str(), dump.c_str()) != 0)
+        fmt::print(stderr, "zomefab: ZOMEFAB_DEBUG_GRAPH_CUT: {} could not be written\n", dump);
     };
   }
   // Seams (seams.hpp): the partition runs on the model refined to short edges, then its seams

@@ -152,6 +152,7 @@ Result<FabricationResult> run_fabrication_job(const fs::path& dir, const Fabrica
   {
     // Read side by side (4 s on one core at 1 m), reported in the pieces' order.
     const auto& list = (*pieces_json)["pieces"];
+    if (!list.is_array()) return make_error(ErrorCode::kFormat, "pieces.json has no list of pieces");
     std::vector<Result<TriangleMesh>> read(list.size(), make_error(ErrorCode::kIo, "not read"));
     tbb::parallel_for(std::size_t{0}, list.size(), [&](std::size_t i) { read[i] = read_mesh(dir / list[i].value("file", "")); });
     for (std::size_t i = 0; i < list.size(); ++i) {
